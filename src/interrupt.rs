@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// Exit status after an interruption (128 + SIGINT, as shells report it).
-pub const EXIT_INTERRUPTED: u8 = 130;
+pub const EXIT_INTERRUPTED: u8 = crate::exit::INTERRUPTED;
 
 /// Install the handler (once, from the CLI).
 pub fn install() {

@@ -4,6 +4,8 @@ pub mod batch;
 pub mod ci;
 pub mod claims;
 pub mod diff;
+pub mod exit;
+pub mod format;
 pub mod interrupt;
 pub mod matrix;
 pub mod physics;

@@ -1,9 +1,10 @@
 //! The `casebook` command line: options → library calls, nothing else.
 
+use casebook::exit;
 use casebook::matrix::Limits;
 use casebook::report::{self, ReportOptions};
 use casebook::run::{self, RunOptions};
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -13,12 +14,25 @@ use std::time::Instant;
 ///
 /// Without a subcommand, `casebook` runs `inputs/` and writes `reports/`.
 #[derive(Parser)]
-#[command(name = "casebook", version, args_conflicts_with_subcommands = true)]
+#[command(name = "casebook", version)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
     #[command(flatten)]
     run: RunArgs,
+    #[command(flatten)]
+    global: GlobalArgs,
+}
+
+/// Options that work before or after the subcommand.
+#[derive(Args, Clone, Copy)]
+struct GlobalArgs {
+    /// A failed claim makes the run fail (exit 1).
+    #[arg(long, global = true)]
+    strict: bool,
+    /// Print nothing but errors.
+    #[arg(short, long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -59,9 +73,6 @@ struct ReportArgs {
     /// Output folder (replaced atomically when the run completes).
     #[arg(short, long, default_value = "reports")]
     output: PathBuf,
-    /// A failed claim makes the run fail (exit 1).
-    #[arg(long)]
-    strict: bool,
     /// Override the built-in templates with files from this folder.
     #[arg(long)]
     templates: Option<PathBuf>,
@@ -71,6 +82,9 @@ struct ReportArgs {
     /// Also write results.xlsx (one sheet per matrix).
     #[arg(long)]
     xlsx: bool,
+    /// Also write each matrix's results.json (the results.csv table as JSON).
+    #[arg(long)]
+    json: bool,
 }
 
 impl ReportArgs {
@@ -79,6 +93,7 @@ impl ReportArgs {
             templates: self.templates.clone(),
             force: self.force,
             xlsx: self.xlsx,
+            json: self.json,
         }
     }
 }
@@ -166,26 +181,56 @@ struct RunArgs {
     #[command(flatten)]
     limits: LimitArgs,
     /// Compute only shard K of N (cases chosen by a stable hash of their id)
-    /// and write partial results for `casebook merge`.
-    #[arg(long, value_name = "K/N")]
-    shard: Option<casebook::shard::Shard>,
-    /// Print nothing but errors.
-    #[arg(short, long)]
-    quiet: bool,
+    /// and write partial results for `casebook merge`; `auto` takes K and N
+    /// from GitLab (CI_NODE_INDEX/CI_NODE_TOTAL), Slurm job arrays
+    /// (SLURM_ARRAY_TASK_*) or Kubernetes Indexed Jobs (JOB_COMPLETION_INDEX
+    /// with --shards N).
+    #[arg(long, value_name = "K/N|auto")]
+    shard: Option<casebook::shard::ShardSpec>,
+    /// The shard count N for `--shard auto` where the scheduler does not say
+    /// it (Kubernetes Indexed Jobs: the Job's `completions`).
+    #[arg(long, value_name = "N", requires = "shard")]
+    shards: Option<u64>,
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    if cli.command.is_some()
+        && let Some(stray) = stray_run_option(&matches)
+    {
+        eprintln!(
+            "error: `{stray}` is an option of `run`; put it after the subcommand (only --strict and --quiet go anywhere)"
+        );
+        return ExitCode::from(exit::USAGE);
+    }
     casebook::interrupt::install();
+    let g = cli.global;
     let code = match cli.command {
-        Some(Command::Run(args)) => run_command(args),
-        None => run_command(cli.run),
+        Some(Command::Run(args)) => run_command(args, g),
+        None => run_command(cli.run, g),
         Some(Command::Check { paths, limits }) => check_command(&paths, &limits.limits()),
         Some(Command::Solvers { name, format }) => solvers_command(name.as_deref(), format),
         Some(Command::Diff(args)) => diff_command(&args),
-        Some(Command::Merge { dirs, report }) => merge_command(&dirs, &report),
+        Some(Command::Merge { dirs, report }) => merge_command(&dirs, &report, g),
     };
     ExitCode::from(code)
+}
+
+/// An option of the default `run` given before a subcommand, where it would
+/// be silently ignored (`casebook -o out diff A B`).
+fn stray_run_option(matches: &clap::ArgMatches) -> Option<String> {
+    Cli::command()
+        .get_arguments()
+        .filter(|a| !a.is_global_set())
+        .find(|a| {
+            matches.value_source(a.get_id().as_str())
+                == Some(clap::parser::ValueSource::CommandLine)
+        })
+        .map(|a| match a.get_long() {
+            Some(l) => format!("--{l}"),
+            None => a.get_id().to_string(),
+        })
 }
 
 fn print_file_errors(errors: &[casebook::matrix::FileError]) {
@@ -213,7 +258,7 @@ fn load_inputs(
     let (matrices, errors) = run::load_all(&files, limits);
     if casebook::interrupt::requested() {
         eprintln!("interrupted: nothing was written");
-        std::process::exit(i32::from(casebook::interrupt::EXIT_INTERRUPTED));
+        std::process::exit(i32::from(exit::INTERRUPTED));
     }
     print_file_errors(&errors);
     Some((matrices, errors))
@@ -235,38 +280,45 @@ fn progress_bar(total: u64) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
-fn run_command(args: RunArgs) -> u8 {
+fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
     let start = Instant::now();
     if let Some(j) = args.jobs {
         if j == 0 {
             eprintln!("error: --jobs must be at least 1");
-            return 2;
+            return exit::USAGE;
         }
         if let Err(e) = rayon::ThreadPoolBuilder::new()
             .num_threads(j)
             .build_global()
         {
             eprintln!("error: cannot start {j} worker threads: {e}");
-            return 2;
+            return exit::USAGE;
         }
     }
     let Some((matrices, errors)) = load_inputs(&args.paths, &args.limits.limits()) else {
-        return 2;
+        return exit::USAGE;
     };
     if !errors.is_empty() && !args.keep_going {
         eprintln!(
             "error: {} matrix file(s) could not be read; nothing was solved and no report was written",
             errors.len()
         );
-        return 2;
+        return exit::USAGE;
     }
     for m in &matrices {
         for w in &m.warnings {
             eprintln!("warning: {}: {w}", m.path.display());
         }
     }
-    if let Some(shard) = args.shard {
-        return shard_command(matrices, &files_of(&args.paths), &args, shard);
+    if let Some(spec) = args.shard {
+        let shard = match spec.resolve(args.shards, |k| std::env::var(k).ok()) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return exit::USAGE;
+            }
+        };
+        return shard_command(matrices, &files_of(&args.paths), &args, g, shard);
     }
     let total: u64 = matrices.iter().map(|m| m.cases.len() as u64).sum();
     let bar = progress_bar(total);
@@ -276,7 +328,7 @@ fn run_command(args: RunArgs) -> u8 {
         }
     };
     let options = RunOptions {
-        strict: args.report.strict,
+        strict: g.strict,
         keep_going: args.keep_going,
     };
     let result = run::solve_all(matrices, errors, options, &tick);
@@ -288,14 +340,14 @@ fn run_command(args: RunArgs) -> u8 {
             "interrupted: nothing was written; {} is unchanged",
             args.report.output.display()
         );
-        return casebook::interrupt::EXIT_INTERRUPTED;
+        return exit::INTERRUPTED;
     }
     if let Err(e) = report::write(&result, &args.report.output, &args.report.options()) {
         eprintln!("error: {e}");
         return if matches!(e, report::ReportError::Interrupted) {
-            casebook::interrupt::EXIT_INTERRUPTED
+            exit::INTERRUPTED
         } else {
-            2
+            exit::USAGE
         };
     }
     let code = result.exit_code();
@@ -310,7 +362,7 @@ fn run_command(args: RunArgs) -> u8 {
     if std::env::var_os("GITHUB_ACTIONS").is_some() {
         print!("{}", casebook::ci::github_annotations(&result));
     }
-    if !args.quiet || code != 0 {
+    if !g.quiet || code != exit::OK {
         let pass = result
             .claims
             .iter()
@@ -337,7 +389,7 @@ fn run_command(args: RunArgs) -> u8 {
     // The results of a big run take a noticeable time to free; the process
     // is about to exit, so let the OS reclaim them.
     std::mem::forget(result);
-    code as u8
+    code
 }
 
 /// The matrix files of the run, as `run` discovers them (for the shard manifest).
@@ -349,10 +401,11 @@ fn shard_command(
     matrices: Vec<casebook::matrix::Matrix>,
     files: &[PathBuf],
     args: &RunArgs,
+    g: GlobalArgs,
     shard: casebook::shard::Shard,
 ) -> u8 {
     let options = RunOptions {
-        strict: args.report.strict,
+        strict: g.strict,
         keep_going: args.keep_going,
     };
     let parts = casebook::shard::solve_shard(matrices, shard, &|_| {});
@@ -365,7 +418,7 @@ fn shard_command(
         args.report.force,
     ) {
         eprintln!("error: {e}");
-        return 2;
+        return exit::USAGE;
     }
     let (n, failed) = parts.iter().fold((0, 0), |(n, f), p| {
         (
@@ -373,16 +426,16 @@ fn shard_command(
             f + p.outcomes.iter().filter(|(_, o)| o.is_err()).count(),
         )
     });
-    if !args.quiet || failed > 0 {
+    if !g.quiet || failed > 0 {
         eprintln!(
             "wrote shard {shard} to {}: {n} cases, {failed} failed (merge the shards with `casebook merge`)",
             args.report.output.display()
         );
     }
-    u8::from(failed > 0)
+    if failed > 0 { exit::FAILED } else { exit::OK }
 }
 
-fn merge_command(dirs: &[PathBuf], args: &ReportArgs) -> u8 {
+fn merge_command(dirs: &[PathBuf], args: &ReportArgs, g: GlobalArgs) -> u8 {
     let mut result = match casebook::shard::merge(dirs, &Limits::default()) {
         Ok(r) => r,
         Err(e) => {
@@ -390,28 +443,31 @@ fn merge_command(dirs: &[PathBuf], args: &ReportArgs) -> u8 {
                 "error: {}",
                 casebook::report::escape::terminal(&e.to_string())
             );
-            return 2;
+            return exit::USAGE;
         }
     };
-    result.options.strict = args.strict;
+    result.options.strict = g.strict;
     let output = &args.output;
     if let Err(e) = report::write(&result, output, &args.options()) {
         eprintln!("error: {e}");
-        return 2;
+        return exit::USAGE;
     }
-    eprintln!(
-        "merged {} shards into {}: {} cases, {} failed",
-        dirs.len(),
-        output.join("index.html").display(),
-        result.case_count(),
-        result.error_count()
-    );
-    result.exit_code() as u8
+    let code = result.exit_code();
+    if !g.quiet || code != exit::OK {
+        eprintln!(
+            "merged {} shards into {}: {} cases, {} failed",
+            dirs.len(),
+            output.join("index.html").display(),
+            result.case_count(),
+            result.error_count()
+        );
+    }
+    code
 }
 
 fn check_command(paths: &[PathBuf], limits: &Limits) -> u8 {
     let Some((matrices, errors)) = load_inputs(paths, limits) else {
-        return 2;
+        return exit::USAGE;
     };
     let mut case_errors = 0;
     for m in &matrices {
@@ -436,11 +492,11 @@ fn check_command(paths: &[PathBuf], limits: &Limits) -> u8 {
         }
     }
     if !errors.is_empty() {
-        2
+        exit::USAGE
     } else if case_errors > 0 {
-        1
+        exit::FAILED
     } else {
-        0
+        exit::OK
     }
 }
 
@@ -453,35 +509,41 @@ fn diff_command(a: &DiffArgs) -> u8 {
     };
     if !(a.rtol >= 0.0 && a.atol >= 0.0 && a.rtol.is_finite() && a.atol.is_finite()) {
         eprintln!("error: --rtol and --atol must be finite and ≥ 0");
-        return 2;
+        return exit::USAGE;
     }
     if let Some(f) = &a.tol_file {
         let text = match std::fs::read_to_string(f) {
             Ok(t) => t,
             Err(e) => {
                 eprintln!("error: cannot read {}: {e}", f.display());
-                return 2;
+                return exit::USAGE;
             }
         };
         if let Err(e) = tol.add_file(&text) {
             eprintln!("error: {}: {e}", f.display());
-            return 2;
+            return exit::USAGE;
         }
     }
     for t in &a.tol {
         if let Err(e) = tol.add_override(t) {
             eprintln!("error: {e}");
-            return 2;
+            return exit::USAGE;
         }
     }
     let (old, new) = match (diff::read::read(&a.old), diff::read::read(&a.new)) {
         (Ok(o), Ok(n)) => (o, n),
         (Err(e), _) | (_, Err(e)) => {
             eprintln!("error: {e}");
-            return 2;
+            return exit::USAGE;
         }
     };
-    let d = diff::compare(&old, &new, &tol);
+    let d = match diff::compare(&old, &new, &tol) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return exit::USAGE;
+        }
+    };
     let out = match a.format {
         DiffFormat::Text => {
             let colour = std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none();
@@ -495,9 +557,9 @@ fn diff_command(a: &DiffArgs) -> u8 {
         && let Err(e) = diff::render::html(&d, dir)
     {
         eprintln!("error: {e}");
-        return 2;
+        return exit::USAGE;
     }
-    u8::from(!d.is_empty())
+    if d.is_empty() { exit::OK } else { exit::FAILED }
 }
 
 fn solvers_command(name: Option<&str>, format: Format) -> u8 {
@@ -518,9 +580,9 @@ fn solvers_command(name: Option<&str>, format: Format) -> u8 {
                     "error: unknown solver `{n}`; known solvers: {}",
                     known.join(", ")
                 );
-                return 2;
+                return exit::USAGE;
             }
         },
     }
-    0
+    exit::OK
 }

@@ -37,13 +37,13 @@ impl Run {
     }
     /// The exit code: 2 unreadable input, 1 a failed case (or claim with
     /// `--strict`), 0 otherwise.
-    pub fn exit_code(&self) -> i32 {
+    pub fn exit_code(&self) -> u8 {
         if !self.failed_files.is_empty() {
-            2
+            crate::exit::USAGE
         } else if self.error_count() > 0 || (self.options.strict && self.failed_claims() > 0) {
-            1
+            crate::exit::FAILED
         } else {
-            0
+            crate::exit::OK
         }
     }
 }
@@ -114,71 +114,7 @@ pub fn load_all(files: &[PathBuf], limits: &Limits) -> (Vec<matrix::Matrix>, Vec
     (kept, errors)
 }
 
-/// Names a report sub-folder may not take: the report's own files, and the
-/// device names Windows reserves in any folder.
-const RESERVED: &[&str] = &[
-    "index.html",
-    "style.css",
-    "manifest.json",
-    "junit.xml",
-    "summary.md",
-    "results.xlsx",
-    "con",
-    "prn",
-    "aux",
-    "nul",
-    "com1",
-    "com2",
-    "com3",
-    "com4",
-    "com5",
-    "com6",
-    "com7",
-    "com8",
-    "com9",
-    "lpt1",
-    "lpt2",
-    "lpt3",
-    "lpt4",
-    "lpt5",
-    "lpt6",
-    "lpt7",
-    "lpt8",
-    "lpt9",
-];
-
-/// The report sub-folder for a matrix name. Nothing a name holds can make
-/// casebook write outside the report folder or over its own files: ASCII
-/// letters, digits, `-`, `_` and inner `.` are kept, anything else (path
-/// separators, `..`, control characters, look-alike Unicode) becomes `_`; a
-/// leading `.` (hidden, and the prefix of casebook's temporary folders) and
-/// reserved names get a `_` prefix; the length is capped at 100 characters.
-/// Names that collide after this (also ignoring case, for case-insensitive
-/// file systems) are a file error in [`load_all`].
-pub fn report_name(name: &str) -> String {
-    let mut s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .take(100)
-        .collect();
-    if s.is_empty() {
-        s.push_str("matrix");
-    }
-    let stem = s.split('.').next().unwrap_or("").to_ascii_lowercase();
-    if s.starts_with('.')
-        || RESERVED.contains(&s.to_ascii_lowercase().as_str())
-        || RESERVED[6..].contains(&stem.as_str())
-    {
-        s.insert(0, '_');
-    }
-    s
-}
+pub use crate::format::folder_name as report_name;
 
 /// Solve loaded matrices and check claims.
 pub fn solve_all(
@@ -213,32 +149,4 @@ pub fn run_paths(paths: &[PathBuf], options: RunOptions) -> Result<Run, Vec<File
 /// Display a path with forward slashes (stable across platforms in reports).
 pub fn display_path(p: &Path) -> String {
     p.to_string_lossy().replace('\\', "/")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::report_name;
-
-    #[test]
-    fn report_names_stay_inside_the_report() {
-        assert_eq!(report_name("parachute_fig2"), "parachute_fig2");
-        assert_eq!(report_name("../../etc"), "_.._.._etc");
-        assert_eq!(report_name(".."), "_..");
-        assert_eq!(report_name(".hidden"), "_.hidden");
-        assert_eq!(report_name("a/b\\c:d"), "a_b_c_d");
-        assert_eq!(report_name("index.html"), "_index.html");
-        assert_eq!(report_name("CON"), "_CON");
-        assert_eq!(report_name("nul.txt"), "_nul.txt");
-        assert_eq!(report_name("fig２"), "fig_");
-        assert_eq!(report_name(""), "matrix");
-        assert_eq!(report_name(&"x".repeat(300)).len(), 100);
-        for hostile in ["..", "../x", "/abs", "a\u{0}b", "\u{202e}rtl", "con"] {
-            let n = report_name(hostile);
-            assert!(
-                !n.contains('/') && !n.contains('\\') && n != "." && n != "..",
-                "{hostile} → {n}"
-            );
-            assert!(!n.starts_with('.'), "{hostile} → {n}");
-        }
-    }
 }

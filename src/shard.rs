@@ -12,12 +12,16 @@
 
 use crate::batch::{self, MatrixResults};
 use crate::claims;
+use crate::format::manifest::InputFile;
+use crate::format::shard::{
+    CaseOutcome, MatrixOutcomes, OUTCOMES_FORMAT, SHARD_FORMAT, SeriesData, ShardManifest,
+};
+use crate::format::{self, FormatError};
 use crate::matrix::{FileError, Limits, Matrix};
 use crate::report::{self, ReportError, io_err, write_file};
 use crate::run::{Run, RunOptions, display_path, report_name};
 use crate::solver::{Outcome, Series};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Shard `k` of `n` (1-based).
@@ -49,17 +53,119 @@ impl std::fmt::Display for Shard {
     }
 }
 
-/// 64-bit FNV-1a of the case id (a published, platform-independent hash).
-fn fnv1a(s: &str) -> u64 {
-    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
+/// What `--shard` asks for: a fixed `K/N`, or `auto` (from the scheduler).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShardSpec {
+    Fixed(Shard),
+    Auto,
+}
+
+impl std::str::FromStr for ShardSpec {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s.trim().eq_ignore_ascii_case("auto") {
+            Ok(ShardSpec::Auto)
+        } else {
+            s.parse()
+                .map(ShardSpec::Fixed)
+                .map_err(|e| format!("{e}, or `auto`"))
+        }
+    }
+}
+
+impl ShardSpec {
+    /// The shard to run. `auto` reads, in this order: GitLab `parallel:`
+    /// (`CI_NODE_INDEX`, 1-based, of `CI_NODE_TOTAL`); a Slurm job array
+    /// (`SLURM_ARRAY_TASK_ID` counted from `SLURM_ARRAY_TASK_MIN` in steps of
+    /// `SLURM_ARRAY_TASK_STEP`, default 1, of `SLURM_ARRAY_TASK_COUNT`); a
+    /// Kubernetes Indexed Job (`JOB_COMPLETION_INDEX`, 0-based, of `shards`,
+    /// the Job's `completions`, which Kubernetes does not put in the
+    /// environment). `shards`, when given, must agree with the scheduler's
+    /// count. `var` looks up an environment variable.
+    pub fn resolve(
+        self,
+        shards: Option<u64>,
+        var: impl Fn(&str) -> Option<String>,
+    ) -> Result<Shard, String> {
+        let fixed = match self {
+            ShardSpec::Fixed(s) => {
+                return match shards {
+                    Some(n) if n != s.n => Err(format!(
+                        "--shard {s} and --shards {n} disagree; give one of them"
+                    )),
+                    _ => Ok(s),
+                };
+            }
+            ShardSpec::Auto => auto_shard(shards, &var)?,
+        };
+        match shards {
+            Some(n) if n != fixed.n => Err(format!(
+                "--shards {n} but the scheduler runs {} tasks (shard {fixed}); drop --shards or make them agree",
+                fixed.n
+            )),
+            _ => Ok(fixed),
+        }
+    }
+}
+
+fn auto_shard(shards: Option<u64>, var: &dyn Fn(&str) -> Option<String>) -> Result<Shard, String> {
+    let num = |name: &str| -> Result<Option<u64>, String> {
+        match var(name).filter(|v| !v.trim().is_empty()) {
+            None => Ok(None),
+            Some(v) => v
+                .trim()
+                .parse::<u64>()
+                .map(Some)
+                .map_err(|_| format!("--shard auto: {name}=`{v}` is not a whole number ≥ 0")),
+        }
+    };
+    let need = |name: &str, with: &str| -> Result<u64, String> {
+        num(name)?.ok_or_else(|| format!("--shard auto: {with} is set but {name} is not"))
+    };
+    let check = |k: u64, n: u64, from: &str| -> Result<Shard, String> {
+        if n == 0 || k == 0 || k > n {
+            Err(format!(
+                "--shard auto: {from} gives shard {k} of {n}, which does not exist"
+            ))
+        } else {
+            Ok(Shard { k, n })
+        }
+    };
+    if let Some(index) = num("CI_NODE_INDEX")? {
+        let total = need("CI_NODE_TOTAL", "CI_NODE_INDEX")?;
+        return check(index, total, "GitLab's CI_NODE_INDEX/CI_NODE_TOTAL");
+    }
+    if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
+        let min = need("SLURM_ARRAY_TASK_MIN", "SLURM_ARRAY_TASK_ID")?;
+        let count = need("SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_ID")?;
+        let step = num("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1).max(1);
+        let from = "Slurm's SLURM_ARRAY_TASK_ID/_MIN/_STEP/_COUNT";
+        if id < min || (id - min) % step != 0 {
+            return Err(format!(
+                "--shard auto: {from}: task {id} is not in the array starting at {min} in steps of {step}"
+            ));
+        }
+        return check((id - min) / step + 1, count, from);
+    }
+    if let Some(index) = num("JOB_COMPLETION_INDEX")? {
+        let Some(n) = shards else {
+            return Err(
+                "--shard auto: JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) gives the index but not the count: add --shards N, N = the Job's `completions`".into(),
+            );
+        };
+        return check(
+            index + 1,
+            n,
+            "Kubernetes' JOB_COMPLETION_INDEX with --shards",
+        );
+    }
+    Err("--shard auto: no scheduler's job index is set; expected CI_NODE_INDEX and CI_NODE_TOTAL (GitLab `parallel:`), SLURM_ARRAY_TASK_ID with SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT (Slurm `--array`), or JOB_COMPLETION_INDEX with --shards N (Kubernetes Indexed Job); or give --shard K/N".into())
 }
 
 impl Shard {
     /// Whether the case with this id belongs to this shard.
     pub fn selects(&self, case_id: &str) -> bool {
-        fnv1a(case_id) % self.n + 1 == self.k
+        crate::format::fnv1a(case_id.as_bytes()) % self.n + 1 == self.k
     }
 }
 
@@ -97,50 +203,6 @@ pub fn solve_shard(
         .collect()
 }
 
-#[derive(Serialize, Deserialize)]
-struct InputFile {
-    file: String,
-    sha256: String,
-}
-
-#[derive(Serialize, Deserialize)]
-struct ShardManifest {
-    format: String,
-    casebook_version: String,
-    shard: String,
-    keep_going: bool,
-    /// Every matrix file of the run, in run order (readable or not).
-    files: Vec<String>,
-    inputs: Vec<InputFile>,
-}
-
-#[derive(Serialize, Deserialize)]
-struct SeriesData {
-    name: String,
-    x_label: String,
-    y_label: String,
-    points: Vec<(f64, f64)>,
-}
-
-#[derive(Serialize, Deserialize)]
-struct CaseOutcome {
-    i: usize,
-    #[serde(skip_serializing_if = "Option::is_none", default)]
-    values: Option<Vec<Option<f64>>>,
-    #[serde(skip_serializing_if = "Vec::is_empty", default)]
-    series: Vec<SeriesData>,
-    #[serde(skip_serializing_if = "Option::is_none", default)]
-    error: Option<String>,
-}
-
-#[derive(Serialize, Deserialize)]
-struct MatrixOutcomes {
-    format: String,
-    matrix: String,
-    cases: usize,
-    outcomes: Vec<CaseOutcome>,
-}
-
 /// Write a shard folder.
 pub fn write_shard(
     parts: &[PartialMatrix],
@@ -152,7 +214,7 @@ pub fn write_shard(
 ) -> Result<(), ReportError> {
     report::write_atomically(out, force, |dir| {
         let manifest = ShardManifest {
-            format: "casebook-shard".into(),
+            format: SHARD_FORMAT.into(),
             casebook_version: env!("CARGO_PKG_VERSION").into(),
             shard: shard.to_string(),
             keep_going: options.keep_going,
@@ -166,12 +228,12 @@ pub fn write_shard(
                 .collect(),
         };
         let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
-        write_file(&dir.join("manifest.json"), text.as_bytes())?;
+        write_file(&dir.join(format::MANIFEST), text.as_bytes())?;
         for p in parts {
             let sub = dir.join(report_name(&p.matrix.name));
             std::fs::create_dir(&sub).map_err(io_err(&sub))?;
             let data = MatrixOutcomes {
-                format: "casebook-shard-outcomes".into(),
+                format: OUTCOMES_FORMAT.into(),
                 matrix: p.matrix.name.clone(),
                 cases: p.matrix.cases.len(),
                 outcomes: p
@@ -203,7 +265,7 @@ pub fn write_shard(
                     .collect(),
             };
             let text = serde_json::to_string(&data).unwrap_or_default();
-            write_file(&sub.join("outcomes.json"), text.as_bytes())?;
+            write_file(&sub.join(format::SHARD_OUTCOMES), text.as_bytes())?;
         }
         Ok(())
     })
@@ -238,14 +300,16 @@ fn intern(s: &str) -> &'static str {
     x
 }
 
-fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, MergeError> {
-    let bytes = std::fs::read(path).map_err(|e| MergeError::Shard {
+fn read_json<T: for<'de> serde::Deserialize<'de>>(path: &Path) -> Result<T, MergeError> {
+    format::read_json(path, "shard file").map_err(|e| MergeError::Shard {
         path: path.to_path_buf(),
-        message: format!("cannot read: {e}"),
-    })?;
-    serde_json::from_slice(&bytes).map_err(|e| MergeError::Shard {
-        path: path.to_path_buf(),
-        message: format!("not a casebook shard file: {e}"),
+        message: match e {
+            FormatError::Io { source, .. } => format!("cannot read: {source}"),
+            FormatError::Corrupt { message, .. } => {
+                format!("not a casebook shard file: {message}")
+            }
+            other => other.to_string(),
+        },
     })
 }
 
@@ -253,9 +317,9 @@ fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, MergeError>
 pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
     let mut manifests = Vec::new();
     for d in dirs {
-        let path = d.join("manifest.json");
+        let path = d.join(format::MANIFEST);
         let m: ShardManifest = read_json(&path)?;
-        if m.format != "casebook-shard" {
+        if m.format != SHARD_FORMAT {
             return Err(MergeError::Shard {
                 path,
                 message: format!(
@@ -324,7 +388,9 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
         let total = matrix.cases.len();
         let mut slots: Vec<Option<Result<Outcome, String>>> = vec![None; total];
         for (d, shard, _) in &manifests {
-            let path = d.join(report_name(&matrix.name)).join("outcomes.json");
+            let path = d
+                .join(report_name(&matrix.name))
+                .join(format::SHARD_OUTCOMES);
             let data: MatrixOutcomes = read_json(&path)?;
             let bad = |message: String| MergeError::Shard {
                 path: path.clone(),
@@ -410,13 +476,72 @@ mod tests {
         for bad in ["0/3", "4/3", "1/0", "a/b", "3"] {
             assert!(bad.parse::<Shard>().is_err(), "{bad}");
         }
-        // FNV-1a test vectors (Fowler–Noll–Vo reference): "" and "a".
-        assert_eq!(fnv1a(""), 0xcbf2_9ce4_8422_2325);
-        assert_eq!(fnv1a("a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!("auto".parse::<ShardSpec>(), Ok(ShardSpec::Auto));
+        assert!("x".parse::<ShardSpec>().unwrap_err().contains("auto"));
         // Every id lands in exactly one shard.
         for id in ["fig2.1.001", "x", "<script>"] {
             let hits = (1..=5).filter(|&k| Shard { k, n: 5 }.selects(id)).count();
             assert_eq!(hits, 1);
         }
+    }
+
+    fn env<'a>(pairs: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {
+        move |k| {
+            pairs
+                .iter()
+                .find(|(n, _)| *n == k)
+                .map(|(_, v)| v.to_string())
+        }
+    }
+
+    #[test]
+    fn auto_reads_each_scheduler() {
+        let auto = |vars: &[(&str, &str)], n| ShardSpec::Auto.resolve(n, env(vars));
+        let gitlab = [("CI_NODE_INDEX", "3"), ("CI_NODE_TOTAL", "4")];
+        assert_eq!(auto(&gitlab, None), Ok(Shard { k: 3, n: 4 }));
+        // Slurm arrays may start anywhere and step: --array=10-16:2 is 4 tasks.
+        let slurm = [
+            ("SLURM_ARRAY_TASK_ID", "14"),
+            ("SLURM_ARRAY_TASK_MIN", "10"),
+            ("SLURM_ARRAY_TASK_STEP", "2"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ];
+        assert_eq!(auto(&slurm, None), Ok(Shard { k: 3, n: 4 }));
+        let slurm0 = [
+            ("SLURM_ARRAY_TASK_ID", "0"),
+            ("SLURM_ARRAY_TASK_MIN", "0"),
+            ("SLURM_ARRAY_TASK_COUNT", "8"),
+        ];
+        assert_eq!(auto(&slurm0, None), Ok(Shard { k: 1, n: 8 }));
+        // Kubernetes: 0-based index, count from --shards.
+        let k8s = [("JOB_COMPLETION_INDEX", "7")];
+        assert_eq!(auto(&k8s, Some(8)), Ok(Shard { k: 8, n: 8 }));
+        assert!(auto(&k8s, None).unwrap_err().contains("--shards N"));
+        assert!(auto(&[("JOB_COMPLETION_INDEX", "8")], Some(8)).is_err());
+        // Nothing set, a half-set pair, garbage, a disagreeing --shards.
+        assert!(auto(&[], None).unwrap_err().contains("CI_NODE_INDEX"));
+        assert!(
+            auto(&[("CI_NODE_INDEX", "1")], None)
+                .unwrap_err()
+                .contains("CI_NODE_TOTAL")
+        );
+        assert!(auto(&[("CI_NODE_INDEX", "x"), ("CI_NODE_TOTAL", "2")], None).is_err());
+        assert!(auto(&[("CI_NODE_INDEX", "0"), ("CI_NODE_TOTAL", "2")], None).is_err());
+        assert!(auto(&gitlab, Some(5)).is_err());
+        assert!(
+            auto(
+                &[
+                    ("SLURM_ARRAY_TASK_ID", "13"),
+                    ("SLURM_ARRAY_TASK_MIN", "10"),
+                    ("SLURM_ARRAY_TASK_STEP", "2"),
+                    ("SLURM_ARRAY_TASK_COUNT", "4")
+                ],
+                None
+            )
+            .is_err()
+        );
+        let fixed = ShardSpec::Fixed(Shard { k: 1, n: 2 });
+        assert_eq!(fixed.resolve(None, env(&gitlab)), Ok(Shard { k: 1, n: 2 }));
+        assert!(fixed.resolve(Some(3), env(&[])).is_err());
     }
 }

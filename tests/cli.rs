@@ -27,7 +27,7 @@ fn default_job_runs_bundled_inputs_and_writes_the_report() {
         "boom_sun_angle",
         "boom_linearisation",
     ] {
-        for f in ["index.html", "results.csv", "results.json"] {
+        for f in ["index.html", "results.csv", "results.schema.json"] {
             assert!(r.join(m).join(f).is_file(), "missing {m}/{f}");
         }
     }
@@ -256,4 +256,35 @@ fn units_at_the_edges() {
     for (x, y) in a.iter().zip(&b) {
         assert!((x - y).abs() <= 1e-12 * y.abs(), "{a:?} vs {b:?}");
     }
+}
+
+#[test]
+fn global_options_go_before_or_after_the_subcommand() {
+    let t = tempfile::tempdir().unwrap();
+    write(
+        t.path(),
+        "m.csv",
+        "case,solver,n,tf_T\na,parachute.linear,2,1\n",
+    );
+    for args in [
+        &["-q", "run", "m.csv", "-o", "a"][..],
+        &["--strict", "-q", "run", "m.csv", "-o", "b"],
+        &["run", "m.csv", "-o", "c", "--strict", "-q"],
+        &["-q", "--strict", "m.csv", "-o", "d"],
+    ] {
+        let o = casebook(t.path(), args);
+        assert_eq!(code(&o), 0, "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).is_empty(), "{args:?} is quiet: {}", stderr(&o));
+    }
+    // Without -q the run says what it wrote.
+    let o = casebook(t.path(), &["run", "m.csv", "-o", "e"]);
+    assert!(stderr(&o).contains("wrote e"), "{}", stderr(&o));
+    // An option of `run` before another subcommand is refused, not ignored.
+    let o = casebook(t.path(), &["-o", "x", "diff", "a", "b"]);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("`--output` is an option of `run`"),
+        "{}",
+        stderr(&o)
+    );
 }

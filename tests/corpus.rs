@@ -228,10 +228,11 @@ fn check_results(dir: &Path, name: &str, o: &Output, expect: &str, fails: &mut V
         fails.push(format!("case ids {ids:?}, expected {want_ids:?}"));
         return;
     }
-    let json = std::fs::read_to_string(dir.join("out").join(stem).join("results.json")).unwrap();
+    let json =
+        std::fs::read_to_string(dir.join("out").join(stem).join("results.schema.json")).unwrap();
     let json: serde_json::Value = serde_json::from_str(&json).unwrap();
-    if json["rows"].as_array().map(Vec::len) != Some(rows.len()) {
-        fails.push("results.json does not have one row per results.csv row".into());
+    if json["rows"].as_u64() != Some(rows.len() as u64) {
+        fails.push("results.schema.json does not count the results.csv rows".into());
     }
     if !want_ok && !expected.iter().any(|r| r.status == "error") {
         fails.push("a caseerr_ sidecar must expect at least one error row".into());

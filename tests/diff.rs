@@ -91,19 +91,28 @@ fn changes_cases_and_statuses_are_listed() {
     assert!((mc["abs"].as_f64().unwrap() - (new - old).abs()).abs() < 1e-15);
 }
 
-/// Rewrite the M value of case `b` in a results.json, scaled by `factor`.
+/// Rewrite the M value of case `b` in a results.csv, scaled by `factor`.
 fn scale_m(report: &Path, factor: f64) {
-    let p = report.join("m/results.json");
-    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&p).unwrap()).unwrap();
-    let cols = v["columns"].as_array().unwrap().clone();
-    let k = cols.iter().position(|c| c["name"] == "M").unwrap();
-    for row in v["rows"].as_array_mut().unwrap() {
-        if row[0] == "b" {
-            let m = row[k].as_f64().unwrap();
-            row[k] = serde_json::json!(m * factor);
+    let p = report.join("m/results.csv");
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_path(&p)
+        .unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    let k = rows[0].iter().position(|h| h == "M [-]").unwrap();
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::CRLF)
+        .from_path(&p)
+        .unwrap();
+    for row in rows {
+        let mut cells: Vec<String> = row.iter().map(str::to_string).collect();
+        if cells[0] == "b" {
+            let m: f64 = cells[k].parse().unwrap();
+            cells[k] = (m * factor).to_string();
         }
+        w.write_record(&cells).unwrap();
     }
-    std::fs::write(&p, serde_json::to_vec(&v).unwrap()).unwrap();
+    w.flush().unwrap();
 }
 
 #[test]
@@ -170,21 +179,23 @@ fn unreadable_reports_are_errors() {
         "{}",
         stderr(&o)
     );
-    let p = t.path().join("same_report/m/results.json");
+    // A truncated table is refused, not compared.
+    let p = t.path().join("same_report/m/results.csv");
     let bytes = std::fs::read(&p).unwrap();
-    std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
+    std::fs::write(&p, &bytes[..bytes.len() - 20]).unwrap();
     let o = casebook(t.path(), &["diff", "old_report", "same_report"]);
     assert_eq!(code(&o), 2);
     assert!(
-        stderr(&o).contains("results.json: not a casebook results file"),
+        stderr(&o).contains("results.csv: not a casebook results table"),
         "{}",
         stderr(&o)
     );
     // Another results-format version is refused, not misread.
     let m = t.path().join("old_report/manifest.json");
+    let version = format!("\"format_version\": {}", casebook::format::FORMAT_VERSION);
     let text = std::fs::read_to_string(&m)
         .unwrap()
-        .replace("\"format_version\": 1", "\"format_version\": 99");
+        .replace(&version, "\"format_version\": 99");
     std::fs::write(&m, text).unwrap();
     let o = casebook(t.path(), &["diff", "old_report", "old_report"]);
     assert_eq!(code(&o), 2);
@@ -222,4 +233,128 @@ fn markdown_is_truncated_deterministically() {
         small.len() <= 2_000 && small.ends_with("more lines\n"),
         "{small}"
     );
+}
+
+#[test]
+fn reordered_rows_compare_by_id() {
+    let t = base_reports();
+    // The same cases in another order: no differences.
+    run_matrix(
+        t.path(),
+        "shuffled",
+        "# chart: M | x=tf_T | y=M | by=n\ncase,solver,n,tf_T\nc,parachute.linear,3,2\na,parachute.linear,2,1\nb,parachute.linear,2,0.5\n",
+        "shuffled_report",
+    );
+    let o = casebook(t.path(), &["diff", "old_report", "shuffled_report"]);
+    assert_eq!(code(&o), 0, "{}{}", stdout(&o), stderr(&o));
+    // Reordered with one case removed, one added and one failing.
+    run_matrix(
+        t.path(),
+        "moved",
+        "# chart: M | x=tf_T | y=M | by=n\ncase,solver,n,tf_T\ne,parachute.linear,3,2\nb,parachute.linear,-2,0.5\na,parachute.linear,2,1\n",
+        "moved_report",
+    );
+    let js = stdout(&casebook(
+        t.path(),
+        &["diff", "old_report", "moved_report", "--format", "json"],
+    ));
+    let v: serde_json::Value = serde_json::from_str(&js).unwrap();
+    let m = &v["matrices"][0];
+    assert_eq!(m["cases_added"], serde_json::json!(["e"]));
+    assert_eq!(m["cases_removed"], serde_json::json!(["c"]));
+    assert_eq!(m["status_changes"][0]["case"], "b");
+    assert_eq!(m["status_changes"][0]["new"], "error");
+    assert_eq!(m["compared"], 2);
+    // The flip back is a status change too.
+    let js = stdout(&casebook(
+        t.path(),
+        &["diff", "moved_report", "old_report", "--format", "json"],
+    ));
+    let v: serde_json::Value = serde_json::from_str(&js).unwrap();
+    assert_eq!(v["matrices"][0]["status_changes"][0]["old"], "error");
+}
+
+#[test]
+fn markdown_leaves_out_unchanged_matrices() {
+    let t = tempfile::tempdir().unwrap();
+    let two = |dir: &str, b_n: &str| {
+        let sub = t.path().join(dir);
+        std::fs::create_dir_all(&sub).unwrap();
+        write(&sub, "same.csv", BASE);
+        write(
+            &sub,
+            "edited.csv",
+            &BASE.replace(
+                "b,parachute.linear,2,",
+                &format!("b,parachute.linear,{b_n},"),
+            ),
+        );
+        let o = casebook(t.path(), &[dir, "-o", &format!("{dir}_report")]);
+        assert!(code(&o) <= 1, "{}", stderr(&o));
+    };
+    two("one", "2");
+    two("two", "2.5");
+    let md = stdout(&casebook(
+        t.path(),
+        &["diff", "one_report", "two_report", "--format", "md"],
+    ));
+    assert!(md.contains("### edited"), "{md}");
+    assert!(!md.contains("### same"), "{md}");
+    assert!(
+        md.contains("1 of 2 matrices compared have no differences"),
+        "{md}"
+    );
+}
+
+#[test]
+fn old_reports_are_refused_not_misread() {
+    let t = base_reports();
+    // A report of format version 1 (results.json, no schema) says so.
+    let m = t.path().join("old_report/manifest.json");
+    let version = format!("\"format_version\": {}", casebook::format::FORMAT_VERSION);
+    let text = std::fs::read_to_string(&m).unwrap();
+    assert!(text.contains(&version));
+    std::fs::write(&m, text.replace(&version, "\"format_version\": 1")).unwrap();
+    std::fs::remove_file(t.path().join("old_report/m/results.schema.json")).unwrap();
+    let o = casebook(t.path(), &["diff", "old_report", "same_report"]);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("results format version 1, this casebook reads version"),
+        "{}",
+        stderr(&o)
+    );
+    // A current manifest without the schema beside the table: a clear error.
+    std::fs::remove_file(t.path().join("same_report/m/results.schema.json")).unwrap();
+    let o = casebook(t.path(), &["diff", "same_report", "same_report"]);
+    assert_eq!(code(&o), 2);
+    assert!(
+        stderr(&o).contains("results.schema.json: cannot read"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn results_json_is_opt_in() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "m.csv", BASE);
+    assert_eq!(code(&casebook(t.path(), &["m.csv", "-o", "plain"])), 0);
+    assert!(!t.path().join("plain/m/results.json").exists());
+    assert!(t.path().join("plain/m/results.schema.json").is_file());
+    assert_eq!(
+        code(&casebook(t.path(), &["m.csv", "-o", "js", "--json"])),
+        0
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(t.path().join("js/m/results.json")).unwrap())
+            .unwrap();
+    assert_eq!(v["rows"].as_array().unwrap().len(), 3);
+    let schema: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(t.path().join("js/m/results.schema.json")).unwrap())
+            .unwrap();
+    assert_eq!(schema["rows"], 3);
+    assert_eq!(schema["columns"][4]["name"], "n");
+    assert_eq!(schema["columns"][4]["role"], "input");
+    // The JSON view carries the same columns as the schema.
+    assert_eq!(v["columns"], schema["columns"]);
 }

@@ -97,3 +97,80 @@ fn merge_refuses_incomplete_or_mismatched_shards() {
     let o = casebook(t.path(), &["run", "--shard", "3/2", "-o", "x"]);
     assert_eq!(code(&o), 2);
 }
+
+/// `casebook run --shard auto` in a child process with the scheduler's
+/// variables set; the shard's manifest says which shard it ran.
+fn auto_shard(
+    dir: &std::path::Path,
+    vars: &[(&str, &str)],
+    extra: &[&str],
+) -> std::process::Output {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_casebook"));
+    cmd.current_dir(dir).env("CI", "true");
+    for v in [
+        "CI_NODE_INDEX",
+        "CI_NODE_TOTAL",
+        "SLURM_ARRAY_TASK_ID",
+        "SLURM_ARRAY_TASK_MIN",
+        "SLURM_ARRAY_TASK_MAX",
+        "SLURM_ARRAY_TASK_STEP",
+        "SLURM_ARRAY_TASK_COUNT",
+        "JOB_COMPLETION_INDEX",
+    ] {
+        cmd.env_remove(v);
+    }
+    cmd.envs(vars.iter().copied());
+    cmd.args(["run", "m.csv", "--shard", "auto", "-o", "s"])
+        .args(extra);
+    cmd.output().unwrap()
+}
+
+#[test]
+fn shard_auto_reads_gitlab_slurm_and_kubernetes_indices() {
+    let t = tempfile::tempdir().unwrap();
+    write(
+        t.path(),
+        "m.csv",
+        "case,solver,n,tf_T\nrow,parachute.linear,1;2,lin:0.1:3:10\n",
+    );
+    let shard_of = |o: &std::process::Output| -> String {
+        assert_eq!(code(o), 0, "{}", stderr(o));
+        let m: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(t.path().join("s/manifest.json")).unwrap())
+                .unwrap();
+        m["shard"].as_str().unwrap().to_string()
+    };
+    let gitlab = auto_shard(
+        t.path(),
+        &[("CI_NODE_INDEX", "2"), ("CI_NODE_TOTAL", "3")],
+        &[],
+    );
+    assert_eq!(shard_of(&gitlab), "2/3");
+    let slurm = auto_shard(
+        t.path(),
+        &[
+            ("SLURM_ARRAY_TASK_ID", "5"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "8"),
+        ],
+        &[],
+    );
+    assert_eq!(shard_of(&slurm), "5/8");
+    let k8s = auto_shard(
+        t.path(),
+        &[("JOB_COMPLETION_INDEX", "0")],
+        &["--shards", "4"],
+    );
+    assert_eq!(shard_of(&k8s), "1/4");
+    // Nothing set, or the Kubernetes index without a count: usage errors.
+    let none = auto_shard(t.path(), &[], &[]);
+    assert_eq!(code(&none), 2);
+    assert!(
+        stderr(&none).contains("no scheduler's job index is set"),
+        "{}",
+        stderr(&none)
+    );
+    let k8s = auto_shard(t.path(), &[("JOB_COMPLETION_INDEX", "0")], &[]);
+    assert_eq!(code(&k8s), 2);
+    assert!(stderr(&k8s).contains("--shards N"), "{}", stderr(&k8s));
+}

@@ -6,11 +6,16 @@
 //! that differ beyond tolerance, with old and new values and the absolute and
 //! relative change. Two numbers `a`, `b` are equal within tolerance when
 //! `|a − b| ≤ atol + rtol · max(|a|, |b|)`.
+//!
+//! The tables are streamed ([`stream`]): memory stays bounded whatever their
+//! size; only the differences found are held.
 
 pub mod read;
 pub mod render;
+pub mod stream;
 
-use read::{MatrixData, ReportData, Value};
+use crate::format::results::Role;
+use read::{MatrixData, ReadError, ReportData, Value};
 use std::collections::HashMap;
 
 /// Default relative tolerance: far above the last-digit noise of double
@@ -193,7 +198,7 @@ impl Diff {
 }
 
 /// Whether two cells are equal within tolerance (numbers) or exactly (text).
-fn cell_change(
+pub(crate) fn cell_change(
     old: &Value,
     new: &Value,
     (rtol, atol): (f64, f64),
@@ -213,117 +218,71 @@ fn cell_change(
     }
 }
 
-fn text(v: &Value) -> &str {
-    match v {
-        Value::Text(t) => t,
-        _ => "",
+/// Compare one matrix present in both reports, streaming both tables.
+pub fn compare_matrix(
+    old: &MatrixData,
+    new: &MatrixData,
+    tol: &Tolerances,
+) -> Result<MatrixDiff, ReadError> {
+    let open = |m: &MatrixData| {
+        std::fs::File::open(&m.table)
+            .map_err(|source| {
+                ReadError::Format(crate::format::FormatError::Io {
+                    path: m.table.clone(),
+                    source,
+                })
+            })
+            .and_then(|f| stream::Table::new(&m.table, f, &m.schema))
+    };
+    let (ot, nt) = (open(old)?, open(new)?);
+    let mut d = MatrixDiff {
+        name: new.name.clone(),
+        ..column_changes(&old.schema, &new.schema)
+    };
+    stream::compare_tables(ot, nt, &old.schema, &new.schema, tol, &mut d)?;
+    d.charts = changed_charts(old, new, tol);
+    Ok(d)
+}
+
+/// The columns only one of two tables has (matched by header).
+pub fn column_changes(
+    old: &crate::format::results::ResultsSchema,
+    new: &crate::format::results::ResultsSchema,
+) -> MatrixDiff {
+    let (oc, nc) = (&old.columns, &new.columns);
+    let only = |a: &[crate::format::results::Column], b: &[crate::format::results::Column]| {
+        a.iter()
+            .filter(|c| c.role != Role::Meta && !b.iter().any(|n| n.header() == c.header()))
+            .map(|c| c.header())
+            .collect()
+    };
+    MatrixDiff {
+        columns_removed: only(oc, nc),
+        columns_added: only(nc, oc),
+        ..MatrixDiff::default()
     }
 }
 
-/// Compare one matrix present in both reports.
-pub fn compare_matrix(old: &MatrixData, new: &MatrixData, tol: &Tolerances) -> MatrixDiff {
-    let (oc, nc) = (&old.results.columns, &new.results.columns);
-    let mut d = MatrixDiff {
-        name: new.name.clone(),
-        ..MatrixDiff::default()
-    };
-    // Columns are matched by header (name and unit): a unit change makes the
-    // values incomparable, so it shows as one column removed and one added.
-    let pairs: Vec<(usize, usize)> = oc
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.role != "meta")
-        .filter_map(|(i, c)| {
-            nc.iter()
-                .position(|n| n.header() == c.header() && n.role == c.role)
-                .map(|j| (i, j))
-        })
-        .collect();
-    d.columns_removed = oc
-        .iter()
-        .filter(|c| c.role != "meta" && !nc.iter().any(|n| n.header() == c.header()))
-        .map(|c| c.header())
-        .collect();
-    d.columns_added = nc
-        .iter()
-        .filter(|c| c.role != "meta" && !oc.iter().any(|o| o.header() == c.header()))
-        .map(|c| c.header())
-        .collect();
-    let old_index: HashMap<&str, usize> = old
-        .results
-        .rows
-        .iter()
-        .enumerate()
-        .map(|(i, r)| (text(&r[0]), i))
-        .collect();
-    let new_ids: std::collections::HashSet<&str> =
-        new.results.rows.iter().map(|r| text(&r[0])).collect();
-    d.cases_removed = old
-        .results
-        .rows
-        .iter()
-        .map(|r| text(&r[0]))
-        .filter(|id| !new_ids.contains(id))
-        .map(str::to_string)
-        .collect();
-    for row in &new.results.rows {
-        let id = text(&row[0]);
-        let Some(&oi) = old_index.get(id) else {
-            d.cases_added.push(id.to_string());
-            continue;
-        };
-        d.compared += 1;
-        let orow = &old.results.rows[oi];
-        let (os, ns) = (text(&orow[2]), text(&row[2]));
-        if os != ns {
-            let message = if ns == "error" {
-                text(&row[3])
-            } else {
-                text(&orow[3])
-            };
-            d.status_changes.push(StatusChange {
-                case: id.to_string(),
-                old: os.to_string(),
-                new: ns.to_string(),
-                message: message.to_string(),
-            });
-        }
-        for &(i, j) in &pairs {
-            let col = &nc[j];
-            // Outputs of a case that failed on either side are not compared:
-            // the status change says it all.
-            if col.role == "output" && (os != "ok" || ns != "ok") {
-                continue;
-            }
-            if let Some((abs, rel)) = cell_change(&orow[i], &row[j], tol.for_column(&col.name)) {
-                let change = Change {
-                    case: id.to_string(),
-                    column: col.header(),
-                    role: col.role.clone(),
-                    old: orow[i].clone(),
-                    new: row[j].clone(),
-                    abs,
-                    rel,
-                };
-                if col.role == "input" {
-                    d.input_changes.push(change);
-                } else {
-                    d.output_changes.push(change);
-                }
-            }
-        }
-    }
-    // Charts whose data differ (beyond the global tolerance) are kept for the
-    // HTML overlay.
+/// Charts whose data differ (beyond the global tolerance), kept for the HTML
+/// overlay.
+fn changed_charts(
+    old: &MatrixData,
+    new: &MatrixData,
+    tol: &Tolerances,
+) -> Vec<(
+    String,
+    crate::report::charts::ChartData,
+    crate::report::charts::ChartData,
+)> {
+    let mut out = Vec::new();
     for (stem, new_chart) in &new.charts {
         if let Some((_, old_chart)) = old.charts.iter().find(|(s, _)| s == stem)
             && charts_differ(old_chart, new_chart, (tol.rtol, tol.atol))
         {
-            d.charts
-                .push((stem.clone(), old_chart.clone(), new_chart.clone()));
+            out.push((stem.clone(), old_chart.clone(), new_chart.clone()));
         }
     }
-    d
+    out
 }
 
 fn charts_differ(
@@ -345,7 +304,7 @@ fn charts_differ(
 }
 
 /// Compare two report folders.
-pub fn compare(old: &ReportData, new: &ReportData, tol: &Tolerances) -> Diff {
+pub fn compare(old: &ReportData, new: &ReportData, tol: &Tolerances) -> Result<Diff, ReadError> {
     let mut d = Diff {
         old: old.root.display().to_string(),
         new: new.root.display().to_string(),
@@ -359,9 +318,9 @@ pub fn compare(old: &ReportData, new: &ReportData, tol: &Tolerances) -> Diff {
         .collect();
     for m in &new.matrices {
         match old.matrices.iter().find(|o| o.name == m.name) {
-            Some(o) => d.matrices.push(compare_matrix(o, m, tol)),
+            Some(o) => d.matrices.push(compare_matrix(o, m, tol)?),
             None => d.matrices_added.push(m.name.clone()),
         }
     }
-    d
+    Ok(d)
 }

@@ -1,8 +1,11 @@
-//! Reading a report folder back: `manifest.json` and each matrix's
-//! `results.json` (and `chart-K.json`), with clear errors for anything that is
-//! missing, corrupt or of another results-format version.
+//! Reading a report folder back: `manifest.json`, each matrix's
+//! `results.schema.json` (and `chart-K.json`), with clear errors for anything
+//! that is missing, corrupt or of another format version. The tables
+//! themselves (`results.csv`) are streamed by [`super::stream`], never held.
 
-use crate::report::results::FORMAT_VERSION;
+use crate::format::manifest::ManifestMatrix;
+use crate::format::results::{ResultsSchema, Role};
+use crate::format::{self, FormatError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -11,21 +14,14 @@ use std::path::{Path, PathBuf};
 pub enum ReadError {
     #[error("{0} is not a folder")]
     NotAFolder(PathBuf),
-    #[error("{path}: cannot read: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("{path}: not a casebook {what}: {message}")]
-    Corrupt {
-        path: PathBuf,
-        what: &'static str,
-        message: String,
-    },
-    #[error(
-        "{path}: results format version {found}, this casebook reads version {FORMAT_VERSION}; compare reports made by compatible versions"
-    )]
-    Version { path: PathBuf, found: u64 },
+    #[error(transparent)]
+    Format(#[from] FormatError),
+}
+
+impl ReadError {
+    pub fn corrupt(path: &Path, what: &'static str, message: impl Into<String>) -> Self {
+        ReadError::Format(FormatError::corrupt(path, what, message))
+    }
 }
 
 /// One cell of a results table as read back.
@@ -50,53 +46,41 @@ impl Value {
             Value::Text(t) => t.clone(),
         }
     }
-}
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct Column {
-    pub name: String,
-    pub unit: Option<String>,
-    pub role: String,
-}
-
-impl Column {
-    pub fn header(&self) -> String {
-        match &self.unit {
-            Some(u) if !u.is_empty() => format!("{} [{u}]", self.name),
-            _ => self.name.clone(),
+    /// A `results.csv` field as a value: the `meta` columns are text; in the
+    /// others an empty field is `Null`, `true`/`false` a boolean, a finite
+    /// decimal number a number, and anything else (a choice) text.
+    pub fn parse(field: &[u8], role: Role) -> Value {
+        if role == Role::Meta {
+            return Value::Text(String::from_utf8_lossy(field).into_owned());
+        }
+        match field {
+            b"" => Value::Null,
+            b"true" => Value::Bool(true),
+            b"false" => Value::Bool(false),
+            [c, ..] if c.is_ascii_digit() || matches!(c, b'-' | b'+' | b'.') => {
+                match std::str::from_utf8(field)
+                    .ok()
+                    .and_then(|t| t.parse::<f64>().ok())
+                {
+                    Some(v) if v.is_finite() => Value::Number(v),
+                    _ => Value::Text(String::from_utf8_lossy(field).into_owned()),
+                }
+            }
+            _ => Value::Text(String::from_utf8_lossy(field).into_owned()),
         }
     }
 }
 
-/// `results.json` of one matrix.
-#[derive(Debug, Clone, Deserialize)]
-pub struct Results {
-    pub format: String,
-    pub format_version: u64,
-    pub matrix: String,
-    pub columns: Vec<Column>,
-    pub rows: Vec<Vec<Value>>,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-struct ManifestMatrix {
-    name: String,
-    folder: String,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-struct Manifest {
-    format: String,
-    format_version: u64,
-    matrices: Vec<ManifestMatrix>,
-}
-
-/// One matrix of a report folder.
+/// One matrix of a report folder: where its table is and what it holds.
 #[derive(Debug, Clone)]
 pub struct MatrixData {
     pub name: String,
     pub folder: String,
-    pub results: Results,
+    /// `results.csv`.
+    pub table: PathBuf,
+    /// `results.schema.json`, checked.
+    pub schema: ResultsSchema,
     /// `chart-K.json` files in K order: (file stem, data).
     pub charts: Vec<(String, crate::report::charts::ChartData)>,
 }
@@ -108,112 +92,68 @@ pub struct ReportData {
     pub matrices: Vec<MatrixData>,
 }
 
-fn read_json<T: for<'de> Deserialize<'de>>(
-    path: &Path,
-    what: &'static str,
-) -> Result<T, ReadError> {
-    let bytes = std::fs::read(path).map_err(|source| ReadError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    serde_json::from_slice(&bytes).map_err(|e| ReadError::Corrupt {
-        path: path.to_path_buf(),
-        what,
-        message: e.to_string(),
-    })
+/// Only the fields every version of the manifest has, checked before the
+/// rest so that another version is reported as such.
+#[derive(Deserialize)]
+struct Head {
+    format: String,
+    format_version: u64,
 }
 
-/// Parse and check one `results.json` (`path` names it in errors). Never
-/// panics, whatever the bytes (fuzzed in `fuzz/`).
-pub fn parse_results(rpath: &Path, bytes: &[u8]) -> Result<Results, ReadError> {
-    let results: Results = serde_json::from_slice(bytes).map_err(|e| ReadError::Corrupt {
-        path: rpath.to_path_buf(),
-        what: "results file",
-        message: e.to_string(),
-    })?;
-    let rpath = rpath.to_path_buf();
-    if results.format != "casebook-results" {
-        return Err(ReadError::Corrupt {
-            path: rpath,
-            what: "results file",
-            message: format!("format is `{}`", results.format),
-        });
-    }
-    if results.format_version != u64::from(FORMAT_VERSION) {
-        return Err(ReadError::Version {
-            path: rpath,
-            found: results.format_version,
-        });
-    }
-    let width = results.columns.len();
-    if let Some(bad) = results.rows.iter().position(|r| r.len() != width) {
-        return Err(ReadError::Corrupt {
-            path: rpath,
-            what: "results file",
-            message: format!(
-                "row {} has {} cells, the columns are {width}",
-                bad + 1,
-                results.rows[bad].len()
-            ),
-        });
-    }
-    let names: Vec<&str> = results
-        .columns
-        .iter()
-        .take(4)
-        .map(|c| c.name.as_str())
-        .collect();
-    if names != ["case", "solver", "status", "message"] {
-        return Err(ReadError::Corrupt {
-            path: rpath,
-            what: "results file",
-            message: "the first columns must be case, solver, status, message".into(),
-        });
-    }
-    Ok(results)
+#[derive(Deserialize)]
+struct Matrices {
+    matrices: Vec<ManifestMatrix>,
 }
 
-/// Read a report folder written by `casebook run`.
+/// Read a report folder written by `casebook run` (its schemas and charts;
+/// the tables are streamed when compared).
 pub fn read(root: &Path) -> Result<ReportData, ReadError> {
     if !root.is_dir() {
         return Err(ReadError::NotAFolder(root.to_path_buf()));
     }
-    let mpath = root.join("manifest.json");
-    let manifest: Manifest = read_json(&mpath, "manifest")?;
-    if manifest.format != "casebook-report" {
-        return Err(ReadError::Corrupt {
-            path: mpath,
-            what: "manifest",
-            message: format!("format is `{}`", manifest.format),
-        });
+    let mpath = root.join(format::MANIFEST);
+    let head: Head = format::read_json(&mpath, "manifest")?;
+    if head.format != format::REPORT_FORMAT {
+        return Err(ReadError::corrupt(
+            &mpath,
+            "manifest",
+            format!("format is `{}`", head.format),
+        ));
     }
-    if manifest.format_version != u64::from(FORMAT_VERSION) {
-        return Err(ReadError::Version {
-            path: mpath,
-            found: manifest.format_version,
-        });
-    }
+    FormatError::check_version(&mpath, head.format_version)?;
+    let manifest: Matrices = format::read_json(&mpath, "manifest")?;
     let mut matrices = Vec::new();
     for m in manifest.matrices {
+        if format::folder_name(&m.folder) != m.folder {
+            return Err(ReadError::corrupt(
+                &mpath,
+                "manifest",
+                format!("`{}` is not a matrix folder name", m.folder),
+            ));
+        }
         let dir = root.join(&m.folder);
-        let rpath = dir.join("results.json");
-        let bytes = std::fs::read(&rpath).map_err(|source| ReadError::Io {
-            path: rpath.clone(),
+        let spath = dir.join(format::RESULTS_SCHEMA);
+        let bytes = std::fs::read(&spath).map_err(|source| FormatError::Io {
+            path: spath.clone(),
             source,
         })?;
-        let results = parse_results(&rpath, &bytes)?;
+        let schema = ResultsSchema::parse(&spath, &bytes)?;
         let mut charts = Vec::new();
         for k in 1.. {
-            let cpath = dir.join(format!("chart-{k}.json"));
+            let cpath = dir.join(format::chart_json(k));
             if !cpath.is_file() {
                 break;
             }
-            charts.push((format!("chart-{k}"), read_json(&cpath, "chart data file")?));
+            charts.push((
+                format!("chart-{k}"),
+                format::read_json(&cpath, "chart data file")?,
+            ));
         }
         matrices.push(MatrixData {
             name: m.name,
             folder: m.folder,
-            results,
+            table: dir.join(format::RESULTS_CSV),
+            schema,
             charts,
         });
     }

@@ -220,7 +220,17 @@ pub fn markdown_limited(d: &Diff, limit: usize) -> String {
     for m in &d.matrices_added {
         lines.push(format!("- matrix `{}` added", markdown_cell(m)));
     }
-    for m in &d.matrices {
+    // Unchanged matrices are left out (a pull-request comment should show
+    // what changed); their number is given once.
+    let unchanged = d.matrices.iter().filter(|m| m.is_empty()).count();
+    if unchanged > 0 {
+        lines.push(format!(
+            "{unchanged} of {} matrices compared have no differences.",
+            d.matrices.len()
+        ));
+        lines.push(String::new());
+    }
+    for m in d.matrices.iter().filter(|m| !m.is_empty()) {
         lines.push(format!(
             "### {} — {} differences, {} cases compared",
             markdown_cell(&m.name),

@@ -258,14 +258,6 @@ struct Parser<'a> {
     header_line_no: u64,
 }
 
-/// 64-bit FNV-1a: fast and good enough to bucket case ids (collisions are
-/// resolved by comparing the ids themselves).
-fn fnv1a(s: &str) -> u64 {
-    s.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 /// Column positions of `case` and `solver`.
 struct Reserved {
     case: usize,
@@ -850,7 +842,7 @@ impl<'a> Parser<'a> {
     /// The index of an earlier case with this id, recording the id otherwise.
     fn duplicate_of(&mut self, id: &str) -> Option<u32> {
         let next = self.cases.len() as u32;
-        let h = fnv1a(id);
+        let h = crate::format::fnv1a(id.as_bytes());
         match self.ids.entry(h) {
             std::collections::hash_map::Entry::Vacant(e) => {
                 e.insert(next);

@@ -1,71 +1,59 @@
 //! CI artifacts: `manifest.json`, `junit.xml`, `summary.md`.
 
 use super::escape::{markdown_cell, xml};
-use super::results::{FORMAT_VERSION, json_str};
 use crate::claims::Status;
 use crate::run::{Run, display_path, report_name};
 use std::fmt::Write;
 
-/// `manifest.json`: version, inputs with SHA-256, options, per-matrix counts.
-/// Holds no paths of the output folder and no times (unless SOURCE_DATE_EPOCH),
-/// so it is the same for the same inputs.
+/// `manifest.json`: version, inputs with SHA-256, options, per-matrix counts
+/// (see [`crate::format::manifest::Manifest`]).
 pub fn manifest(run: &Run, generated: Option<&str>) -> String {
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        "{{\n  \"format\": \"casebook-report\",\n  \"format_version\": {FORMAT_VERSION},\n  \"casebook_version\": {},\n  \"generated\": {},\n",
-        json_str(env!("CARGO_PKG_VERSION")),
-        generated.map_or("null".into(), json_str)
-    );
-    // Only options that change the report's content are recorded: `--strict`
-    // changes the exit code alone, so a strict CI run and a plain local run
-    // give the same bytes (and `--jobs` never changes anything).
-    let _ = write!(
-        s,
-        "  \"options\": {{\"keep_going\": {}}},\n  \"inputs\": [",
-        run.options.keep_going
-    );
-    for (i, m) in run.matrices.iter().enumerate() {
-        let _ = write!(
-            s,
-            "{}\n    {{\"file\": {}, \"sha256\": \"{}\"}}",
-            if i > 0 { "," } else { "" },
-            json_str(&display_path(&m.matrix.path)),
-            m.matrix.sha256
-        );
-    }
-    s.push_str("\n  ],\n  \"matrices\": [");
-    for (i, m) in run.matrices.iter().enumerate() {
-        let _ = write!(
-            s,
-            "{}\n    {{\"name\": {}, \"folder\": {}, \"cases\": {}, \"ok\": {}, \"error\": {}}}",
-            if i > 0 { "," } else { "" },
-            json_str(&m.matrix.name),
-            json_str(&report_name(&m.matrix.name)),
-            m.matrix.cases.len(),
-            m.ok_count(),
-            m.error_count()
-        );
-    }
-    s.push_str("\n  ],\n  \"unreadable\": [");
-    for (i, f) in run.failed_files.iter().enumerate() {
-        let _ = write!(
-            s,
-            "{}\n    {{\"position\": {}, \"message\": {}}}",
-            if i > 0 { "," } else { "" },
-            json_str(&f.position()),
-            json_str(&f.message)
-        );
-    }
-    let count = |st: Status| run.claims.iter().filter(|c| c.status == st).count();
-    let _ = write!(
-        s,
-        "\n  ],\n  \"claims\": {{\"pass\": {}, \"fail\": {}, \"info\": {}, \"not_evaluated\": {}}}\n}}\n",
-        count(Status::Pass),
-        count(Status::Fail),
-        count(Status::Info),
-        count(Status::NotEvaluated)
-    );
+    use crate::format::manifest::*;
+    let count = |st: Status| run.claims.iter().filter(|c| c.status == st).count() as u64;
+    let m = Manifest {
+        format: crate::format::REPORT_FORMAT.into(),
+        format_version: u64::from(crate::format::FORMAT_VERSION),
+        casebook_version: env!("CARGO_PKG_VERSION").into(),
+        generated: generated.map(str::to_string),
+        options: ManifestOptions {
+            keep_going: run.options.keep_going,
+        },
+        inputs: run
+            .matrices
+            .iter()
+            .map(|m| InputFile {
+                file: display_path(&m.matrix.path),
+                sha256: m.matrix.sha256.clone(),
+            })
+            .collect(),
+        matrices: run
+            .matrices
+            .iter()
+            .map(|m| ManifestMatrix {
+                name: m.matrix.name.clone(),
+                folder: report_name(&m.matrix.name),
+                cases: m.matrix.cases.len() as u64,
+                ok: m.ok_count() as u64,
+                error: m.error_count() as u64,
+            })
+            .collect(),
+        unreadable: run
+            .failed_files
+            .iter()
+            .map(|f| Unreadable {
+                position: f.position(),
+                message: f.message.clone(),
+            })
+            .collect(),
+        claims: ClaimCounts {
+            pass: count(Status::Pass),
+            fail: count(Status::Fail),
+            info: count(Status::Info),
+            not_evaluated: count(Status::NotEvaluated),
+        },
+    };
+    let mut s = serde_json::to_string_pretty(&m).unwrap_or_default();
+    s.push('\n');
     s
 }
 

@@ -12,6 +12,7 @@ pub mod results;
 pub mod table;
 pub mod xlsx;
 
+use crate::format;
 use crate::run::{Run, report_name};
 use std::fs;
 use std::io::{self, BufWriter, Write};
@@ -26,6 +27,8 @@ pub struct ReportOptions {
     pub force: bool,
     /// Also write `results.xlsx`.
     pub xlsx: bool,
+    /// Also write each matrix's `results.json`.
+    pub json: bool,
 }
 
 /// Why a report could not be written.
@@ -142,7 +145,7 @@ pub fn write_atomically(
     fill: impl FnOnce(&Path) -> Result<(), ReportError>,
 ) -> Result<(), ReportError> {
     if out.exists() && !force {
-        let is_report = out.join("manifest.json").is_file();
+        let is_report = out.join(format::MANIFEST).is_file();
         let empty = fs::read_dir(out)
             .map(|mut d| d.next().is_none())
             .unwrap_or(false);
@@ -284,8 +287,15 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
         let ((csv, json), page) = rayon::join(
             || {
                 rayon::join(
-                    || write_with(&sub.join("results.csv"), |w| results::write_csv(r, w)),
-                    || write_with(&sub.join("results.json"), |w| results::write_json(r, w)),
+                    || write_with(&sub.join(format::RESULTS_CSV), |w| results::write_csv(r, w)),
+                    || {
+                        if !opts.json {
+                            return Ok(());
+                        }
+                        write_with(&sub.join(format::RESULTS_JSON), |w| {
+                            results::write_json(r, w)
+                        })
+                    },
                 )
             },
             || write_page(&env, run, r, &sub, generated),
@@ -293,6 +303,9 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
         csv?;
         json?;
         page?;
+        write_with(&sub.join(format::RESULTS_SCHEMA), |w| {
+            results::write_schema(r, w)
+        })?;
     }
     let index = pages::index(&env, run, generated).map_err(ReportError::Template)?;
     write_file(&dir.join("index.html"), index.as_bytes())?;
@@ -303,7 +316,7 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
     let css = pages::stylesheet(&env).map_err(ReportError::Template)?;
     write_file(&dir.join("style.css"), css.as_bytes())?;
     write_file(
-        &dir.join("manifest.json"),
+        &dir.join(format::MANIFEST),
         artifacts::manifest(run, generated).as_bytes(),
     )?;
     write_file(

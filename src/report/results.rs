@@ -1,4 +1,6 @@
-//! `results.csv` and `results.json`: the machine-readable results of one matrix.
+//! `results.csv` (the canonical table), `results.schema.json` (its typed
+//! description, see [`crate::format::results`]) and the opt-in `results.json`:
+//! the machine-readable results of one matrix.
 //!
 //! Floats are written in shortest round-trip form (ryu), so equal numbers give
 //! equal text and a reader gets back exactly the `f64` that was computed.
@@ -7,8 +9,8 @@ use super::table::{self, Cell, RowMaker};
 use crate::batch::MatrixResults;
 use std::io::{self, Write};
 
-/// Version of the results format; `diff` refuses folders it cannot read.
-pub const FORMAT_VERSION: u32 = 1;
+use crate::format::results::ResultsSchema;
+use crate::format::{FORMAT_VERSION, json_str};
 
 fn number(buf: &mut ryu::Buffer, v: f64) -> &str {
     // `-0` and `0` are the same result; write one text for both.
@@ -43,6 +45,18 @@ pub fn write_csv(r: &MatrixResults, w: impl Write) -> io::Result<()> {
     }
     csv.flush()?;
     Ok(())
+}
+
+/// Write `results.schema.json`.
+pub fn write_schema(r: &MatrixResults, w: impl Write) -> io::Result<()> {
+    let schema = ResultsSchema::new(
+        &r.matrix.name,
+        r.matrix.cases.len() as u64,
+        table::columns(r),
+    );
+    let mut w = w;
+    serde_json::to_writer_pretty(&mut w, &schema)?;
+    w.write_all(b"\n")
 }
 
 /// Write `results.json`: column descriptors, then one array per case aligned
@@ -90,9 +104,4 @@ pub fn write_json(r: &MatrixResults, mut w: impl Write) -> io::Result<()> {
     }
     w.write_all(b"\n]}\n")?;
     Ok(())
-}
-
-/// A JSON string literal.
-pub fn json_str(s: &str) -> String {
-    serde_json::to_string(s).unwrap_or_else(|_| "\"\"".into())
 }

@@ -14,43 +14,10 @@ pub enum Cell<'a> {
     Bool(bool),
 }
 
-/// What a column holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    Meta,
-    Input,
-    Output,
-}
+pub use crate::format::results::{META, Role};
 
-impl Role {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Role::Meta => "meta",
-            Role::Input => "input",
-            Role::Output => "output",
-        }
-    }
-}
-
-/// A column header: name, unit (`None` for text columns) and role.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Column {
-    pub name: &'static str,
-    pub unit: Option<&'static str>,
-    pub role: Role,
-}
-
-impl Column {
-    /// `name [unit]` as in the CSV header.
-    pub fn header(&self) -> String {
-        match self.unit {
-            Some(u) if !u.is_empty() => format!("{} [{u}]", self.name),
-            _ => self.name.to_string(),
-        }
-    }
-}
-
-pub const META: [&str; 4] = ["case", "solver", "status", "message"];
+/// A column header as the writer sees it: the solvers' own names and units.
+pub type Column = crate::format::results::Column<&'static str>;
 
 /// All columns: `case, solver, status, message`, inputs, outputs.
 pub fn columns(r: &MatrixResults) -> Vec<Column> {

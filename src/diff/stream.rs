@@ -1,0 +1,660 @@
+//! Comparing two `results.csv` tables in bounded memory.
+//!
+//! Both tables are read row by row. While the case ids agree (the usual case:
+//! two runs of one matrix list their cases in the same order) rows are
+//! compared as they are read, and a cell is parsed only when its text differs
+//! (floats are written in shortest round-trip form, so equal text is an equal
+//! number). From the first row where the ids disagree, the rest of both
+//! tables is split by a hash of the case id into partitions — kept in memory
+//! when small, spilled to temporary files otherwise — and each partition is
+//! matched by id on its own. Every row carries its position, so the changes
+//! come out in the order of the new table (removed cases in the order of the
+//! old one), exactly as if both tables had been held whole.
+
+use super::read::{ReadError, Value};
+use super::{Change, MatrixDiff, StatusChange, Tolerances, cell_change};
+use crate::format::FormatError;
+use crate::format::results::{ResultsSchema, Role};
+use csv::ByteRecord;
+use std::collections::HashMap;
+use std::io::{self, BufReader, BufWriter, Read, Seek, Write};
+use std::path::{Path, PathBuf};
+
+/// Rows of the old table held in memory per partition while matching.
+const ROWS_PER_PARTITION: u64 = 250_000;
+
+/// A `results.csv` being read, checked against its schema.
+pub struct Table<R: Read> {
+    path: PathBuf,
+    reader: csv::Reader<R>,
+    rows: u64,
+    expected: u64,
+}
+
+const WHAT: &str = "results table";
+
+impl<R: Read> Table<R> {
+    /// Open a table: its header must be the schema's columns.
+    pub fn new(path: &Path, source: R, schema: &ResultsSchema) -> Result<Self, ReadError> {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .buffer_capacity(1 << 20)
+            .from_reader(source);
+        let mut header = ByteRecord::new();
+        let found = reader
+            .read_byte_record(&mut header)
+            .map_err(|e| csv_error(path, e))?;
+        let want: Vec<String> = schema.columns.iter().map(|c| c.header()).collect();
+        let got: Vec<&[u8]> = header.iter().collect();
+        if !found
+            || got.len() != want.len()
+            || got.iter().zip(&want).any(|(g, w)| *g != w.as_bytes())
+        {
+            return Err(ReadError::corrupt(
+                path,
+                WHAT,
+                "the header row is not the columns of results.schema.json",
+            ));
+        }
+        Ok(Table {
+            path: path.to_path_buf(),
+            reader,
+            rows: 0,
+            expected: schema.rows,
+        })
+    }
+
+    /// Read the next row into `rec`; `false` at the end (after checking that
+    /// the table holds as many rows as its schema says).
+    fn next(&mut self, rec: &mut ByteRecord) -> Result<bool, ReadError> {
+        let more = self
+            .reader
+            .read_byte_record(rec)
+            .map_err(|e| csv_error(&self.path, e))?;
+        if more {
+            self.rows += 1;
+            if self.rows > self.expected {
+                return Err(self.count_error());
+            }
+        } else if self.rows != self.expected {
+            return Err(self.count_error());
+        }
+        Ok(more)
+    }
+
+    fn count_error(&self) -> ReadError {
+        ReadError::corrupt(
+            &self.path,
+            WHAT,
+            if self.rows > self.expected {
+                format!(
+                    "it holds more rows than the {} that results.schema.json lists (edited?)",
+                    self.expected
+                )
+            } else {
+                format!(
+                    "it holds {} rows, results.schema.json lists {} (truncated?)",
+                    self.rows, self.expected
+                )
+            },
+        )
+    }
+
+    fn remaining(&self) -> u64 {
+        self.expected.saturating_sub(self.rows)
+    }
+}
+
+fn csv_error(path: &Path, e: csv::Error) -> ReadError {
+    match e.into_kind() {
+        csv::ErrorKind::Io(source) => ReadError::Format(FormatError::Io {
+            path: path.to_path_buf(),
+            source,
+        }),
+        csv::ErrorKind::UnequalLengths {
+            pos,
+            expected_len,
+            len,
+        } => ReadError::corrupt(
+            path,
+            WHAT,
+            format!(
+                "line {}: {len} fields, the header has {expected_len}",
+                pos.map_or(0, |p| p.line())
+            ),
+        ),
+        other => ReadError::corrupt(path, WHAT, format!("{other:?}")),
+    }
+}
+
+/// A pair of columns compared: positions in the old and new tables.
+struct Pair {
+    old: usize,
+    new: usize,
+    role: Role,
+    header: String,
+    tol: (f64, f64),
+}
+
+/// Compares matched rows, collecting the differences.
+struct Comparer {
+    pairs: Vec<Pair>,
+}
+
+/// Where a difference goes, tagged with the row position that orders it.
+trait Sink {
+    fn status(&mut self, seq: u64, s: StatusChange);
+    fn change(&mut self, seq: u64, input: bool, c: Change);
+}
+
+impl Sink for MatrixDiff {
+    fn status(&mut self, _: u64, s: StatusChange) {
+        self.status_changes.push(s);
+    }
+    fn change(&mut self, _: u64, input: bool, c: Change) {
+        if input {
+            self.input_changes.push(c);
+        } else {
+            self.output_changes.push(c);
+        }
+    }
+}
+
+fn text(field: &[u8]) -> String {
+    String::from_utf8_lossy(field).into_owned()
+}
+
+impl Comparer {
+    /// Compare the rows of one case (same id) and count it as compared.
+    fn rows(&self, o: &ByteRecord, n: &ByteRecord, seq: u64, sink: &mut impl Sink) {
+        let (os, ns) = (&o[2], &n[2]);
+        if os != ns {
+            let message = if ns == b"error" { &n[3] } else { &o[3] };
+            sink.status(
+                seq,
+                StatusChange {
+                    case: text(&n[0]),
+                    old: text(os),
+                    new: text(ns),
+                    message: text(message),
+                },
+            );
+        }
+        // Outputs of a case that failed on either side are not compared: the
+        // status change says it all.
+        let both_ok = os == b"ok" && ns == b"ok";
+        for p in &self.pairs {
+            let (a, b) = (&o[p.old], &n[p.new]);
+            if a == b || (p.role == Role::Output && !both_ok) {
+                continue;
+            }
+            let (va, vb) = (Value::parse(a, p.role), Value::parse(b, p.role));
+            if let Some((abs, rel)) = cell_change(&va, &vb, p.tol) {
+                sink.change(
+                    seq,
+                    p.role == Role::Input,
+                    Change {
+                        case: text(&n[0]),
+                        column: p.header.clone(),
+                        role: p.role.as_str().to_string(),
+                        old: va,
+                        new: vb,
+                        abs,
+                        rel,
+                    },
+                );
+            }
+        }
+    }
+}
+
+/// The differences found after the tables diverged, each with the position
+/// (row number in its table) that orders it.
+#[derive(Default)]
+struct Tagged {
+    added: Vec<(u64, String)>,
+    removed: Vec<(u64, String)>,
+    status: Vec<(u64, StatusChange)>,
+    inputs: Vec<(u64, Change)>,
+    outputs: Vec<(u64, Change)>,
+}
+
+impl Sink for Tagged {
+    fn status(&mut self, seq: u64, s: StatusChange) {
+        self.status.push((seq, s));
+    }
+    fn change(&mut self, seq: u64, input: bool, c: Change) {
+        if input {
+            self.inputs.push((seq, c));
+        } else {
+            self.outputs.push((seq, c));
+        }
+    }
+}
+
+impl Tagged {
+    /// Append to `d` in row order (stable: a row's columns stay in order).
+    fn append_to(mut self, d: &mut MatrixDiff) {
+        fn sorted<T>(mut v: Vec<(u64, T)>) -> impl Iterator<Item = T> {
+            v.sort_by_key(|(seq, _)| *seq);
+            v.into_iter().map(|(_, x)| x)
+        }
+        d.cases_added
+            .extend(sorted(std::mem::take(&mut self.added)));
+        d.cases_removed
+            .extend(sorted(std::mem::take(&mut self.removed)));
+        d.status_changes.extend(sorted(self.status));
+        d.input_changes.extend(sorted(self.inputs));
+        d.output_changes.extend(sorted(self.outputs));
+    }
+}
+
+/// One side's rows of one partition: in memory, or in a temporary file as
+/// `seq (u64 LE), field count (u32 LE), per field length (u32 LE) + bytes`.
+enum Part {
+    Memory(Vec<(u64, ByteRecord)>),
+    File(BufWriter<std::fs::File>),
+}
+
+impl Part {
+    fn new(spill: bool) -> io::Result<Self> {
+        Ok(if spill {
+            Part::File(BufWriter::with_capacity(1 << 16, tempfile::tempfile()?))
+        } else {
+            Part::Memory(Vec::new())
+        })
+    }
+
+    fn push(&mut self, seq: u64, rec: &ByteRecord) -> io::Result<()> {
+        match self {
+            Part::Memory(v) => v.push((seq, rec.clone())),
+            Part::File(w) => {
+                w.write_all(&seq.to_le_bytes())?;
+                w.write_all(&(rec.len() as u32).to_le_bytes())?;
+                for f in rec {
+                    w.write_all(&(f.len() as u32).to_le_bytes())?;
+                    w.write_all(f)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Every row pushed, in push order.
+    fn drain(self, mut each: impl FnMut(u64, ByteRecord)) -> io::Result<()> {
+        match self {
+            Part::Memory(v) => v.into_iter().for_each(|(s, r)| each(s, r)),
+            Part::File(w) => {
+                let mut file = w.into_inner().map_err(|e| e.into_error())?;
+                file.rewind()?;
+                let mut r = BufReader::with_capacity(1 << 16, file);
+                let mut word = [0u8; 8];
+                let mut field = Vec::new();
+                loop {
+                    match r.read_exact(&mut word) {
+                        Ok(()) => {}
+                        Err(e) if e.kind() == io::ErrorKind::UnexpectedEof => break,
+                        Err(e) => return Err(e),
+                    }
+                    let seq = u64::from_le_bytes(word);
+                    let mut half = [0u8; 4];
+                    r.read_exact(&mut half)?;
+                    let n = u32::from_le_bytes(half);
+                    let mut rec = ByteRecord::with_capacity(256, n as usize);
+                    for _ in 0..n {
+                        r.read_exact(&mut half)?;
+                        field.resize(u32::from_le_bytes(half) as usize, 0);
+                        r.read_exact(&mut field)?;
+                        rec.push_field(&field);
+                    }
+                    each(seq, rec);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Compare the rows of two tables whose columns have been matched; fills the
+/// case and cell differences of `d` (its column lists are left as they are).
+pub fn compare_tables<A: Read, B: Read>(
+    old: Table<A>,
+    new: Table<B>,
+    old_schema: &ResultsSchema,
+    new_schema: &ResultsSchema,
+    tol: &Tolerances,
+    d: &mut MatrixDiff,
+) -> Result<(), ReadError> {
+    compare_in_partitions(old, new, old_schema, new_schema, tol, d, ROWS_PER_PARTITION)
+}
+
+/// [`compare_tables`] with the partition size as a parameter (tests use tiny
+/// partitions to exercise the spill files).
+fn compare_in_partitions<A: Read, B: Read>(
+    mut old: Table<A>,
+    mut new: Table<B>,
+    old_schema: &ResultsSchema,
+    new_schema: &ResultsSchema,
+    tol: &Tolerances,
+    d: &mut MatrixDiff,
+    rows_per_partition: u64,
+) -> Result<(), ReadError> {
+    let cmp = Comparer {
+        pairs: pairs(old_schema, new_schema, tol),
+    };
+    let (mut o, mut n) = (ByteRecord::new(), ByteRecord::new());
+    let mut seq = 0u64;
+    // Same order: compare as read.
+    let (more_old, more_new) = loop {
+        let (a, b) = (old.next(&mut o)?, new.next(&mut n)?);
+        if !(a && b && o[0] == n[0]) {
+            break (a, b);
+        }
+        d.compared += 1;
+        cmp.rows(&o, &n, seq, d);
+        seq += 1;
+    };
+    if !more_old && !more_new {
+        return Ok(());
+    }
+    // Diverged: partition the rest of both tables by id.
+    let parts = old
+        .remaining()
+        .max(new.remaining())
+        .div_ceil(rows_per_partition)
+        .max(1);
+    let spill = parts > 1;
+    let io_err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| {
+            ReadError::Format(FormatError::Io {
+                path: path.clone(),
+                source,
+            })
+        }
+    };
+    let scratch = std::env::temp_dir();
+    let mut old_parts = Vec::new();
+    let mut new_parts = Vec::new();
+    for _ in 0..parts {
+        old_parts.push(Part::new(spill).map_err(io_err(&scratch))?);
+        new_parts.push(Part::new(spill).map_err(io_err(&scratch))?);
+    }
+    let part_of = |rec: &ByteRecord| (crate::format::fnv1a(&rec[0]) % parts) as usize;
+    let (mut so, mut sn) = (seq, seq);
+    let mut pending = (more_old, more_new);
+    loop {
+        if pending.0 {
+            old_parts[part_of(&o)]
+                .push(so, &o)
+                .map_err(io_err(&scratch))?;
+            so += 1;
+        }
+        if pending.1 {
+            new_parts[part_of(&n)]
+                .push(sn, &n)
+                .map_err(io_err(&scratch))?;
+            sn += 1;
+        }
+        pending = (
+            pending.0 && old.next(&mut o)?,
+            pending.1 && new.next(&mut n)?,
+        );
+        if !pending.0 && !pending.1 {
+            break;
+        }
+    }
+    let mut tagged = Tagged::default();
+    for (op, np) in old_parts.into_iter().zip(new_parts) {
+        let mut by_id: HashMap<Vec<u8>, (u64, ByteRecord)> = HashMap::new();
+        op.drain(|s, r| {
+            by_id.insert(r[0].to_vec(), (s, r));
+        })
+        .map_err(io_err(&scratch))?;
+        np.drain(|s, r| match by_id.remove(&r[0]) {
+            Some((_, orow)) => {
+                d.compared += 1;
+                cmp.rows(&orow, &r, s, &mut tagged);
+            }
+            None => tagged.added.push((s, text(&r[0]))),
+        })
+        .map_err(io_err(&scratch))?;
+        tagged
+            .removed
+            .extend(by_id.into_values().map(|(s, r)| (s, text(&r[0]))));
+    }
+    tagged.append_to(d);
+    Ok(())
+}
+
+/// Columns compared: matched by header (name and unit) and role — a unit
+/// change makes the values incomparable, so it shows as one column removed
+/// and one added. `case` is the key and `status`/`message` are compared as a
+/// status change, so no meta column is paired.
+fn pairs(old: &ResultsSchema, new: &ResultsSchema, tol: &Tolerances) -> Vec<Pair> {
+    old.columns
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.role != Role::Meta)
+        .filter_map(|(i, c)| {
+            let header = c.header();
+            new.columns
+                .iter()
+                .position(|n| n.role == c.role && n.header() == header)
+                .map(|j| Pair {
+                    old: i,
+                    new: j,
+                    role: c.role,
+                    tol: tol.for_column(&c.name),
+                    header,
+                })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::format::results::Column;
+
+    fn schema(rows: u64) -> ResultsSchema {
+        let col = |name: &str, unit: Option<&str>, role| Column {
+            name: name.to_string(),
+            unit: unit.map(str::to_string),
+            role,
+        };
+        ResultsSchema {
+            format: "casebook-results-schema".into(),
+            format_version: u64::from(crate::format::FORMAT_VERSION),
+            casebook_version: String::new(),
+            matrix: "m".into(),
+            rows,
+            columns: vec![
+                col("case", None, Role::Meta),
+                col("solver", None, Role::Meta),
+                col("status", None, Role::Meta),
+                col("message", None, Role::Meta),
+                col("x", Some("-"), Role::Input),
+                col("y", Some("-"), Role::Output),
+            ],
+        }
+    }
+
+    /// A table of `(id, status, x, y)` rows.
+    fn table(rows: &[(String, &str, f64, f64)]) -> Vec<u8> {
+        let mut s = String::from("case,solver,status,message,x [-],y [-]\r\n");
+        for (id, st, x, y) in rows {
+            let msg = if *st == "error" { "bad" } else { "" };
+            s.push_str(&format!("{id},s,{st},{msg},{x},{y}\r\n"));
+        }
+        s.into_bytes()
+    }
+
+    fn diff(old: &[u8], new: &[u8], per_partition: u64) -> Result<MatrixDiff, ReadError> {
+        let rows = |t: &[u8]| t.iter().filter(|&&b| b == b'\n').count() as u64 - 1;
+        let (os, ns) = (schema(rows(old)), schema(rows(new)));
+        let p = Path::new("results.csv");
+        let mut d = MatrixDiff::default();
+        compare_in_partitions(
+            Table::new(p, old, &os)?,
+            Table::new(p, new, &ns)?,
+            &os,
+            &ns,
+            &Tolerances::default(),
+            &mut d,
+            per_partition,
+        )?;
+        Ok(d)
+    }
+
+    /// The same comparison done the obvious way, whole tables in memory.
+    fn naive(old: &[(String, &str, f64, f64)], new: &[(String, &str, f64, f64)]) -> MatrixDiff {
+        let mut d = MatrixDiff::default();
+        let find = |id: &str| old.iter().find(|r| r.0 == id);
+        d.cases_removed = old
+            .iter()
+            .filter(|o| !new.iter().any(|n| n.0 == o.0))
+            .map(|o| o.0.clone())
+            .collect();
+        for n in new {
+            let Some(o) = find(&n.0) else {
+                d.cases_added.push(n.0.clone());
+                continue;
+            };
+            d.compared += 1;
+            if o.1 != n.1 {
+                d.status_changes.push(StatusChange {
+                    case: n.0.clone(),
+                    old: o.1.into(),
+                    new: n.1.into(),
+                    message: "bad".into(),
+                });
+            }
+            let change = |col: &str, role: &str, a: f64, b: f64| Change {
+                case: n.0.clone(),
+                column: col.into(),
+                role: role.into(),
+                old: Value::Number(a),
+                new: Value::Number(b),
+                abs: Some((b - a).abs()),
+                rel: Some((b - a).abs() / a.abs().max(b.abs())),
+            };
+            if o.2 != n.2 {
+                d.input_changes.push(change("x [-]", "input", o.2, n.2));
+            }
+            if o.3 != n.3 && o.1 == "ok" && n.1 == "ok" {
+                d.output_changes.push(change("y [-]", "output", o.3, n.3));
+            }
+        }
+        d
+    }
+
+    fn rows(ids: impl Iterator<Item = usize>) -> Vec<(String, &'static str, f64, f64)> {
+        ids.map(|i| (format!("c{i}"), "ok", i as f64 + 1.0, 2.0 * i as f64 + 1.0))
+            .collect()
+    }
+
+    #[test]
+    fn reordered_added_removed_and_flipped_match_the_naive_comparison() {
+        let old = rows(0..400);
+        // Reversed, 10 removed, 7 added, some values and statuses changed.
+        let mut new: Vec<_> = old
+            .iter()
+            .rev()
+            .filter(|r| r.0 != "c5" && !r.0.ends_with("7"))
+            .cloned()
+            .collect();
+        new.retain(|r| r.0 != "c391");
+        new.extend(rows(1000..1007));
+        for (k, r) in new.iter_mut().enumerate() {
+            if k % 37 == 0 {
+                r.3 *= 1.5;
+            }
+            if k % 53 == 0 {
+                r.2 += 1.0;
+            }
+            if k % 71 == 0 {
+                r.1 = "error";
+            }
+        }
+        let want = naive(&old, &new);
+        assert!(!want.cases_added.is_empty() && !want.cases_removed.is_empty());
+        assert!(!want.status_changes.is_empty() && !want.output_changes.is_empty());
+        let (ot, nt) = (table(&old), table(&new));
+        // In memory (one partition) and spilled to files (many).
+        for per in [u64::MAX, 1_000, 16, 1] {
+            assert_eq!(
+                diff(&ot, &nt, per).unwrap(),
+                want,
+                "rows per partition {per}"
+            );
+        }
+    }
+
+    #[test]
+    fn same_order_fast_path_and_a_late_divergence() {
+        let old = rows(0..300);
+        let mut new = old.clone();
+        new[10].3 += 1.0;
+        assert_eq!(
+            diff(&table(&old), &table(&new), 8).unwrap(),
+            naive(&old, &new)
+        );
+        // Same order up to row 200, then one case missing.
+        new.remove(200);
+        assert_eq!(
+            diff(&table(&old), &table(&new), 8).unwrap(),
+            naive(&old, &new)
+        );
+        assert_eq!(naive(&old, &new).cases_removed, ["c200"]);
+    }
+
+    #[test]
+    fn equal_text_is_never_parsed_and_equal_tables_have_no_changes() {
+        let old = rows(0..50);
+        let d = diff(&table(&old), &table(&old), 4).unwrap();
+        assert!(d.is_empty() && d.compared == 50);
+    }
+
+    #[test]
+    fn tables_that_disagree_with_their_schema_are_refused() {
+        let t = table(&rows(0..5));
+        let p = Path::new("results.csv");
+        // Header not the schema's columns.
+        let bad = String::from_utf8(t.clone())
+            .unwrap()
+            .replacen("x [-]", "x [m]", 1);
+        assert!(Table::new(p, bad.as_bytes(), &schema(5)).is_err());
+        // Fewer or more rows than the schema says.
+        for rows in [4, 6] {
+            let s = schema(rows);
+            let e = compare_in_partitions(
+                Table::new(p, &t[..], &s).unwrap(),
+                Table::new(p, &t[..], &s).unwrap(),
+                &s,
+                &s,
+                &Tolerances::default(),
+                &mut MatrixDiff::default(),
+                10,
+            )
+            .unwrap_err()
+            .to_string();
+            assert!(e.contains("results.schema.json"), "{e}");
+        }
+        // A ragged row.
+        let ragged = [&t[..], b"c9,s,ok,\r\n"].concat();
+        let s = schema(6);
+        let e = compare_in_partitions(
+            Table::new(p, &ragged[..], &s).unwrap(),
+            Table::new(p, &ragged[..], &s).unwrap(),
+            &s,
+            &s,
+            &Tolerances::default(),
+            &mut MatrixDiff::default(),
+            10,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("fields"), "{e}");
+    }
+}

@@ -1,0 +1,64 @@
+//! `manifest.json`: what a report was made from and what it holds.
+
+use serde::{Deserialize, Serialize};
+
+/// The top-level manifest of a report folder. Holds no paths of the output
+/// folder and no times (unless SOURCE_DATE_EPOCH), so it is the same for the
+/// same inputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Always [`super::REPORT_FORMAT`].
+    pub format: String,
+    pub format_version: u64,
+    pub casebook_version: String,
+    /// SOURCE_DATE_EPOCH as UTC, when set.
+    pub generated: Option<String>,
+    pub options: ManifestOptions,
+    pub inputs: Vec<InputFile>,
+    pub matrices: Vec<ManifestMatrix>,
+    pub unreadable: Vec<Unreadable>,
+    pub claims: ClaimCounts,
+}
+
+/// Only options that change the report's content are recorded: `--strict`
+/// changes the exit code alone, so a strict CI run and a plain local run give
+/// the same bytes (and `--jobs` never changes anything).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ManifestOptions {
+    pub keep_going: bool,
+}
+
+/// An input matrix file and its SHA-256 (hex).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InputFile {
+    pub file: String,
+    pub sha256: String,
+}
+
+/// One matrix of the report: its name, its folder and its case counts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ManifestMatrix {
+    pub name: String,
+    /// See [`super::folder_name`].
+    pub folder: String,
+    pub cases: u64,
+    pub ok: u64,
+    pub error: u64,
+}
+
+/// A matrix file that could not be read (`--keep-going`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Unreadable {
+    /// `file:line:col`.
+    pub position: String,
+    pub message: String,
+}
+
+/// How many claims have each status.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClaimCounts {
+    pub pass: u64,
+    pub fail: u64,
+    pub info: u64,
+    pub not_evaluated: u64,
+}
