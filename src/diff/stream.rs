@@ -17,6 +17,7 @@ use crate::format::FormatError;
 use crate::format::results::{ResultsSchema, Role};
 use csv::ByteRecord;
 use std::collections::HashMap;
+use std::hash::BuildHasherDefault;
 use std::io::{self, BufReader, BufWriter, Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
@@ -127,6 +128,88 @@ fn csv_error(path: &Path, e: csv::Error) -> ReadError {
     }
 }
 
+/// A row's fields by position: a CSV record as read, or a row held in a
+/// partition's arena.
+trait Row {
+    fn field(&self, i: usize) -> &[u8];
+}
+
+impl Row for ByteRecord {
+    fn field(&self, i: usize) -> &[u8] {
+        &self[i]
+    }
+}
+
+/// One row of a [`Flat`] arena.
+struct FlatRow<'a> {
+    flat: &'a Flat,
+    row: usize,
+}
+
+impl Row for FlatRow<'_> {
+    fn field(&self, i: usize) -> &[u8] {
+        self.flat.field(self.row, i)
+    }
+}
+
+/// Rows of one partition in one allocation: every field's bytes end to end,
+/// each field's end offset, and each row's position in its table. (A record
+/// per row would cost several allocations per row.)
+#[derive(Default)]
+struct Flat {
+    bytes: Vec<u8>,
+    ends: Vec<usize>,
+    seqs: Vec<u64>,
+    width: usize,
+}
+
+impl Flat {
+    fn push(&mut self, seq: u64, fields: impl Iterator<Item = impl AsRef<[u8]>>) {
+        let before = self.ends.len();
+        for f in fields {
+            self.bytes.extend_from_slice(f.as_ref());
+            self.ends.push(self.bytes.len());
+        }
+        self.width = self.ends.len() - before;
+        self.seqs.push(seq);
+    }
+
+    fn len(&self) -> usize {
+        self.seqs.len()
+    }
+
+    fn field(&self, row: usize, i: usize) -> &[u8] {
+        let k = row * self.width + i;
+        let start = if k == 0 { 0 } else { self.ends[k - 1] };
+        &self.bytes[start..self.ends[k]]
+    }
+
+    fn row(&self, row: usize) -> FlatRow<'_> {
+        FlatRow { flat: self, row }
+    }
+}
+
+/// FNV-1a as a `Hasher`, for the id → row maps of a partition (the ids are
+/// short; SipHash's DoS resistance buys nothing here).
+#[derive(Default)]
+struct Fnv(u64);
+
+impl std::hash::Hasher for Fnv {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        let h = if self.0 == 0 {
+            0xcbf2_9ce4_8422_2325
+        } else {
+            self.0
+        };
+        self.0 = bytes
+            .iter()
+            .fold(h, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    }
+}
+
 /// A pair of columns compared: positions in the old and new tables.
 struct Pair {
     old: usize,
@@ -166,14 +249,18 @@ fn text(field: &[u8]) -> String {
 
 impl Comparer {
     /// Compare the rows of one case (same id) and count it as compared.
-    fn rows(&self, o: &ByteRecord, n: &ByteRecord, seq: u64, sink: &mut impl Sink) {
-        let (os, ns) = (&o[2], &n[2]);
+    fn rows(&self, o: &impl Row, n: &impl Row, seq: u64, sink: &mut impl Sink) {
+        let (os, ns) = (o.field(2), n.field(2));
         if os != ns {
-            let message = if ns == b"error" { &n[3] } else { &o[3] };
+            let message = if ns == b"error" {
+                n.field(3)
+            } else {
+                o.field(3)
+            };
             sink.status(
                 seq,
                 StatusChange {
-                    case: text(&n[0]),
+                    case: text(n.field(0)),
                     old: text(os),
                     new: text(ns),
                     message: text(message),
@@ -184,7 +271,7 @@ impl Comparer {
         // status change says it all.
         let both_ok = os == b"ok" && ns == b"ok";
         for p in &self.pairs {
-            let (a, b) = (&o[p.old], &n[p.new]);
+            let (a, b) = (o.field(p.old), n.field(p.new));
             if a == b || (p.role == Role::Output && !both_ok) {
                 continue;
             }
@@ -194,7 +281,7 @@ impl Comparer {
                     seq,
                     p.role == Role::Input,
                     Change {
-                        case: text(&n[0]),
+                        case: text(n.field(0)),
                         column: p.header.clone(),
                         role: p.role.as_str().to_string(),
                         old: va,
@@ -249,10 +336,11 @@ impl Tagged {
     }
 }
 
-/// One side's rows of one partition: in memory, or in a temporary file as
-/// `seq (u64 LE), field count (u32 LE), per field length (u32 LE) + bytes`.
+/// One side's rows of one partition, encoded as `seq (u64 LE), field count
+/// (u32 LE), per field length (u32 LE) + bytes`: in memory, or in a
+/// temporary file when the tables are big.
 enum Part {
-    Memory(Vec<(u64, ByteRecord)>),
+    Memory(Vec<u8>),
     File(BufWriter<std::fs::File>),
 }
 
@@ -266,52 +354,54 @@ impl Part {
     }
 
     fn push(&mut self, seq: u64, rec: &ByteRecord) -> io::Result<()> {
-        match self {
-            Part::Memory(v) => v.push((seq, rec.clone())),
-            Part::File(w) => {
-                w.write_all(&seq.to_le_bytes())?;
-                w.write_all(&(rec.len() as u32).to_le_bytes())?;
-                for f in rec {
-                    w.write_all(&(f.len() as u32).to_le_bytes())?;
-                    w.write_all(f)?;
-                }
+        fn encode(w: &mut impl Write, seq: u64, rec: &ByteRecord) -> io::Result<()> {
+            w.write_all(&seq.to_le_bytes())?;
+            w.write_all(&(rec.len() as u32).to_le_bytes())?;
+            for f in rec {
+                w.write_all(&(f.len() as u32).to_le_bytes())?;
+                w.write_all(f)?;
             }
+            Ok(())
         }
-        Ok(())
+        match self {
+            Part::Memory(v) => encode(v, seq, rec),
+            Part::File(w) => encode(w, seq, rec),
+        }
     }
 
-    /// Every row pushed, in push order.
-    fn drain(self, mut each: impl FnMut(u64, ByteRecord)) -> io::Result<()> {
+    /// Every row pushed, in push order, decoded into one reused record.
+    fn drain(self, mut each: impl FnMut(u64, &ByteRecord)) -> io::Result<()> {
         match self {
-            Part::Memory(v) => v.into_iter().for_each(|(s, r)| each(s, r)),
+            Part::Memory(v) => decode(&v[..], &mut each),
             Part::File(w) => {
                 let mut file = w.into_inner().map_err(|e| e.into_error())?;
                 file.rewind()?;
-                let mut r = BufReader::with_capacity(1 << 16, file);
-                let mut word = [0u8; 8];
-                let mut field = Vec::new();
-                loop {
-                    match r.read_exact(&mut word) {
-                        Ok(()) => {}
-                        Err(e) if e.kind() == io::ErrorKind::UnexpectedEof => break,
-                        Err(e) => return Err(e),
-                    }
-                    let seq = u64::from_le_bytes(word);
-                    let mut half = [0u8; 4];
-                    r.read_exact(&mut half)?;
-                    let n = u32::from_le_bytes(half);
-                    let mut rec = ByteRecord::with_capacity(256, n as usize);
-                    for _ in 0..n {
-                        r.read_exact(&mut half)?;
-                        field.resize(u32::from_le_bytes(half) as usize, 0);
-                        r.read_exact(&mut field)?;
-                        rec.push_field(&field);
-                    }
-                    each(seq, rec);
-                }
+                decode(BufReader::with_capacity(1 << 16, file), &mut each)
             }
         }
-        Ok(())
+    }
+}
+
+fn decode(mut r: impl Read, each: &mut impl FnMut(u64, &ByteRecord)) -> io::Result<()> {
+    let mut rec = ByteRecord::new();
+    let mut field = Vec::new();
+    let mut word = [0u8; 8];
+    let mut half = [0u8; 4];
+    loop {
+        match r.read_exact(&mut word) {
+            Ok(()) => {}
+            Err(e) if e.kind() == io::ErrorKind::UnexpectedEof => return Ok(()),
+            Err(e) => return Err(e),
+        }
+        r.read_exact(&mut half)?;
+        rec.clear();
+        for _ in 0..u32::from_le_bytes(half) {
+            r.read_exact(&mut half)?;
+            field.resize(u32::from_le_bytes(half) as usize, 0);
+            r.read_exact(&mut field)?;
+            rec.push_field(&field);
+        }
+        each(u64::from_le_bytes(word), &rec);
     }
 }
 
@@ -406,22 +496,31 @@ fn compare_in_partitions<A: Read, B: Read>(
     }
     let mut tagged = Tagged::default();
     for (op, np) in old_parts.into_iter().zip(new_parts) {
-        let mut by_id: HashMap<Vec<u8>, (u64, ByteRecord)> = HashMap::new();
-        op.drain(|s, r| {
-            by_id.insert(r[0].to_vec(), (s, r));
-        })
-        .map_err(io_err(&scratch))?;
-        np.drain(|s, r| match by_id.remove(&r[0]) {
-            Some((_, orow)) => {
+        let mut olds = Flat::default();
+        op.drain(|s, r| olds.push(s, r.iter()))
+            .map_err(io_err(&scratch))?;
+        // A later duplicate id replaces an earlier one, as in a map.
+        let mut by_id: HashMap<&[u8], usize, BuildHasherDefault<Fnv>> =
+            HashMap::with_capacity_and_hasher(olds.len(), Default::default());
+        for row in 0..olds.len() {
+            by_id.insert(olds.field(row, 0), row);
+        }
+        let mut matched = vec![false; olds.len()];
+        np.drain(|s, r| match by_id.get(&r[0]) {
+            Some(&row) if !matched[row] => {
+                matched[row] = true;
                 d.compared += 1;
-                cmp.rows(&orow, &r, s, &mut tagged);
+                cmp.rows(&olds.row(row), r, s, &mut tagged);
             }
-            None => tagged.added.push((s, text(&r[0]))),
+            _ => tagged.added.push((s, text(&r[0]))),
         })
         .map_err(io_err(&scratch))?;
-        tagged
-            .removed
-            .extend(by_id.into_values().map(|(s, r)| (s, text(&r[0]))));
+        tagged.removed.extend(
+            by_id
+                .values()
+                .filter(|&&row| !matched[row])
+                .map(|&row| (olds.seqs[row], text(olds.field(row, 0)))),
+        );
     }
     tagged.append_to(d);
     Ok(())
