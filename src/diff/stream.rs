@@ -724,12 +724,12 @@ mod tests {
             .unwrap()
             .replacen("x [-]", "x [m]", 1);
         assert!(Table::new(p, bad.as_bytes(), &schema(5)).is_err());
-        // Fewer or more rows than the schema says.
-        for rows in [4, 6] {
+        // The error of comparing table `t` with itself under a schema of `rows` rows.
+        let self_diff_error = |t: &[u8], rows: u64| {
             let s = schema(rows);
-            let e = compare_in_partitions(
-                Table::new(p, &t[..], &s).unwrap(),
-                Table::new(p, &t[..], &s).unwrap(),
+            compare_in_partitions(
+                Table::new(p, t, &s).unwrap(),
+                Table::new(p, t, &s).unwrap(),
                 &s,
                 &s,
                 &Tolerances::default(),
@@ -737,23 +737,16 @@ mod tests {
                 10,
             )
             .unwrap_err()
-            .to_string();
+            .to_string()
+        };
+        // Fewer or more rows than the schema says.
+        for rows in [4, 6] {
+            let e = self_diff_error(&t, rows);
             assert!(e.contains("results.schema.json"), "{e}");
         }
         // A ragged row.
         let ragged = [&t[..], b"c9,s,ok,\r\n"].concat();
-        let s = schema(6);
-        let e = compare_in_partitions(
-            Table::new(p, &ragged[..], &s).unwrap(),
-            Table::new(p, &ragged[..], &s).unwrap(),
-            &s,
-            &s,
-            &Tolerances::default(),
-            &mut MatrixDiff::default(),
-            10,
-        )
-        .unwrap_err()
-        .to_string();
+        let e = self_diff_error(&ragged, 6);
         assert!(e.contains("fields"), "{e}");
     }
 }

@@ -18,19 +18,24 @@ fn number(buf: &mut ryu::Buffer, v: f64) -> &str {
     buf.format_finite(v)
 }
 
-/// Write `results.csv`.
-pub fn write_csv(r: &MatrixResults, w: impl Write) -> io::Result<()> {
-    let mut csv = csv::WriterBuilder::new()
+/// Rows formatted per parallel chunk of `results.csv`.
+const CSV_CHUNK_ROWS: usize = 8_192;
+
+fn csv_writer<W: Write>(w: W) -> csv::Writer<W> {
+    csv::WriterBuilder::new()
         .terminator(csv::Terminator::CRLF)
-        .from_writer(w);
-    let cols = table::columns(r);
-    csv.write_record(cols.iter().map(|c| c.header()))?;
-    let maker = RowMaker::new(r);
-    let mut cells = Vec::with_capacity(cols.len());
-    let mut nums: Vec<String> = vec![String::new(); cols.len()];
+        .from_writer(w)
+}
+
+/// Format rows `range` of the table as CSV records (no header).
+fn csv_rows(maker: &RowMaker<'_>, range: std::ops::Range<usize>) -> Vec<u8> {
+    let mut csv = csv_writer(Vec::with_capacity(range.len() * 160));
+    let mut cells = Vec::new();
+    let mut nums: Vec<String> = Vec::new();
     let mut buf = ryu::Buffer::new();
-    for i in 0..r.matrix.cases.len() {
+    for i in range {
         maker.row(i, &mut cells);
+        nums.resize(cells.len(), String::new());
         for (slot, cell) in nums.iter_mut().zip(&cells) {
             slot.clear();
             match *cell {
@@ -41,10 +46,38 @@ pub fn write_csv(r: &MatrixResults, w: impl Write) -> io::Result<()> {
                 Cell::Bool(b) => slot.push_str(if b { "true" } else { "false" }),
             }
         }
-        csv.write_record(&nums)?;
+        // Writing into a Vec cannot fail.
+        let _ = csv.write_record(&nums);
     }
-    csv.flush()?;
-    Ok(())
+    csv.into_inner().unwrap_or_default()
+}
+
+/// Write `results.csv`. Formatting the floats dominates, so chunks of rows
+/// are formatted on all cores and written in order, a bounded window of
+/// chunks at a time; the bytes are those of one sequential writer (each
+/// record's quoting depends on that record alone).
+pub fn write_csv(r: &MatrixResults, mut w: impl Write) -> io::Result<()> {
+    use rayon::prelude::*;
+    let cols = table::columns(r);
+    let mut header = csv_writer(Vec::new());
+    header.write_record(cols.iter().map(|c| c.header()))?;
+    w.write_all(&header.into_inner().map_err(|e| e.into_error())?)?;
+    let maker = RowMaker::new(r);
+    let n = r.matrix.cases.len();
+    let window = CSV_CHUNK_ROWS * 4 * rayon::current_num_threads().max(1);
+    for start in (0..n).step_by(window) {
+        let end = (start + window).min(n);
+        let chunks: Vec<Vec<u8>> = (start..end)
+            .step_by(CSV_CHUNK_ROWS)
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|s| csv_rows(&maker, s..(s + CSV_CHUNK_ROWS).min(end)))
+            .collect();
+        for c in &chunks {
+            w.write_all(c)?;
+        }
+    }
+    w.flush()
 }
 
 /// Write `results.schema.json`.
