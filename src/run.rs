@@ -48,8 +48,10 @@ impl Run {
     }
 }
 
-/// The matrix files named by `paths`: files as given, folders' `*.csv`
-/// (not recursive), sorted by name so runs are deterministic.
+/// The matrix files named by `paths`: files as given, folders' `*.csv` and
+/// workbooks (`*.xlsx`, `*.xlsm`, `*.ods`; not recursive), sorted by name so
+/// runs are deterministic. Spreadsheet programs' lock files (`~$book.xlsx`,
+/// `.~lock.book.ods#`) are left out.
 pub fn discover(paths: &[PathBuf]) -> Result<Vec<PathBuf>, FileError> {
     let mut files = Vec::new();
     for p in paths {
@@ -58,14 +60,15 @@ pub fn discover(paths: &[PathBuf]) -> Result<Vec<PathBuf>, FileError> {
                 .map_err(|e| FileError::new(p, format!("cannot read the folder: {e}")))?;
             let mut found: Vec<PathBuf> = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| {
-                    f.is_file() && f.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv"))
-                })
+                .filter(|f| f.is_file() && is_matrix_file(f))
                 .collect();
             found.sort();
             if found.is_empty() {
-                return Err(FileError::new(p, "the folder holds no .csv matrix files")
-                    .help("name matrix files *.csv, or pass the files themselves"));
+                return Err(FileError::new(
+                    p,
+                    "the folder holds no matrix files (.csv, .xlsx, .xlsm, .ods)",
+                )
+                .help("name matrix files *.csv (or *.xlsx, *.xlsm, *.ods), or pass the files themselves"));
             }
             files.extend(found);
         } else if p.exists() {
@@ -78,37 +81,49 @@ pub fn discover(paths: &[PathBuf]) -> Result<Vec<PathBuf>, FileError> {
     Ok(files)
 }
 
+/// A matrix CSV file or a workbook, by its name.
+fn is_matrix_file(f: &Path) -> bool {
+    let lock = f
+        .file_name()
+        .and_then(|n| n.to_str())
+        .is_some_and(|n| n.starts_with("~$") || n.starts_with(".~lock"));
+    !lock
+        && (f.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv"))
+            || matrix::workbook::is_workbook(f))
+}
+
 /// Parse every file. All file errors are collected (so a user sees every
 /// problem at once), not just the first.
 pub fn load_all(files: &[PathBuf], limits: &Limits) -> (Vec<matrix::Matrix>, Vec<FileError>) {
     let mut ok = Vec::new();
     let mut errors = Vec::new();
     for f in files {
-        match matrix::load(f, limits) {
-            Ok(m) => ok.push(m),
+        match matrix::load_file(f, limits) {
+            Ok(m) => ok.extend(m),
             Err(e) => errors.push(e),
         }
     }
-    // Two files with the same stem would write the same report folder.
-    let mut seen: Vec<(String, PathBuf)> = Vec::new();
+    // Two files with the same stem (or a sheet named like another file)
+    // would write the same report folder.
+    let mut seen: Vec<(String, String, PathBuf)> = Vec::new();
     let mut kept = Vec::new();
     for m in ok {
         let key = report_name(&m.name).to_ascii_lowercase();
-        if let Some((_, first)) = seen.iter().find(|(k, _)| *k == key) {
-            errors.push(
-                FileError::new(
-                    &m.path,
-                    format!(
-                        "matrix `{}` would write the same report folder as {}",
-                        m.name,
-                        first.display()
-                    ),
-                )
-                .help("give matrix files distinct names"),
-            );
+        if let Some((_, name, first)) = seen.iter().find(|(k, _, _)| *k == key) {
+            let mut e = FileError::new(
+                &m.path,
+                format!(
+                    "matrix `{}` would write the same report folder as matrix `{name}` of {}",
+                    m.name,
+                    first.display()
+                ),
+            )
+            .help("give matrix files (and sheets) distinct names");
+            e.sheet.clone_from(&m.origin.sheet);
+            errors.push(e);
             continue;
         }
-        seen.push((key, m.path.clone()));
+        seen.push((key, m.name.clone(), m.path.clone()));
         kept.push(m);
     }
     (kept, errors)

@@ -17,6 +17,10 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// Where in a file something is: 1-based line, 1-based character column.
+///
+/// In a workbook ([`FileError::sheet`] set) `line` is the 1-based row and
+/// `column` the 1-based column of the cell, and `source_line` the cell's
+/// content; the position then reads `book.xlsx[Fig 3]!D7`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Location {
     pub line: u64,
@@ -32,6 +36,8 @@ pub struct Location {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FileError {
     pub file: PathBuf,
+    /// The worksheet, when the file is a workbook.
+    pub sheet: Option<String>,
     pub location: Option<Location>,
     pub message: String,
     pub help: Option<String>,
@@ -41,6 +47,7 @@ impl FileError {
     pub fn new(file: &Path, message: impl Into<String>) -> Self {
         FileError {
             file: file.to_path_buf(),
+            sheet: None,
             location: None,
             message: message.into(),
             help: None,
@@ -57,8 +64,24 @@ impl FileError {
         self
     }
 
-    /// `file:line:column` (or just `file`), as editors and CI annotations want.
+    /// The error is about worksheet `sheet` of a workbook.
+    pub fn in_sheet(mut self, sheet: &str) -> Self {
+        self.sheet = Some(sheet.to_string());
+        self
+    }
+
+    /// `file:line:column` (or just `file`), as editors and CI annotations want;
+    /// in a workbook `book.xlsx[Sheet]!D7` (a cell), `book.xlsx[Sheet]!7:7` (a
+    /// row) or `book.xlsx[Sheet]`, as spreadsheet users write cell references.
     pub fn position(&self) -> String {
+        if let Some(sheet) = &self.sheet {
+            let book = format!("{}[{sheet}]", self.file.display());
+            return match &self.location {
+                Some(l) if l.column > 0 => format!("{book}!{}", cell_name(l.line, l.column)),
+                Some(l) => format!("{book}!{0}:{0}", l.line),
+                None => book,
+            };
+        }
         match &self.location {
             Some(l) if l.column > 0 => format!("{}:{}:{}", self.file.display(), l.line, l.column),
             Some(l) => format!("{}:{}", self.file.display(), l.line),
@@ -74,6 +97,20 @@ impl fmt::Display for FileError {
         writeln!(f, "error: {}", self.message)?;
         write!(f, "  --> {}", self.position())?;
         if let Some(l) = &self.location
+            && !l.source_line.is_empty()
+            && self.sheet.is_some()
+        {
+            // A cell: its name in the gutter, its whole content underlined.
+            let name = cell_name(l.line, l.column);
+            let pad = " ".repeat(name.chars().count());
+            let shown = printable(&l.source_line);
+            let width = shown.chars().count().clamp(1, SNIPPET_MAX_CHARS);
+            write!(
+                f,
+                "\n {pad} |\n {name} | {shown}\n {pad} | {}",
+                "^".repeat(width)
+            )?;
+        } else if let Some(l) = &self.location
             && !l.source_line.is_empty()
         {
             let gutter = l.line.to_string().len();
@@ -96,6 +133,19 @@ impl fmt::Display for FileError {
         }
         Ok(())
     }
+}
+
+/// A cell's A1 name from its 1-based row and column: (7, 4) → `D7`.
+pub fn cell_name(row: u64, column: usize) -> String {
+    let mut letters = Vec::new();
+    let mut c = column;
+    while c > 0 {
+        let rem = (c - 1) % 26;
+        letters.push(b'A' + rem as u8);
+        c = (c - 1) / 26;
+    }
+    letters.reverse();
+    format!("{}{row}", String::from_utf8_lossy(&letters))
 }
 
 /// Lines longer than this are shortened in snippets so a 10 MB cell does not
@@ -170,6 +220,44 @@ mod tests {
         assert_eq!(field_span(line, 1), Some((3, 5)));
         assert_eq!(field_span(line, 2), Some((9, 1)));
         assert_eq!(field_span(line, 3), None);
+    }
+
+    #[test]
+    fn cell_names_are_a1_references() {
+        assert_eq!(cell_name(7, 4), "D7");
+        assert_eq!(cell_name(1, 26), "Z1");
+        assert_eq!(cell_name(1, 27), "AA1");
+        assert_eq!(cell_name(3, 702), "ZZ3");
+        assert_eq!(cell_name(3, 703), "AAA3");
+    }
+
+    #[test]
+    fn workbook_errors_name_sheet_and_cell() {
+        let e = FileError::new(Path::new("matrices.xlsx"), "bad")
+            .in_sheet("Fig 3")
+            .at(Location {
+                line: 7,
+                column: 4,
+                source_line: "abc".into(),
+                width: 3,
+            })
+            .help("a number");
+        let s = e.to_string();
+        assert_eq!(e.position(), "matrices.xlsx[Fig 3]!D7");
+        assert!(s.contains(" D7 | abc\n    | ^^^"), "{s}");
+        let row = FileError::new(Path::new("m.ods"), "bad")
+            .in_sheet("S")
+            .at(Location {
+                line: 9,
+                column: 0,
+                source_line: String::new(),
+                width: 0,
+            });
+        assert_eq!(row.position(), "m.ods[S]!9:9");
+        assert_eq!(
+            FileError::new(Path::new("m.ods"), "x").in_sheet("S").position(),
+            "m.ods[S]"
+        );
     }
 
     #[test]

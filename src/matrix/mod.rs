@@ -23,14 +23,20 @@
 //! and a case error (a value parses but is not allowed — kept in
 //! [`Case::error`], the run goes on).
 
+pub mod dialect;
 pub mod directives;
 pub mod error;
+pub mod record;
 pub mod sweep;
+pub mod workbook;
 
 use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, Solver, Value};
 use crate::units::{self, Conversion};
+use dialect::Dialect;
 use directives::Directives;
 pub use error::{FileError, Location};
+use record::{Field, Record};
+use std::borrow::Cow;
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -78,10 +84,24 @@ pub struct Case {
     pub error: Option<String>,
 }
 
+/// Where a matrix came from, beyond its file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Origin {
+    /// The worksheet, when the file is a workbook.
+    pub sheet: Option<String>,
+    /// Sheets of the same workbook that hold no matrix (no `case`/`solver`
+    /// header row), recorded on the workbook's first matrix only.
+    pub skipped_sheets: Vec<String>,
+    /// How CSV text was read when it is not comma-separated with decimal
+    /// points, e.g. "`;`-separated with decimal commas (detected: …)".
+    pub read_as: Option<String>,
+}
+
 /// A parsed matrix file.
 #[derive(Debug)]
 pub struct Matrix {
-    /// The file stem: the report sub-folder name.
+    /// The file stem (`<file stem>.<sheet>` for a worksheet): names the
+    /// report sub-folder.
     pub name: String,
     pub path: PathBuf,
     /// SHA-256 of the file bytes, hex.
@@ -93,6 +113,7 @@ pub struct Matrix {
     /// Input columns of the results table (union over `solvers`).
     pub columns: Vec<InputColumn>,
     pub cases: Vec<Case>,
+    pub origin: Origin,
 }
 
 impl Matrix {
@@ -111,7 +132,17 @@ impl Matrix {
     }
 }
 
-/// Read and validate one matrix file.
+/// Read and validate one matrix file: a CSV file gives one matrix, a
+/// workbook ([`workbook::is_workbook`]) one per sheet that holds one.
+pub fn load_file(path: &Path, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
+    if workbook::is_workbook(path) {
+        workbook::load(path, limits)
+    } else {
+        load(path, limits).map(|m| vec![m])
+    }
+}
+
+/// Read and validate one matrix CSV file.
 pub fn load(path: &Path, limits: &Limits) -> Result<Matrix, FileError> {
     let meta = std::fs::metadata(path)
         .map_err(|e| FileError::new(path, format!("cannot read the file: {e}")))?;
@@ -135,25 +166,25 @@ pub fn load(path: &Path, limits: &Limits) -> Result<Matrix, FileError> {
 pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileError> {
     let text = decode(path, bytes)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let name = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "matrix".into());
-    let mut parser = Parser {
+    let dialect = dialect::of(text).map_err(|e| {
+        FileError::new(path, e.message)
+            .at(Location {
+                line: e.line,
+                column: 0,
+                source_line: source_line_of(text, e.line).to_string(),
+                width: 0,
+            })
+            .help(e.help)
+    })?;
+    let mut parser = Parser::new(
         path,
-        text,
+        Source::Text {
+            text,
+            delimiter: dialect.delimiter,
+        },
+        dialect,
         limits,
-        directives: Directives::default(),
-        warnings: Vec::new(),
-        solvers: Vec::new(),
-        bindings: Vec::new(),
-        header: Vec::new(),
-        cases: Vec::new(),
-        ids: HashMap::new(),
-        id_collisions: Vec::new(),
-        given: Vec::new(),
-        header_line_no: 1,
-    };
+    );
     // Hash the file on another core while parsing (SHA-256 of a large file
     // costs as much as reading it).
     let (sha256, parsed) = rayon::join(
@@ -165,19 +196,21 @@ pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileE
         },
     );
     let columns = parsed?;
-    Ok(Matrix {
-        name,
-        path: path.to_path_buf(),
-        sha256,
-        directives: parser.directives,
-        warnings: parser.warnings,
-        solvers: parser.solvers,
-        columns,
-        cases: parser.cases,
-    })
+    let origin = Origin {
+        read_as: dialect.describe(),
+        ..Origin::default()
+    };
+    Ok(parser.into_matrix(file_stem(path), sha256, columns, origin))
 }
 
-fn hex(bytes: &[u8]) -> String {
+/// The file name without its extension: a matrix's name.
+pub(crate) fn file_stem(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "matrix".into())
+}
+
+pub(crate) fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
@@ -236,9 +269,26 @@ struct HeaderColumn {
     field: usize,
 }
 
+/// What the parser reads records from, for error positions and snippets.
+enum Source<'a> {
+    /// CSV text: errors point at `file:line:column` and quote the line.
+    Text { text: &'a str, delimiter: u8 },
+    /// A worksheet: errors point at `book.xlsx[Sheet]!D7` and quote the cell.
+    Sheet(&'a workbook::Grid),
+}
+
+/// The line `line` (1-based) of `text`, without its line end.
+fn source_line_of(text: &str, line: u64) -> &str {
+    text.split('\n')
+        .nth(line.saturating_sub(1) as usize)
+        .unwrap_or("")
+        .trim_end_matches('\r')
+}
+
 struct Parser<'a> {
     path: &'a Path,
-    text: &'a str,
+    source: Source<'a>,
+    dialect: Dialect,
     limits: &'a Limits,
     directives: Directives,
     warnings: Vec<String>,
@@ -312,13 +362,60 @@ fn unclosed_quote(text: &str) -> Option<(u64, usize)> {
 }
 
 impl<'a> Parser<'a> {
+    fn new(path: &'a Path, source: Source<'a>, dialect: Dialect, limits: &'a Limits) -> Self {
+        Parser {
+            path,
+            source,
+            dialect,
+            limits,
+            directives: Directives::default(),
+            warnings: Vec::new(),
+            solvers: Vec::new(),
+            bindings: Vec::new(),
+            header: Vec::new(),
+            cases: Vec::new(),
+            ids: HashMap::new(),
+            id_collisions: Vec::new(),
+            given: Vec::new(),
+            header_line_no: 1,
+        }
+    }
+
+    fn into_matrix(
+        self,
+        name: String,
+        sha256: String,
+        columns: Vec<InputColumn>,
+        origin: Origin,
+    ) -> Matrix {
+        Matrix {
+            name,
+            path: self.path.to_path_buf(),
+            sha256,
+            directives: self.directives,
+            warnings: self.warnings,
+            solvers: self.solvers,
+            columns,
+            cases: self.cases,
+            origin,
+        }
+    }
+
+    /// The CSV text (empty for a worksheet).
+    fn text(&self) -> &'a str {
+        match self.source {
+            Source::Text { text, .. } => text,
+            Source::Sheet(_) => "",
+        }
+    }
+
     /// Byte offset where 1-based line `line` starts.
     fn line_start(&self, line: u64) -> usize {
         if line <= 1 {
             return 0;
         }
         let mut seen = 1;
-        for (i, b) in self.text.bytes().enumerate() {
+        for (i, b) in self.text().bytes().enumerate() {
             if b == b'\n' {
                 seen += 1;
                 if seen == line {
@@ -326,11 +423,11 @@ impl<'a> Parser<'a> {
                 }
             }
         }
-        self.text.len()
+        self.text().len()
     }
 
     fn source_line(&self, line: u64) -> &'a str {
-        let text: &'a str = self.text;
+        let text: &'a str = self.text();
         let rest = &text[self.line_start(line)..];
         let end = rest.find('\n').unwrap_or(rest.len());
         rest[..end].trim_end_matches('\r')
@@ -340,8 +437,12 @@ impl<'a> Parser<'a> {
     /// on line `line`. The field is found quote-aware, so a quoted line break
     /// in an earlier field moves it to its real line.
     fn cell_error(&self, line: u64, field: usize, message: String) -> FileError {
+        let delimiter = match self.source {
+            Source::Text { delimiter, .. } => char::from(delimiter),
+            Source::Sheet(grid) => return grid.cell_error(self.path, line, field, message),
+        };
         let start = self.line_start(line);
-        let text = &self.text[start..];
+        let text = &self.text()[start..];
         // Phase 1: where the field starts.
         let mut found = (field == 0).then_some((0usize, line, 1usize));
         let (mut l, mut col, mut idx, mut in_quotes) = (line, 0usize, 0usize, false);
@@ -352,7 +453,7 @@ impl<'a> Parser<'a> {
             col += 1;
             match c {
                 '"' => in_quotes = !in_quotes,
-                ',' if !in_quotes => {
+                c if c == delimiter && !in_quotes => {
                     idx += 1;
                     if idx == field {
                         found = Some((off + 1, l, col + 1));
@@ -375,7 +476,7 @@ impl<'a> Parser<'a> {
         for c in text[off..].chars() {
             match c {
                 '"' => in_quotes = !in_quotes,
-                ',' if !in_quotes => break,
+                c if c == delimiter && !in_quotes => break,
                 '\n' | '\r' => break,
                 _ => {}
             }
@@ -390,6 +491,9 @@ impl<'a> Parser<'a> {
     }
 
     fn line_error(&self, line: u64, message: String) -> FileError {
+        if let Source::Sheet(grid) = self.source {
+            return grid.row_error(self.path, line, message);
+        }
         FileError::new(self.path, message).at(Location {
             line,
             column: 0,
@@ -399,7 +503,7 @@ impl<'a> Parser<'a> {
     }
 
     fn directives(&mut self) -> Result<(), FileError> {
-        for (i, line) in self.text.lines().enumerate() {
+        for (i, line) in self.text().lines().enumerate() {
             let trimmed = line.trim_start();
             if trimmed.is_empty() {
                 continue;
@@ -407,16 +511,25 @@ impl<'a> Parser<'a> {
             let Some(rest) = trimmed.strip_prefix('#') else {
                 break;
             };
-            let n = i as u64 + 1;
-            if let Err(msg) = directives::parse_line(&mut self.directives, rest, n) {
-                return Err(self.line_error(n, format!("bad directive: {msg}")));
-            }
+            self.directive(rest, i as u64 + 1)?;
+        }
+        Ok(())
+    }
+
+    /// One directive (the text after `#`) on line or row `n`.
+    fn directive(&mut self, rest: &str, n: u64) -> Result<(), FileError> {
+        if let Err(msg) = directives::parse_line(&mut self.directives, rest, n) {
+            let e = match self.source {
+                Source::Sheet(_) => self.cell_error(n, 0, format!("bad directive: {msg}")),
+                Source::Text { .. } => self.line_error(n, format!("bad directive: {msg}")),
+            };
+            return Err(e);
         }
         Ok(())
     }
 
     fn rows(&mut self) -> Result<(), FileError> {
-        if let Some((line, column)) = unclosed_quote(self.text) {
+        if let Some((line, column)) = unclosed_quote(self.text()) {
             return Err(FileError::new(self.path, "a quoted field is never closed")
                 .at(Location {
                     line,
@@ -428,14 +541,15 @@ impl<'a> Parser<'a> {
         }
         // Line numbers come from byte offsets (the csv crate's own line count
         // is off for CRLF files), counted incrementally: O(file size) in all.
-        let text: &'a str = self.text;
+        let text: &'a str = self.text();
         let bytes = text.as_bytes();
         let (mut counted_byte, mut counted_line) = (0usize, 1u64);
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)
             .flexible(true)
             .comment(Some(b'#'))
-            .from_reader(self.text.as_bytes());
+            .delimiter(self.dialect.delimiter)
+            .from_reader(bytes);
         let mut record = csv::StringRecord::new();
         let mut reserved = None;
         loop {
@@ -472,34 +586,49 @@ impl<'a> Parser<'a> {
             }
             counted_line += count_newlines(&bytes[counted_byte..byte]);
             counted_byte = byte;
-            let line = counted_line;
-            if let Some(field) = record
-                .iter()
-                .position(|f| f.len() > self.limits.max_cell_bytes)
-            {
-                return Err(self
-                    .cell_error(
-                        line,
-                        field,
-                        format!(
-                            "cell of {} bytes is over the limit of {} bytes",
-                            record[field].len(),
-                            self.limits.max_cell_bytes
-                        ),
-                    )
-                    .help(
-                        "a cell holds one value or a sweep; check the file is the matrix you meant",
-                    ));
-            }
-            if record.iter().all(|f| f.trim().is_empty()) {
-                continue;
-            }
-            match &reserved {
-                None => reserved = Some(self.header(&record, line)?),
-                Some(r) => self.row(&record, line, r)?,
-            }
+            self.record(&record, counted_line, &mut reserved)?;
         }
-        if reserved.is_none() {
+        self.finish(reserved.is_some())
+    }
+
+    /// One record (a CSV record or a worksheet row) on line or row `line`:
+    /// the header if none was read yet, else a row of cases.
+    fn record<R: Record>(
+        &mut self,
+        record: &R,
+        line: u64,
+        reserved: &mut Option<Reserved>,
+    ) -> Result<(), FileError> {
+        let too_big = (0..record.len()).find(|&i| match record.field(i) {
+            Field::Text(t) => t.len() > self.limits.max_cell_bytes,
+            _ => false,
+        });
+        if let Some(field) = too_big {
+            return Err(self
+                .cell_error(
+                    line,
+                    field,
+                    format!(
+                        "cell of {} bytes is over the limit of {} bytes",
+                        record.field(field).text().len(),
+                        self.limits.max_cell_bytes
+                    ),
+                )
+                .help("a cell holds one value or a sweep; check the file is the matrix you meant"));
+        }
+        if (0..record.len()).all(|i| record.field(i).is_blank()) {
+            return Ok(());
+        }
+        match reserved {
+            None => *reserved = Some(self.header(record, line)?),
+            Some(r) => self.row(record, line, r)?,
+        }
+        Ok(())
+    }
+
+    /// After the last record: a header and at least one case were read.
+    fn finish(&self, has_header: bool) -> Result<(), FileError> {
+        if !has_header {
             return Err(FileError::new(self.path, "the file has no header row")
                 .help("a matrix needs a header row with `case` and `solver` columns"));
         }
@@ -514,10 +643,23 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
-    fn header(&mut self, record: &csv::StringRecord, line: u64) -> Result<Reserved, FileError> {
+    fn header<R: Record>(&mut self, record: &R, line: u64) -> Result<Reserved, FileError> {
         self.header_line_no = line;
         let mut seen: HashMap<String, usize> = HashMap::new();
-        for (field, raw) in record.iter().enumerate() {
+        for field in 0..record.len() {
+            let raw = match record.field(field) {
+                Field::Text(t) => Cow::Borrowed(t),
+                Field::Number(v) => Cow::Owned(fmt_num(v)),
+                other => {
+                    return Err(self
+                        .cell_error(
+                            line,
+                            field,
+                            format!("a header cell holds {}", other.describe()),
+                        )
+                        .help("header cells hold column names as text, e.g. `altitude [ft]`"));
+                }
+            };
             let raw = raw.trim();
             let (name, unit) = match raw.find('[') {
                 Some(open) if raw.ends_with(']') => (
@@ -648,13 +790,11 @@ impl<'a> Parser<'a> {
         self.header_line_no
     }
 
-    fn row(
-        &mut self,
-        record: &csv::StringRecord,
-        line: u64,
-        r: &Reserved,
-    ) -> Result<(), FileError> {
+    fn row<R: Record>(&mut self, record: &R, line: u64, r: &Reserved) -> Result<(), FileError> {
         if record.len() != self.header.len() {
+            if let Some(e) = self.mixed_delimiters(record, line) {
+                return Err(e);
+            }
             return Err(self
                 .line_error(
                     line,
@@ -666,13 +806,15 @@ impl<'a> Parser<'a> {
                 )
                 .help("every row needs one field per header column (empty fields are fine: `a,,c`); quote fields that contain commas"));
         }
-        let id = record[r.case].trim();
+        let id = self.reserved_text(record, line, r.case)?;
+        let id = id.trim();
         if id.is_empty() {
             return Err(self
                 .cell_error(line, r.case, "empty case id".into())
                 .help("every row needs a unique `case` id"));
         }
-        let solver_name = record[r.solver].trim();
+        let solver_name = self.reserved_text(record, line, r.solver)?;
+        let solver_name = solver_name.trim();
         if solver_name.is_empty() {
             return Err(self
                 .cell_error(line, r.solver, "empty solver name".into())
@@ -688,11 +830,11 @@ impl<'a> Parser<'a> {
         let mut error: Option<String> = None;
         let mut sweeps: Vec<SweptColumn> = Vec::new();
         for (col, binding) in self.bindings[s].iter().enumerate() {
-            let cell = record[col].trim();
+            let field = record.field(col);
             match *binding {
                 Binding::Reserved => {}
                 Binding::Foreign => {
-                    if !cell.is_empty() {
+                    if !field.is_blank() {
                         return Err(self
                             .cell_error(
                                 line,
@@ -711,11 +853,23 @@ impl<'a> Parser<'a> {
                     }
                 }
                 Binding::Param { index, conversion } => {
-                    if cell.is_empty() {
+                    if field.is_blank() {
                         continue;
                     }
                     given[index] = true;
                     let spec = &specs[index];
+                    let cell = match field {
+                        Field::Text(t) => self.decimal_point(t.trim(), spec, line, col)?,
+                        typed => {
+                            let (v, e) = self.typed_cell(&typed, spec, conversion, line, col)?;
+                            values[index] = v;
+                            if error.is_none() {
+                                error = e;
+                            }
+                            continue;
+                        }
+                    };
+                    let cell: &str = &cell;
                     if sweep::is_sweep(cell) {
                         let items = sweep::expand(cell, self.limits.max_cases).map_err(|e| {
                             self.cell_error(
@@ -870,6 +1024,152 @@ impl<'a> Parser<'a> {
                     self.id_collisions.push(next);
                 }
                 earlier
+            }
+        }
+    }
+
+    /// The text of a `case` or `solver` cell; a worksheet number (`1`) is
+    /// read as its shortest text.
+    fn reserved_text<'r, R: Record>(
+        &self,
+        record: &'r R,
+        line: u64,
+        col: usize,
+    ) -> Result<Cow<'r, str>, FileError> {
+        match record.field(col) {
+            Field::Text(t) => Ok(Cow::Borrowed(t)),
+            Field::Number(v) => Ok(Cow::Owned(fmt_num(v))),
+            other => Err(self
+                .cell_error(
+                    line,
+                    col,
+                    format!(
+                        "`{}` holds {}",
+                        self.header[col].name,
+                        other.describe()
+                    ),
+                )
+                .help(if self.header[col].name == "case" {
+                    "a case id is text or a number, e.g. `fig3`"
+                } else {
+                    "a solver name is text, e.g. `parachute.linear`"
+                })),
+        }
+    }
+
+    /// A parameter cell of a decimal-comma file with its commas made points;
+    /// a decimal point there means the file mixes conventions.
+    fn decimal_point<'c>(
+        &self,
+        cell: &'c str,
+        spec: &ParamSpec,
+        line: u64,
+        col: usize,
+    ) -> Result<Cow<'c, str>, FileError> {
+        if !self.dialect.decimal_comma || !matches!(spec.kind, ParamKind::Number(_) | ParamKind::Integer) {
+            return Ok(Cow::Borrowed(cell));
+        }
+        if cell.contains('.') {
+            return Err(self
+                .cell_error(
+                    line,
+                    col,
+                    format!(
+                        "{} has a decimal point, but this file writes decimal commas ({})",
+                        error::quote(cell),
+                        if self.dialect.detected {
+                            "detected: its header line holds semicolons and no comma"
+                        } else {
+                            "its `# decimal: ,` directive says so"
+                        }
+                    ),
+                )
+                .help(format!(
+                    "write {} (thousands separators are not read), or declare the file's conventions with `# delimiter: ;` and `# decimal: .`",
+                    error::quote(&cell.replace('.', ","))
+                )));
+        }
+        Ok(if cell.contains(',') {
+            Cow::Owned(cell.replace(',', "."))
+        } else {
+            Cow::Borrowed(cell)
+        })
+    }
+
+    /// A CSV row with a single field where the header has several, because
+    /// it separates fields the other way: the first line that disagrees.
+    fn mixed_delimiters<R: Record>(&self, record: &R, line: u64) -> Option<FileError> {
+        let Source::Text { delimiter, .. } = self.source else {
+            return None;
+        };
+        if record.len() != 1 || self.header.len() < 2 {
+            return None;
+        }
+        let (other, ours, theirs) = match delimiter {
+            b';' => (',', "`;`-separated", "comma-separated"),
+            b',' => (';', "comma-separated", "`;`-separated"),
+            _ => return None,
+        };
+        if !record.field(0).text().contains(other) {
+            return None;
+        }
+        Some(
+            self.line_error(
+                line,
+                format!("line {line} is {theirs}, but the header is {ours}: the file mixes two conventions"),
+            )
+            .help("save the whole file with one convention; `# delimiter: ;` and `# decimal: ,` declare the European one"),
+        )
+    }
+
+    /// Type a worksheet's non-text cell for a parameter: a number goes to
+    /// the value as it is (the column's unit conversion applies), a boolean
+    /// to a yes/no parameter; dates and formula errors are file errors.
+    fn typed_cell(
+        &self,
+        field: &Field<'_>,
+        spec: &ParamSpec,
+        conversion: Conversion,
+        line: u64,
+        col: usize,
+    ) -> Result<(Option<Value>, Option<String>), FileError> {
+        match (field, spec.kind) {
+            (Field::Number(v), ParamKind::Number(_) | ParamKind::Integer) => {
+                self.typed(&sweep::Item::Number(*v), spec, conversion, line, col)
+            }
+            (Field::Number(v), _) => {
+                self.typed(&sweep::Item::Text(fmt_num(*v)), spec, conversion, line, col)
+            }
+            (Field::Bool(b), ParamKind::Bool) => Ok((Some(Value::Bool(*b)), None)),
+            (Field::Text(t), _) => {
+                self.typed(&sweep::Item::Text(t.to_string()), spec, conversion, line, col)
+            }
+            (other, kind) => {
+                let accepted = match kind {
+                    ParamKind::Number(dim) => format!(
+                        "a number (its unit, {}, goes in the header), or text such as a sweep `1;2;4`; format the cell as a number or text",
+                        dim.name
+                    ),
+                    ParamKind::Integer => "a whole number such as `3`".into(),
+                    ParamKind::Bool => "TRUE or FALSE, or one of true, false, yes, no, 1, 0".into(),
+                    ParamKind::Choice(names) => format!("one of: {}", names.join(", ")),
+                };
+                let hint = if matches!(other, Field::FormulaError(_)) {
+                    "; fix the formula or type the value"
+                } else {
+                    ""
+                };
+                Err(self
+                    .cell_error(
+                        line,
+                        col,
+                        format!(
+                            "{} is not a valid value for `{}`",
+                            other.describe(),
+                            spec.name
+                        ),
+                    )
+                    .help(format!("{accepted}{hint}")))
             }
         }
     }
