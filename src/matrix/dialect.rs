@@ -108,8 +108,8 @@ pub fn of(text: &str) -> Result<Dialect, DialectError> {
             }
             "decimal" => {
                 decimal = Some(match value.trim() {
-                    "," => true,
-                    "." => false,
+                    "," => (true, n),
+                    "." => (false, n),
                     other => {
                         return Err(DialectError {
                             line: n,
@@ -125,10 +125,10 @@ pub fn of(text: &str) -> Result<Dialect, DialectError> {
     let detected =
         delimiter.is_none() && header.is_some_and(|h| h.contains(';') && !h.contains(','));
     let delimiter = delimiter.unwrap_or(if detected { b';' } else { b',' });
-    let decimal_comma = decimal.unwrap_or(detected);
+    let decimal_comma = decimal.map_or(detected, |(comma, _)| comma);
     if decimal_comma && delimiter == b',' {
         return Err(DialectError {
-            line: 1,
+            line: decimal.map_or(1, |(_, line)| line),
             message: "a file with decimal commas cannot also separate fields with commas".into(),
             help: "add `# delimiter: ;` (and save the file `;`-separated), or write decimal points",
         });
@@ -148,7 +148,7 @@ mod tests {
     fn detection_needs_semicolons_and_no_comma_in_the_header() {
         let d = of("# title: x\ncase;solver;n\na;b;1,5\n").unwrap();
         assert_eq!((d.delimiter, d.decimal_comma, d.detected), (b';', true, true));
-        assert!(d.describe().unwrap().contains("detected") || d.describe().unwrap().contains("header line"));
+        assert!(d.describe().unwrap().contains("the header line holds semicolons"));
         assert_eq!(of("case,solver,n\n").unwrap(), Dialect::default());
         assert_eq!(of("case,solver;x,n\n").unwrap(), Dialect::default());
         assert_eq!(Dialect::default().describe(), None);
@@ -164,7 +164,7 @@ mod tests {
         assert_eq!((d.delimiter, d.decimal_comma), (b'\t', true));
         let e = of("# title: t\n# delimiter: semicolon\ncase;solver\n").unwrap_err();
         assert_eq!(e.line, 2);
-        assert!(of("# decimal: ,\ncase,solver\n").is_err());
+        assert_eq!(of("# t: x\n# decimal: ,\ncase,solver\n").unwrap_err().line, 2);
         assert!(of("# decimal: comma\ncase;solver\n").is_err());
     }
 }
