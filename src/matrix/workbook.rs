@@ -303,7 +303,8 @@ struct Layout {
     header: usize,
     /// Range-relative indices of the columns read (wholly blank ones left out).
     columns: Vec<usize>,
-    /// Some cell of the header or a data row is empty (formulas then need a check).
+    /// Some cell of the header or a data row is blank (a formula saved
+    /// without its value reads as blank: then formulas are checked).
     has_empty: bool,
 }
 
@@ -338,7 +339,7 @@ fn layout(range: &Range<Data>) -> Option<Layout> {
         for (u, d) in used.iter_mut().zip(row) {
             let blank = is_blank(d);
             *u |= !blank;
-            has_empty |= matches!(d, Data::Empty);
+            has_empty |= blank;
         }
     }
     Some(Layout {
@@ -348,8 +349,10 @@ fn layout(range: &Range<Data>) -> Option<Layout> {
     })
 }
 
-/// A formula cell with no cached value reads as empty: say so rather than
-/// let the parameter's default stand in for it.
+/// A formula cell with no cached value reads as blank (calamine gives the
+/// cell's saved value; rust_xlsxwriter and other writers that do not compute
+/// formulas save an empty one): say so rather than let the parameter's
+/// default stand in for it.
 fn check_cached_values(
     path: &Path,
     sheet: &str,
@@ -365,10 +368,10 @@ fn check_cached_values(
                 continue;
             }
             let at = (r0 + i as u32, c0 + j as u32);
-            if range.get_value(at).is_none_or(|d| matches!(d, Data::Empty)) {
+            if range.get_value(at).is_none_or(is_blank) {
                 return Err(FileError::new(
                     path,
-                    "the formula has no saved value: the workbook was saved without calculated values",
+                    "the formula's saved value is empty: the workbook was saved without calculated values (or the formula gives empty text)",
                 )
                 .in_sheet(sheet)
                 .at(Location {

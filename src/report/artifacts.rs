@@ -26,9 +26,16 @@ pub fn manifest(run: &Run, generated: Option<&str>) -> String {
         run.options.keep_going
     );
     for (i, m) in run.matrices.iter().enumerate() {
+        // A workbook's sheets are listed one by one, each with the workbook's hash.
+        let sheet = m
+            .matrix
+            .origin
+            .sheet
+            .as_deref()
+            .map_or(String::new(), |sh| format!(", \"sheet\": {}", json_str(sh)));
         let _ = write!(
             s,
-            "{}\n    {{\"file\": {}, \"sha256\": \"{}\"}}",
+            "{}\n    {{\"file\": {}{sheet}, \"sha256\": \"{}\"}}",
             if i > 0 { "," } else { "" },
             json_str(&display_path(&m.matrix.path)),
             m.matrix.sha256

@@ -122,9 +122,24 @@ fn cell_text(c: &Cell<'_>) -> (String, bool) {
     }
 }
 
+/// The matrix's file, with the sheet for a workbook: `book.xlsx[Fig 3]`.
+fn source_name(m: &crate::matrix::Matrix) -> String {
+    match &m.origin.sheet {
+        Some(sheet) => format!("{}[{sheet}]", display_path(&m.path)),
+        None => display_path(&m.path),
+    }
+}
+
+/// Each input file once (a workbook's sheets share their file).
 fn inputs_footer(run: &Run) -> Vec<Value> {
+    let mut files: Vec<&std::path::Path> = Vec::new();
     run.matrices
         .iter()
+        .filter(|m| {
+            let first = !files.contains(&m.matrix.path.as_path());
+            files.push(&m.matrix.path);
+            first
+        })
         .map(|m| context! { file => display_path(&m.matrix.path), sha256 => m.matrix.sha256.clone() })
         .collect()
 }
@@ -170,6 +185,18 @@ pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Resul
         .iter()
         .map(|f| context! { position => f.position(), message => f.message.clone() })
         .collect();
+    let skipped_sheets: Vec<Value> = run
+        .matrices
+        .iter()
+        .flat_map(|m| {
+            let file = display_path(&m.matrix.path);
+            m.matrix
+                .origin
+                .skipped_sheets
+                .iter()
+                .map(move |s| context! { file => file.clone(), sheet => s.clone() })
+        })
+        .collect();
     let count = |s: Status| run.claims.iter().filter(|c| c.status == s).count();
     env.get_template("index.html")
         .and_then(|t| {
@@ -181,6 +208,7 @@ pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Resul
                 inputs => inputs_footer(run),
                 matrices => matrices,
                 failed_files => failed_files,
+                skipped_sheets => skipped_sheets,
                 claims => claims,
                 claims_pass => count(Status::Pass),
                 claims_fail => count(Status::Fail),
@@ -354,7 +382,8 @@ pub fn matrix_page(
                 inputs => inputs_footer(run),
                 description => d.description.clone(),
                 includes => d.includes.clone(),
-                file => display_path(&r.matrix.path),
+                file => source_name(&r.matrix),
+                read_as => r.matrix.origin.read_as.clone(),
                 cases => n,
                 ok => r.ok_count(),
                 error => r.error_count(),

@@ -1,0 +1,556 @@
+//! Workbooks as matrix files: every cell type, the layouts spreadsheets
+//! produce (directive cells, blank rows and columns, comment rows), the file
+//! errors with `book.xlsx[Sheet]!A1` positions, a file saved by LibreOffice,
+//! and the bundled example workbook, which must give exactly the results of
+//! the CSV matrices it was generated from.
+//!
+//! `CASEBOOK_BLESS=1 cargo test --test workbook` rewrites the bundled
+//! workbook (`inputs/notes_workbook.xlsx`) from its CSV sources.
+
+mod common;
+use casebook::matrix::{self, FileError, Limits, Matrix, workbook};
+use casebook::solver::Value;
+use common::*;
+use rust_xlsxwriter::{DocProperties, ExcelDateTime, Formula, Workbook, Worksheet};
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// The bundled example: these sheets, from these CSV matrices.
+const BUNDLED: &str = "notes_workbook.xlsx";
+const BUNDLED_SHEETS: &[(&str, &str)] = &[
+    ("Fig 3", "parachute_fig3.csv"),
+    ("Boom erratum", "boom_erratum.csv"),
+];
+const README_SHEET: &str = "Read me";
+
+fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/workbooks")
+}
+
+fn parse_book(name: &str, bytes: Vec<u8>) -> Result<Vec<Matrix>, FileError> {
+    workbook::parse(Path::new(name), bytes, &Limits::default())
+}
+
+fn book_bytes(build: impl FnOnce(&mut Workbook)) -> Vec<u8> {
+    let mut wb = Workbook::new();
+    wb.set_properties(
+        &DocProperties::new().set_creation_datetime(&ExcelDateTime::from_timestamp(0).unwrap()),
+    );
+    build(&mut wb);
+    wb.save_to_buffer().unwrap()
+}
+
+/// Write a CSV matrix into a worksheet as a spreadsheet user would type it:
+/// `#` lines into column A, header cells as text, numbers as numbers, other
+/// cells (sweeps, names) as text.
+fn csv_to_sheet(ws: &mut Worksheet, text: &str) {
+    let mut row = 0u32;
+    let mut body = String::new();
+    for line in text.lines() {
+        if body.is_empty() && line.starts_with('#') {
+            ws.write_string(row, 0, line).unwrap();
+            row += 1;
+        } else {
+            body.push_str(line);
+            body.push('\n');
+        }
+    }
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(body.as_bytes());
+    for (i, rec) in reader.records().enumerate() {
+        for (c, cell) in rec.unwrap().iter().enumerate() {
+            let c = c as u16;
+            match matrix::parse_number(cell) {
+                Some(v) if i > 0 && v.is_finite() => ws.write_number(row, c, v).unwrap(),
+                _ if cell.is_empty() => ws,
+                _ => ws.write_string(row, c, cell).unwrap(),
+            };
+        }
+        row += 1;
+    }
+}
+
+/// The bundled workbook's bytes, generated from the bundled CSV matrices.
+fn bundled_workbook() -> Vec<u8> {
+    book_bytes(|wb| {
+        for (sheet, csv) in BUNDLED_SHEETS {
+            let text = std::fs::read_to_string(bundled_inputs().join(csv)).unwrap();
+            let ws = wb.add_worksheet().set_name(*sheet).unwrap();
+            csv_to_sheet(ws, &text);
+        }
+        let ws = wb.add_worksheet().set_name(README_SHEET).unwrap();
+        for (r, line) in [
+            "Each sheet whose first row (after `#` directive cells in column A) names `case` and `solver` is one matrix.",
+            "This sheet has no such row: casebook skips it and lists it on the report's index.",
+            "`Fig 3` is inputs/parachute_fig3.csv and `Boom erratum` is inputs/boom_erratum.csv, cell for cell.",
+        ]
+        .iter()
+        .enumerate()
+        {
+            ws.write_string(r as u32, 0, *line).unwrap();
+        }
+    })
+}
+
+#[test]
+fn bundled_workbook_is_generated_from_the_csv_matrices() {
+    let fresh = bundled_workbook();
+    let path = bundled_inputs().join(BUNDLED);
+    if std::env::var_os("CASEBOOK_BLESS").is_some() {
+        std::fs::write(&path, &fresh).unwrap();
+    }
+    let committed = std::fs::read(&path).unwrap_or_default();
+    assert!(
+        committed == fresh,
+        "{} is not what the generator writes from the CSV matrices; regenerate it with CASEBOOK_BLESS=1 cargo test --test workbook",
+        path.display()
+    );
+}
+
+#[test]
+fn bundled_workbook_gives_exactly_the_results_of_its_csv_matrices() {
+    let t = tempfile::tempdir().unwrap();
+    let mut args = vec![BUNDLED.to_string()];
+    std::fs::copy(bundled_inputs().join(BUNDLED), t.path().join(BUNDLED)).unwrap();
+    for (_, csv) in BUNDLED_SHEETS {
+        std::fs::copy(bundled_inputs().join(csv), t.path().join(csv)).unwrap();
+        args.push(csv.to_string());
+    }
+    args.extend(["-o".into(), "out".into()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = casebook(t.path(), &args);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = t.path().join("out");
+    for (sheet, csv) in BUNDLED_SHEETS {
+        let folder = format!("notes_workbook.{}", sheet.replace(' ', "_"));
+        let stem = csv.trim_end_matches(".csv");
+        let from_book = std::fs::read(out.join(&folder).join("results.csv")).unwrap();
+        let from_csv = std::fs::read(out.join(stem).join("results.csv")).unwrap();
+        assert!(from_book.len() > 100, "{folder}: results.csv too short");
+        assert!(
+            from_book == from_csv,
+            "{folder}/results.csv differs from {stem}/results.csv"
+        );
+    }
+    let index = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(
+        index.contains("notes_workbook.xlsx[Read me]"),
+        "the skipped sheet is listed"
+    );
+    let page = std::fs::read_to_string(out.join("notes_workbook.Fig_3/index.html")).unwrap();
+    assert!(page.contains("notes_workbook.xlsx[Fig 3]"), "{page}");
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    for (sheet, _) in BUNDLED_SHEETS {
+        assert!(
+            manifest.contains(&format!(
+                "\"file\": \"notes_workbook.xlsx\", \"sheet\": \"{sheet}\", \"sha256\""
+            )),
+            "{manifest}"
+        );
+    }
+}
+
+/// One sheet that uses every cell type a matrix takes.
+fn every_cell_type(wb: &mut Workbook) {
+    let ws = wb.add_worksheet().set_name("Cells").unwrap();
+    // Directive cells, a blank row, then the header; a wholly blank column C.
+    ws.write_string(0, 0, "# title: every cell type").unwrap();
+    ws.write_string(1, 0, "# a plain comment").unwrap();
+    let header = ["case", "solver", "", "n", "tf_T [-]", "t_f [ms]"];
+    for (c, h) in header.iter().enumerate() {
+        if !h.is_empty() {
+            ws.write_string(3, c as u16, *h).unwrap();
+        }
+    }
+    // Row 5: numbers as numbers (n an integer-valued float, tf_T a float).
+    ws.write_string(4, 0, "num").unwrap();
+    ws.write_string(4, 1, "parachute.linear").unwrap();
+    ws.write_number(4, 3, 2.0).unwrap();
+    ws.write_number(4, 4, 0.1 + 0.2).unwrap();
+    // Row 6: numbers typed as text, and a text sweep.
+    ws.write_string(5, 0, "text").unwrap();
+    ws.write_string(5, 1, "parachute.linear").unwrap();
+    ws.write_string(5, 3, " 1 ").unwrap();
+    ws.write_string(5, 4, "0.5;2").unwrap();
+    // Row 7: blank (skipped); row 8: a comment row.
+    ws.write_string(7, 0, "# not a case").unwrap();
+    ws.write_number(7, 3, 99.0).unwrap();
+    // Row 9: a numeric case id, formulas with cached values, a unit conversion.
+    ws.write_number(8, 0, 7.0).unwrap();
+    ws.write_string(8, 1, "parachute.linear").unwrap();
+    ws.write_formula(8, 3, Formula::new("=1+1").set_result("2"))
+        .unwrap();
+    ws.write_formula(8, 4, Formula::new("=E5*10").set_result("3.0000000000000004"))
+        .unwrap();
+    // Row 10: an empty tf_T cell is a missing required value (a case error).
+    ws.write_string(9, 0, "empty").unwrap();
+    ws.write_string(9, 1, "parachute.linear").unwrap();
+    ws.write_number(9, 3, 1.0).unwrap();
+    ws.write_blank(9, 4, &rust_xlsxwriter::Format::new()).unwrap();
+    // A boolean for a yes/no parameter, on another sheet.
+    let ws = wb.add_worksheet().set_name("Bool").unwrap();
+    for (c, h) in ["case", "solver", "slack"].iter().enumerate() {
+        ws.write_string(0, c as u16, *h).unwrap();
+    }
+    ws.write_string(1, 0, "b").unwrap();
+    ws.write_string(1, 1, "parachute.two_body").unwrap();
+    ws.write_boolean(1, 2, true).unwrap();
+}
+
+fn number(m: &Matrix, case: usize, param: &str) -> Option<f64> {
+    let s = m.cases[case].solver;
+    let k = m.solvers[s].params().iter().position(|p| p.name == param)?;
+    match m.cases[case].values[k]? {
+        Value::Number(v) => Some(v),
+        Value::Integer(v) => Some(v as f64),
+        _ => None,
+    }
+}
+
+#[test]
+fn every_cell_type_is_read_as_its_csv_equivalent() {
+    let ms = parse_book("cells.xlsx", book_bytes(every_cell_type)).unwrap();
+    assert_eq!(ms.len(), 2);
+    let m = &ms[0];
+    assert_eq!(m.name, "cells.Cells");
+    assert_eq!(m.origin.sheet.as_deref(), Some("Cells"));
+    assert_eq!(m.directives.title.as_deref(), Some("every cell type"));
+    let ids: Vec<&str> = m.cases.iter().map(|c| c.id.as_str()).collect();
+    assert_eq!(ids, ["num", "text.1", "text.2", "7", "empty"]);
+    // Rows are numbered as the sheet numbers them.
+    let lines: Vec<u64> = m.cases.iter().map(|c| c.line).collect();
+    assert_eq!(lines, [5, 6, 6, 9, 10]);
+    // A number cell's f64 goes to the value unchanged: 0.1 + 0.2, not 0.3.
+    assert_eq!(number(m, 0, "tf_T"), Some(0.1 + 0.2));
+    assert_eq!(number(m, 0, "n"), Some(2.0));
+    assert_eq!(number(m, 1, "n"), Some(1.0));
+    assert_eq!(number(m, 1, "tf_T"), Some(0.5));
+    assert_eq!(number(m, 2, "tf_T"), Some(2.0));
+    // Formulas give their cached values.
+    assert_eq!(number(m, 3, "n"), Some(2.0));
+    assert_eq!(number(m, 3, "tf_T"), Some(3.0000000000000004));
+    // A blank cell takes the default (none for tf_T: the solver then reports
+    // the case as failed, as for an empty CSV field).
+    assert_eq!(number(m, 4, "tf_T"), None);
+    assert!(m.cases.iter().all(|c| c.error.is_none()));
+    let b = &ms[1];
+    let k = b.solvers[0]
+        .params()
+        .iter()
+        .position(|p| p.name == "slack")
+        .unwrap();
+    assert_eq!(b.cases[0].values[k], Some(Value::Bool(true)));
+}
+
+#[test]
+fn units_in_headers_convert_worksheet_numbers() {
+    let bytes = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("U").unwrap();
+        for (c, h) in ["case", "solver", "n", "t_f [ms]", "k [lbf/ft]", "m1 [lb]", "m2 [lb]"]
+            .iter()
+            .enumerate()
+        {
+            ws.write_string(0, c as u16, *h).unwrap();
+        }
+        ws.write_string(1, 0, "a").unwrap();
+        ws.write_string(1, 1, "parachute.linear").unwrap();
+        for (c, v) in [2.0, 250.0, 500.0, 4.0, 1000.0].iter().enumerate() {
+            ws.write_number(1, c as u16 + 2, *v).unwrap();
+        }
+    });
+    let book = &parse_book("u.xlsx", bytes).unwrap()[0];
+    let csv = matrix::parse(
+        Path::new("u.csv"),
+        b"case,solver,n,t_f [ms],k [lbf/ft],m1 [lb],m2 [lb]\na,parachute.linear,2,250,500,4,1000\n",
+        &Limits::default(),
+    )
+    .unwrap();
+    assert_eq!(number(book, 0, "t_f"), Some(0.25));
+    assert_eq!(book.cases[0].values, csv.cases[0].values);
+}
+
+/// The error for a one-sheet workbook `S` whose row 2 holds `cell` in column C (`n`).
+fn error_for(cell: impl FnOnce(&mut Worksheet)) -> FileError {
+    let bytes = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("S").unwrap();
+        for (c, h) in ["case", "solver", "n", "tf_T"].iter().enumerate() {
+            ws.write_string(0, c as u16, *h).unwrap();
+        }
+        ws.write_string(1, 0, "a").unwrap();
+        ws.write_string(1, 1, "parachute.linear").unwrap();
+        ws.write_number(1, 3, 1.0).unwrap();
+        cell(ws);
+    });
+    parse_book("book.xlsx", bytes).unwrap_err()
+}
+
+#[test]
+fn dates_booleans_and_formula_errors_are_file_errors_at_their_cell() {
+    let date = error_for(|ws| {
+        let d = ExcelDateTime::from_ymd(2024, 3, 1).unwrap();
+        ws.write_datetime_with_format(1, 2, &d, &rust_xlsxwriter::Format::new().set_num_format("yyyy-mm-dd"))
+            .unwrap();
+    });
+    assert_eq!(date.position(), "book.xlsx[S]!C2");
+    assert!(date.message.contains("a date or time is not a valid value for `n`"), "{date}");
+    assert!(date.help.as_deref().unwrap().contains("a number"), "{date}");
+
+    let boolean = error_for(|ws| {
+        ws.write_boolean(1, 2, true).unwrap();
+    });
+    assert_eq!(boolean.position(), "book.xlsx[S]!C2");
+    assert!(boolean.message.contains("the boolean TRUE"), "{boolean}");
+    assert!(boolean.to_string().contains(" C2 | TRUE"), "{boolean}");
+
+    let div0 = error_for(|ws| {
+        ws.write_formula(1, 2, Formula::new("=1/0").set_result("#DIV/0!"))
+            .unwrap();
+    });
+    assert_eq!(div0.position(), "book.xlsx[S]!C2");
+    assert!(div0.message.contains("the formula error `#DIV/0!`"), "{div0}");
+    assert!(div0.help.as_deref().unwrap().contains("fix the formula"), "{div0}");
+
+    let text = error_for(|ws| {
+        ws.write_string(1, 2, "two").unwrap();
+    });
+    assert_eq!(text.position(), "book.xlsx[S]!C2");
+    assert!(text.to_string().contains("`two` is not a valid value for `n`"), "{text}");
+    assert!(text.to_string().contains(" C2 | two\n    | ^^^"), "{text}");
+
+    // A case error (a value that parses but is not allowed) is not a file error.
+    let bytes = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("S").unwrap();
+        for (c, h) in ["case", "solver", "n", "tf_T"].iter().enumerate() {
+            ws.write_string(0, c as u16, *h).unwrap();
+        }
+        ws.write_string(1, 0, "a").unwrap();
+        ws.write_string(1, 1, "parachute.linear").unwrap();
+        ws.write_number(1, 2, -1.0).unwrap();
+        ws.write_number(1, 3, 1.0).unwrap();
+    });
+    let m = &parse_book("book.xlsx", bytes).unwrap()[0];
+    assert!(m.cases[0].error.as_deref().unwrap().contains("out of range"));
+}
+
+#[test]
+fn header_and_solver_errors_name_the_cell() {
+    let unknown_unit = error_for(|ws| {
+        ws.write_string(0, 3, "tf_T [furlong]").unwrap();
+    });
+    assert_eq!(unknown_unit.position(), "book.xlsx[S]!D1");
+    let unknown_solver = error_for(|ws| {
+        ws.write_string(1, 1, "parachute.nope").unwrap();
+    });
+    assert_eq!(unknown_solver.position(), "book.xlsx[S]!B2");
+    assert!(unknown_solver.help.as_deref().unwrap().contains("parachute.linear"));
+    let duplicate = error_for(|ws| {
+        ws.write_string(2, 0, "a").unwrap();
+        ws.write_string(2, 1, "parachute.linear").unwrap();
+        ws.write_number(2, 2, 2.0).unwrap();
+        ws.write_number(2, 3, 1.0).unwrap();
+    });
+    assert_eq!(duplicate.position(), "book.xlsx[S]!A3");
+    assert!(duplicate.message.contains("duplicate case id `a`"), "{duplicate}");
+    // A stray cell right of the table makes a column without a name.
+    let stray = error_for(|ws| {
+        ws.write_number(5, 7, 1.0).unwrap();
+    });
+    assert_eq!(stray.position(), "book.xlsx[S]!H1");
+    assert!(stray.message.contains("has no name"), "{stray}");
+}
+
+#[test]
+fn merged_cells_are_an_error() {
+    let e = error_for(|ws| {
+        ws.merge_range(1, 2, 2, 2, "2", &rust_xlsxwriter::Format::new())
+            .unwrap();
+    });
+    assert_eq!(e.position(), "book.xlsx[S]!C2");
+    assert!(e.message.contains("cells C2:C3 are merged"), "{e}");
+    assert!(e.help.as_deref().unwrap().contains("unmerge"), "{e}");
+}
+
+/// Rewrite an xlsx so its formulas have no cached value (`<v>…</v>` removed),
+/// as a workbook written by a program that does not compute formulas.
+fn without_cached_values(bytes: &[u8]) -> Vec<u8> {
+    let mut zin = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
+    let mut out = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    for i in 0..zin.len() {
+        let mut f = zin.by_index(i).unwrap();
+        let name = f.name().unwrap().to_string();
+        let mut data = Vec::new();
+        f.read_to_end(&mut data).unwrap();
+        if name.starts_with("xl/worksheets/") {
+            let text = String::from_utf8(data).unwrap();
+            let mut s = String::new();
+            let mut rest = text.as_str();
+            while let Some(i) = rest.find("</f><v>") {
+                s.push_str(&rest[..i + 4]);
+                rest = &rest[i + 4..];
+                let end = rest.find("</v>").unwrap() + 4;
+                rest = &rest[end..];
+            }
+            s.push_str(rest);
+            data = s.into_bytes();
+        }
+        out.start_file(name, zip::write::SimpleFileOptions::default())
+            .unwrap();
+        out.write_all(&data).unwrap();
+    }
+    out.finish().unwrap().into_inner()
+}
+
+#[test]
+fn formulas_without_cached_values_are_an_error_that_says_so() {
+    let bytes = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("S").unwrap();
+        for (c, h) in ["case", "solver", "n", "tf_T"].iter().enumerate() {
+            ws.write_string(0, c as u16, *h).unwrap();
+        }
+        ws.write_string(1, 0, "a").unwrap();
+        ws.write_string(1, 1, "parachute.linear").unwrap();
+        ws.write_number(1, 2, 2.0).unwrap();
+        ws.write_formula(1, 3, Formula::new("=C2/2").set_result("1"))
+            .unwrap();
+    });
+    // With its cached value the formula is read.
+    let m = &parse_book("f.xlsx", bytes.clone()).unwrap()[0];
+    assert_eq!(number(m, 0, "tf_T"), Some(1.0));
+    let e = parse_book("f.xlsx", without_cached_values(&bytes)).unwrap_err();
+    assert_eq!(e.position(), "f.xlsx[S]!D2");
+    assert!(e.message.contains("saved without calculated values"), "{e}");
+    assert!(e.to_string().contains("=C2/2"), "{e}");
+}
+
+#[test]
+fn sheets_without_a_matrix_are_skipped_and_hostile_names_stay_inside_the_report() {
+    let hostile = "<b>..CON 'x' ∆";
+    let bytes = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("Notes").unwrap();
+        ws.write_string(0, 0, "no matrix here").unwrap();
+        ws.write_string(1, 1, "id").unwrap();
+        wb.add_worksheet().set_name("Empty").unwrap();
+        let ws = wb.add_worksheet().set_name(hostile).unwrap();
+        csv_to_sheet(ws, "case,solver,n,tf_T\na,parachute.linear,2,1\n");
+    });
+    let t = tempfile::tempdir().unwrap();
+    std::fs::write(t.path().join("b.xlsx"), &bytes).unwrap();
+    let o = casebook(t.path(), &["b.xlsx", "-o", "out"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = t.path().join("out");
+    let folders: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("b."))
+        .collect();
+    assert_eq!(folders, ["b._b_..CON__x___"]);
+    let index = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(index.contains("b.xlsx[Notes]") && index.contains("b.xlsx[Empty]"));
+    assert!(index.contains("&lt;b&gt;..CON"), "the sheet name is escaped");
+    assert!(!index.contains("<b>..CON"));
+}
+
+#[test]
+fn sheet_names_that_collide_and_books_without_matrices_are_file_errors() {
+    let bytes = book_bytes(|wb| {
+        for name in ["Fig 3", "fig_3"] {
+            let ws = wb.add_worksheet().set_name(name).unwrap();
+            csv_to_sheet(ws, "case,solver,n,tf_T\na,parachute.linear,2,1\n");
+        }
+    });
+    let e = parse_book("c.xlsx", bytes).unwrap_err();
+    assert!(
+        e.message
+            .contains("sheets `Fig 3` and `fig_3` would write the same report folder"),
+        "{e}"
+    );
+    assert_eq!(e.position(), "c.xlsx[fig_3]");
+    let bytes = book_bytes(|wb| {
+        wb.add_worksheet().set_name("Notes").unwrap();
+    });
+    let e = parse_book("n.xlsx", bytes).unwrap_err();
+    assert!(e.message.contains("no sheet holds a matrix"), "{e}");
+}
+
+/// The committed LibreOffice fixture (`tests/workbooks/libreoffice.ods`, and
+/// the `.xlsx` LibreOffice saved from it) was made from [`every_cell_type`]
+/// with `soffice --headless --convert-to ods` and back: LibreOffice computed
+/// and stored every formula's value.
+#[test]
+fn workbooks_saved_by_libreoffice_read_like_the_original() {
+    let original = parse_book("cells.xlsx", book_bytes(every_cell_type)).unwrap();
+    for name in ["libreoffice.ods", "libreoffice.xlsx"] {
+        let bytes = std::fs::read(fixtures().join(name)).unwrap();
+        let ms = parse_book(name, bytes).unwrap();
+        assert_eq!(ms.len(), original.len(), "{name}");
+        for (a, b) in ms.iter().zip(&original) {
+            assert_eq!(a.origin.sheet, b.origin.sheet, "{name}");
+            assert_eq!(a.directives, b.directives, "{name}");
+            let ids = |m: &Matrix| m.cases.iter().map(|c| c.id.clone()).collect::<Vec<_>>();
+            assert_eq!(ids(a), ids(b), "{name}");
+            for (x, y) in a.cases.iter().zip(&b.cases) {
+                assert_eq!(x.line, y.line, "{name}: {}", x.id);
+                assert_eq!(x.values.len(), y.values.len());
+                for (u, v) in x.values.iter().zip(&y.values) {
+                    match (u, v) {
+                        // LibreOffice stores numbers to 15 significant
+                        // digits (0.1 + 0.2 is saved as 0.3): equal to
+                        // 1e-15 relative, not bit for bit.
+                        (Some(Value::Number(u)), Some(Value::Number(v))) => assert!(
+                            (u - v).abs() <= 1e-15 * v.abs(),
+                            "{name}: {}: {u} vs {v}",
+                            x.id
+                        ),
+                        _ => assert_eq!(u, v, "{name}: {}", x.id),
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn merged_cells_in_an_ods_file_are_an_error() {
+    let bytes = std::fs::read(fixtures().join("merged.ods")).unwrap();
+    let e = parse_book("merged.ods", bytes).unwrap_err();
+    assert_eq!(e.position(), "merged.ods[S]");
+    assert!(e.message.contains("merged cells"), "{e}");
+}
+
+#[test]
+fn check_and_run_report_workbook_errors_with_sheet_and_cell() {
+    let t = tempfile::tempdir().unwrap();
+    let bytes = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("Fig 3").unwrap();
+        csv_to_sheet(ws, "case,solver,n,tf_T\na,parachute.linear,2,1\nb,parachute.linear,x,1\n");
+    });
+    std::fs::write(t.path().join("matrices.xlsx"), bytes).unwrap();
+    for cmd in ["check", "run"] {
+        let o = casebook(t.path(), &[cmd, "matrices.xlsx"]);
+        assert_eq!(code(&o), 2, "{cmd}");
+        let err = stderr(&o);
+        assert!(err.contains("--> matrices.xlsx[Fig 3]!C3"), "{err}");
+        assert!(err.contains("`x` is not a valid value for `n`"), "{err}");
+    }
+    assert!(!t.path().join("reports").exists());
+}
+
+/// `CASEBOOK_FIXTURE_SOURCES=DIR cargo test --test workbook fixture_sources`
+/// writes the workbooks the LibreOffice fixtures are converted from.
+#[test]
+fn fixture_sources() {
+    let Some(dir) = std::env::var_os("CASEBOOK_FIXTURE_SOURCES") else {
+        return;
+    };
+    let dir = PathBuf::from(dir);
+    std::fs::write(dir.join("libreoffice.xlsx"), book_bytes(every_cell_type)).unwrap();
+    let merged = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("S").unwrap();
+        csv_to_sheet(ws, "case,solver,n,tf_T\na,parachute.linear,2,1\nb,parachute.linear,2,1\n");
+        ws.merge_range(1, 2, 2, 2, "", &rust_xlsxwriter::Format::new())
+            .unwrap();
+        ws.write_number(1, 2, 2.0).unwrap();
+    });
+    std::fs::write(dir.join("merged.xlsx"), merged).unwrap();
+}
