@@ -553,4 +553,56 @@ fn fixture_sources() {
         ws.write_number(1, 2, 2.0).unwrap();
     });
     std::fs::write(dir.join("merged.xlsx"), merged).unwrap();
+    // A 100,000-row matrix as CSV and as a workbook, for timing the readers.
+    let rows = 100_000u32;
+    let mut csv = String::from("case,solver,n,tf_T\n");
+    let big = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("Big").unwrap();
+        for (c, h) in ["case", "solver", "n", "tf_T"].iter().enumerate() {
+            ws.write_string(0, c as u16, *h).unwrap();
+        }
+        for r in 1..=rows {
+            let (n, tf) = (1.0 + f64::from(r % 4), 0.05 + f64::from(r) * 1e-4);
+            csv.push_str(&format!("c{r},parachute.linear,{n},{tf}\n"));
+            ws.write_string(r, 0, format!("c{r}")).unwrap();
+            ws.write_string(r, 1, "parachute.linear").unwrap();
+            ws.write_number(r, 2, n).unwrap();
+            ws.write_number(r, 3, tf).unwrap();
+        }
+    });
+    std::fs::write(dir.join("big.xlsx"), big).unwrap();
+    std::fs::write(dir.join("big.csv"), csv).unwrap();
+}
+
+#[test]
+fn shards_of_a_workbook_merge_into_the_report_one_run_makes() {
+    let t = tempfile::tempdir().unwrap();
+    std::fs::copy(bundled_inputs().join(BUNDLED), t.path().join(BUNDLED)).unwrap();
+    std::fs::copy(
+        bundled_inputs().join("parachute_table1.csv"),
+        t.path().join("parachute_table1.csv"),
+    )
+    .unwrap();
+    let inputs = [BUNDLED, "parachute_table1.csv"];
+    let run = |extra: &[&str]| {
+        let mut args: Vec<&str> = inputs.to_vec();
+        args.extend_from_slice(extra);
+        let o = casebook(t.path(), &args);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+    };
+    run(&["-o", "one"]);
+    run(&["--shard", "1/2", "-o", "s1"]);
+    run(&["--shard", "2/2", "-o", "s2"]);
+    let o = casebook(t.path(), &["merge", "s1", "s2", "-o", "merged"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        snapshot(&t.path().join("one")),
+        snapshot(&t.path().join("merged"))
+    );
+    // A workbook changed after the shards ran is refused.
+    let mut bytes = std::fs::read(t.path().join(BUNDLED)).unwrap();
+    bytes.push(0);
+    std::fs::write(t.path().join(BUNDLED), bytes).unwrap();
+    let o = casebook(t.path(), &["merge", "s1", "s2", "-o", "again"]);
+    assert_ne!(code(&o), 0);
 }
