@@ -262,7 +262,7 @@ fn run_command(args: RunArgs) -> u8 {
     }
     for m in &matrices {
         for w in &m.warnings {
-            eprintln!("warning: {}: {w}", m.path.display());
+            eprintln!("warning: {}: {w}", m.source_name());
         }
     }
     if let Some(shard) = args.shard {
@@ -419,7 +419,7 @@ fn check_command(paths: &[PathBuf], limits: &Limits) -> u8 {
         case_errors += bad;
         println!(
             "{}: {} cases{}",
-            m.path.display(),
+            m.source_name(),
             m.cases.len(),
             if bad > 0 {
                 format!(", {bad} with invalid values")

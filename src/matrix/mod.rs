@@ -117,6 +117,15 @@ pub struct Matrix {
 }
 
 impl Matrix {
+    /// The file, with the sheet for a workbook: `book.xlsx[Fig 3]`.
+    pub fn source_name(&self) -> String {
+        let file = self.path.to_string_lossy().replace('\\', "/");
+        match &self.origin.sheet {
+            Some(sheet) => format!("{file}[{sheet}]"),
+            None => file,
+        }
+    }
+
     /// The position in [`Matrix::columns`] of each parameter of solver `s`.
     pub fn column_map(&self, s: usize) -> Vec<usize> {
         self.solvers[s]

@@ -122,14 +122,6 @@ fn cell_text(c: &Cell<'_>) -> (String, bool) {
     }
 }
 
-/// The matrix's file, with the sheet for a workbook: `book.xlsx[Fig 3]`.
-fn source_name(m: &crate::matrix::Matrix) -> String {
-    match &m.origin.sheet {
-        Some(sheet) => format!("{}[{sheet}]", display_path(&m.path)),
-        None => display_path(&m.path),
-    }
-}
-
 /// Each input file once (a workbook's sheets share their file).
 fn inputs_footer(run: &Run) -> Vec<Value> {
     let mut files: Vec<&std::path::Path> = Vec::new();
@@ -382,7 +374,7 @@ pub fn matrix_page(
                 inputs => inputs_footer(run),
                 description => d.description.clone(),
                 includes => d.includes.clone(),
-                file => source_name(&r.matrix),
+                file => r.matrix.source_name(),
                 read_as => r.matrix.origin.read_as.clone(),
                 cases => n,
                 ok => r.ok_count(),
