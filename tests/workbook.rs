@@ -330,7 +330,8 @@ fn dates_booleans_and_formula_errors_are_file_errors_at_their_cell() {
         ws.write_number(1, 3, 1.0).unwrap();
     });
     let m = &parse_book("book.xlsx", bytes).unwrap()[0];
-    assert!(m.cases[0].error.as_deref().unwrap().contains("out of range"));
+    let e = m.cases[0].error.as_deref().unwrap();
+    assert!(e.contains("cell C2 `n`: -1 is out of range"), "{e}");
 }
 
 #[test]

@@ -920,8 +920,10 @@ impl<'a> Parser<'a> {
                 Presence::Default(v) => values[i] = Some(v),
                 Presence::Required if error.is_none() => {
                     error = Some(format!(
-                        "missing required value `{}` (line {line}): {}",
-                        spec.name, spec.doc
+                        "missing required value `{}` ({}): {}",
+                        spec.name,
+                        self.place(line, usize::MAX),
+                        spec.doc
                     ));
                 }
                 _ => {}
@@ -1034,6 +1036,18 @@ impl<'a> Parser<'a> {
                 }
                 earlier
             }
+        }
+    }
+
+    /// Where field `col` of line `line` is, for case-error messages:
+    /// `line 3, column 4`, or in a worksheet `cell D3` (`row 3` for the
+    /// whole row, `col` = `usize::MAX`).
+    fn place(&self, line: u64, col: usize) -> String {
+        match (&self.source, col) {
+            (Source::Sheet(_), usize::MAX) => format!("row {line}"),
+            (Source::Sheet(grid), _) => format!("cell {}", grid.cell_name(line, col)),
+            (Source::Text { .. }, usize::MAX) => format!("line {line}"),
+            (Source::Text { .. }, _) => format!("line {line}, column {}", col + 1),
         }
     }
 
@@ -1194,7 +1208,7 @@ impl<'a> Parser<'a> {
         col: usize,
     ) -> Result<(Option<Value>, Option<String>), FileError> {
         // Messages are built only on the (rare) error paths: this runs per cell.
-        let here = || format!("line {line}, column {} `{}`", col + 1, spec.name);
+        let here = || format!("{} `{}`", self.place(line, col), spec.name);
         let not_allowed = |v: f64, shown: &str| {
             if !v.is_finite() {
                 Some(format!("{}: {shown} is not a finite number", here()))

@@ -54,6 +54,19 @@ impl Grid {
         self.range.get_value((row, column))
     }
 
+    /// The sheet column (0-based) of field `field`.
+    fn column(&self, field: usize) -> u32 {
+        self.columns
+            .get(field)
+            .copied()
+            .unwrap_or(self.origin().1 + field as u32)
+    }
+
+    /// The A1 name of field `field` of 1-based row `row`.
+    pub(super) fn cell_name(&self, row: u64, field: usize) -> String {
+        cell_name(row, self.column(field) as usize + 1)
+    }
+
     /// An error at field `field` of 1-based row `row`, quoting the cell.
     pub(super) fn cell_error(
         &self,
@@ -62,11 +75,7 @@ impl Grid {
         field: usize,
         message: String,
     ) -> FileError {
-        let column = self
-            .columns
-            .get(field)
-            .copied()
-            .unwrap_or(self.origin().1 + field as u32);
+        let column = self.column(field);
         let content = self.cell(row, column).map(shown).unwrap_or_default();
         let width = content.chars().count();
         FileError::new(path, message)
