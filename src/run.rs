@@ -119,7 +119,7 @@ pub fn load_all(files: &[PathBuf], limits: &Limits) -> (Vec<matrix::Matrix>, Vec
                 ),
             )
             .help("give matrix files (and sheets) distinct names");
-            e.sheet.clone_from(&m.origin.sheet);
+            e.sheet = m.origin.sheet.clone().map(Box::new);
             errors.push(e);
             continue;
         }

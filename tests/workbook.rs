@@ -181,13 +181,18 @@ fn every_cell_type(wb: &mut Workbook) {
     ws.write_string(8, 1, "parachute.linear").unwrap();
     ws.write_formula(8, 3, Formula::new("=1+1").set_result("2"))
         .unwrap();
-    ws.write_formula(8, 4, Formula::new("=E5*10").set_result("3.0000000000000004"))
-        .unwrap();
+    ws.write_formula(
+        8,
+        4,
+        Formula::new("=E5*10").set_result("3.0000000000000004"),
+    )
+    .unwrap();
     // Row 10: an empty tf_T cell is a missing required value (a case error).
     ws.write_string(9, 0, "empty").unwrap();
     ws.write_string(9, 1, "parachute.linear").unwrap();
     ws.write_number(9, 3, 1.0).unwrap();
-    ws.write_blank(9, 4, &rust_xlsxwriter::Format::new()).unwrap();
+    ws.write_blank(9, 4, &rust_xlsxwriter::Format::new())
+        .unwrap();
     // A boolean for a yes/no parameter, on another sheet.
     let ws = wb.add_worksheet().set_name("Bool").unwrap();
     for (c, h) in ["case", "solver", "slack"].iter().enumerate() {
@@ -247,9 +252,17 @@ fn every_cell_type_is_read_as_its_csv_equivalent() {
 fn units_in_headers_convert_worksheet_numbers() {
     let bytes = book_bytes(|wb| {
         let ws = wb.add_worksheet().set_name("U").unwrap();
-        for (c, h) in ["case", "solver", "n", "t_f [ms]", "k [lbf/ft]", "m1 [lb]", "m2 [lb]"]
-            .iter()
-            .enumerate()
+        for (c, h) in [
+            "case",
+            "solver",
+            "n",
+            "t_f [ms]",
+            "k [lbf/ft]",
+            "m1 [lb]",
+            "m2 [lb]",
+        ]
+        .iter()
+        .enumerate()
         {
             ws.write_string(0, c as u16, *h).unwrap();
         }
@@ -289,11 +302,20 @@ fn error_for(cell: impl FnOnce(&mut Worksheet)) -> FileError {
 fn dates_booleans_and_formula_errors_are_file_errors_at_their_cell() {
     let date = error_for(|ws| {
         let d = ExcelDateTime::from_ymd(2024, 3, 1).unwrap();
-        ws.write_datetime_with_format(1, 2, &d, &rust_xlsxwriter::Format::new().set_num_format("yyyy-mm-dd"))
-            .unwrap();
+        ws.write_datetime_with_format(
+            1,
+            2,
+            &d,
+            &rust_xlsxwriter::Format::new().set_num_format("yyyy-mm-dd"),
+        )
+        .unwrap();
     });
     assert_eq!(date.position(), "book.xlsx[S]!C2");
-    assert!(date.message.contains("a date or time is not a valid value for `n`"), "{date}");
+    assert!(
+        date.message
+            .contains("a date or time is not a valid value for `n`"),
+        "{date}"
+    );
     assert!(date.help.as_deref().unwrap().contains("a number"), "{date}");
 
     let boolean = error_for(|ws| {
@@ -308,14 +330,24 @@ fn dates_booleans_and_formula_errors_are_file_errors_at_their_cell() {
             .unwrap();
     });
     assert_eq!(div0.position(), "book.xlsx[S]!C2");
-    assert!(div0.message.contains("the formula error `#DIV/0!`"), "{div0}");
-    assert!(div0.help.as_deref().unwrap().contains("fix the formula"), "{div0}");
+    assert!(
+        div0.message.contains("the formula error `#DIV/0!`"),
+        "{div0}"
+    );
+    assert!(
+        div0.help.as_deref().unwrap().contains("fix the formula"),
+        "{div0}"
+    );
 
     let text = error_for(|ws| {
         ws.write_string(1, 2, "two").unwrap();
     });
     assert_eq!(text.position(), "book.xlsx[S]!C2");
-    assert!(text.to_string().contains("`two` is not a valid value for `n`"), "{text}");
+    assert!(
+        text.to_string()
+            .contains("`two` is not a valid value for `n`"),
+        "{text}"
+    );
     assert!(text.to_string().contains(" C2 | two\n    | ^^^"), "{text}");
 
     // A case error (a value that parses but is not allowed) is not a file error.
@@ -344,7 +376,13 @@ fn header_and_solver_errors_name_the_cell() {
         ws.write_string(1, 1, "parachute.nope").unwrap();
     });
     assert_eq!(unknown_solver.position(), "book.xlsx[S]!B2");
-    assert!(unknown_solver.help.as_deref().unwrap().contains("parachute.linear"));
+    assert!(
+        unknown_solver
+            .help
+            .as_deref()
+            .unwrap()
+            .contains("parachute.linear")
+    );
     let duplicate = error_for(|ws| {
         ws.write_string(2, 0, "a").unwrap();
         ws.write_string(2, 1, "parachute.linear").unwrap();
@@ -352,7 +390,10 @@ fn header_and_solver_errors_name_the_cell() {
         ws.write_number(2, 3, 1.0).unwrap();
     });
     assert_eq!(duplicate.position(), "book.xlsx[S]!A3");
-    assert!(duplicate.message.contains("duplicate case id `a`"), "{duplicate}");
+    assert!(
+        duplicate.message.contains("duplicate case id `a`"),
+        "{duplicate}"
+    );
     // A stray cell right of the table makes a column without a name.
     let stray = error_for(|ws| {
         ws.write_number(5, 7, 1.0).unwrap();
@@ -448,7 +489,10 @@ fn sheets_without_a_matrix_are_skipped_and_hostile_names_stay_inside_the_report(
     assert_eq!(folders, ["b._b_..CON__x___"]);
     let index = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert!(index.contains("b.xlsx[Notes]") && index.contains("b.xlsx[Empty]"));
-    assert!(index.contains("&lt;b&gt;..CON"), "the sheet name is escaped");
+    assert!(
+        index.contains("&lt;b&gt;..CON"),
+        "the sheet name is escaped"
+    );
     assert!(!index.contains("<b>..CON"));
 }
 
@@ -524,7 +568,10 @@ fn check_and_run_report_workbook_errors_with_sheet_and_cell() {
     let t = tempfile::tempdir().unwrap();
     let bytes = book_bytes(|wb| {
         let ws = wb.add_worksheet().set_name("Fig 3").unwrap();
-        csv_to_sheet(ws, "case,solver,n,tf_T\na,parachute.linear,2,1\nb,parachute.linear,x,1\n");
+        csv_to_sheet(
+            ws,
+            "case,solver,n,tf_T\na,parachute.linear,2,1\nb,parachute.linear,x,1\n",
+        );
     });
     std::fs::write(t.path().join("matrices.xlsx"), bytes).unwrap();
     for cmd in ["check", "run"] {
@@ -548,7 +595,10 @@ fn fixture_sources() {
     std::fs::write(dir.join("libreoffice.xlsx"), book_bytes(every_cell_type)).unwrap();
     let merged = book_bytes(|wb| {
         let ws = wb.add_worksheet().set_name("S").unwrap();
-        csv_to_sheet(ws, "case,solver,n,tf_T\na,parachute.linear,2,1\nb,parachute.linear,2,1\n");
+        csv_to_sheet(
+            ws,
+            "case,solver,n,tf_T\na,parachute.linear,2,1\nb,parachute.linear,2,1\n",
+        );
         ws.merge_range(1, 2, 2, 2, "", &rust_xlsxwriter::Format::new())
             .unwrap();
         ws.write_number(1, 2, 2.0).unwrap();

@@ -147,8 +147,15 @@ mod tests {
     #[test]
     fn detection_needs_semicolons_and_no_comma_in_the_header() {
         let d = of("# title: x\ncase;solver;n\na;b;1,5\n").unwrap();
-        assert_eq!((d.delimiter, d.decimal_comma, d.detected), (b';', true, true));
-        assert!(d.describe().unwrap().contains("the header line holds semicolons"));
+        assert_eq!(
+            (d.delimiter, d.decimal_comma, d.detected),
+            (b';', true, true)
+        );
+        assert!(
+            d.describe()
+                .unwrap()
+                .contains("the header line holds semicolons")
+        );
         assert_eq!(of("case,solver,n\n").unwrap(), Dialect::default());
         assert_eq!(of("case,solver;x,n\n").unwrap(), Dialect::default());
         assert_eq!(Dialect::default().describe(), None);
@@ -157,14 +164,20 @@ mod tests {
     #[test]
     fn directives_override_detection() {
         let d = of("# delimiter: ;\ncase;solver\n").unwrap();
-        assert_eq!((d.delimiter, d.decimal_comma, d.detected), (b';', false, false));
+        assert_eq!(
+            (d.delimiter, d.decimal_comma, d.detected),
+            (b';', false, false)
+        );
         let d = of("# decimal: .\ncase;solver\n").unwrap();
         assert_eq!((d.delimiter, d.decimal_comma), (b';', false));
         let d = of("# delimiter: tab\n# decimal: ,\ncase\tsolver\n").unwrap();
         assert_eq!((d.delimiter, d.decimal_comma), (b'\t', true));
         let e = of("# title: t\n# delimiter: semicolon\ncase;solver\n").unwrap_err();
         assert_eq!(e.line, 2);
-        assert_eq!(of("# t: x\n# decimal: ,\ncase,solver\n").unwrap_err().line, 2);
+        assert_eq!(
+            of("# t: x\n# decimal: ,\ncase,solver\n").unwrap_err().line,
+            2
+        );
         assert!(of("# decimal: comma\ncase;solver\n").is_err());
     }
 }

@@ -36,11 +36,12 @@ pub struct Location {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FileError {
     pub file: PathBuf,
-    /// The worksheet, when the file is a workbook.
-    pub sheet: Option<String>,
+    /// The worksheet, when the file is a workbook (boxed: errors travel in
+    /// `Result`s, so they are kept small).
+    pub sheet: Option<Box<String>>,
     pub location: Option<Location>,
     pub message: String,
-    pub help: Option<String>,
+    pub help: Option<Box<str>>,
 }
 
 impl FileError {
@@ -60,13 +61,13 @@ impl FileError {
     }
 
     pub fn help(mut self, help: impl Into<String>) -> Self {
-        self.help = Some(help.into());
+        self.help = Some(help.into().into_boxed_str());
         self
     }
 
     /// The error is about worksheet `sheet` of a workbook.
     pub fn in_sheet(mut self, sheet: &str) -> Self {
-        self.sheet = Some(sheet.to_string());
+        self.sheet = Some(Box::new(sheet.to_string()));
         self
     }
 
@@ -255,7 +256,9 @@ mod tests {
             });
         assert_eq!(row.position(), "m.ods[S]!9:9");
         assert_eq!(
-            FileError::new(Path::new("m.ods"), "x").in_sheet("S").position(),
+            FileError::new(Path::new("m.ods"), "x")
+                .in_sheet("S")
+                .position(),
             "m.ods[S]"
         );
     }

@@ -36,8 +36,8 @@ use dialect::Dialect;
 use directives::Directives;
 pub use error::{FileError, Location};
 use record::{Field, Record};
-use std::borrow::Cow;
 use sha2::{Digest, Sha256};
+use std::borrow::Cow;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -623,7 +623,9 @@ impl<'a> Parser<'a> {
                         self.limits.max_cell_bytes
                     ),
                 )
-                .help("a cell holds one value or a sweep; check the file is the matrix you meant"));
+                .help(
+                    "a cell holds one value or a sweep; check the file is the matrix you meant",
+                ));
         }
         if (0..record.len()).all(|i| record.field(i).is_blank()) {
             return Ok(());
@@ -1066,11 +1068,7 @@ impl<'a> Parser<'a> {
                 .cell_error(
                     line,
                     col,
-                    format!(
-                        "`{}` holds {}",
-                        self.header[col].name,
-                        other.describe()
-                    ),
+                    format!("`{}` holds {}", self.header[col].name, other.describe()),
                 )
                 .help(if self.header[col].name == "case" {
                     "a case id is text or a number, e.g. `fig3`"
@@ -1089,7 +1087,9 @@ impl<'a> Parser<'a> {
         line: u64,
         col: usize,
     ) -> Result<Cow<'c, str>, FileError> {
-        if !self.dialect.decimal_comma || !matches!(spec.kind, ParamKind::Number(_) | ParamKind::Integer) {
+        if !self.dialect.decimal_comma
+            || !matches!(spec.kind, ParamKind::Number(_) | ParamKind::Integer)
+        {
             return Ok(Cow::Borrowed(cell));
         }
         if cell.contains('.') {
@@ -1164,9 +1164,13 @@ impl<'a> Parser<'a> {
                 self.typed(&sweep::Item::Text(fmt_num(*v)), spec, conversion, line, col)
             }
             (Field::Bool(b), ParamKind::Bool) => Ok((Some(Value::Bool(*b)), None)),
-            (Field::Text(t), _) => {
-                self.typed(&sweep::Item::Text(t.to_string()), spec, conversion, line, col)
-            }
+            (Field::Text(t), _) => self.typed(
+                &sweep::Item::Text(t.to_string()),
+                spec,
+                conversion,
+                line,
+                col,
+            ),
             (other, kind) => {
                 let accepted = match kind {
                     ParamKind::Number(dim) => format!(

@@ -48,6 +48,7 @@ impl Field<'_> {
 }
 
 /// One row of cells.
+#[allow(clippy::len_without_is_empty)]
 pub trait Record {
     /// Number of cells (fields).
     fn len(&self) -> usize;

@@ -158,7 +158,9 @@ fn starts_with_hash(d: &Data) -> Option<&str> {
     }
 }
 
-/// The opened workbook, by format.
+/// The opened workbook, by format (one per file: the size difference of
+/// the readers does not matter).
+#[allow(clippy::large_enum_variant)]
 enum Book {
     Xlsx(Xlsx<Cursor<Vec<u8>>>),
     Ods(Ods<Cursor<Vec<u8>>>),
@@ -217,7 +219,11 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
     let ods = path
         .extension()
         .is_some_and(|x| x.eq_ignore_ascii_case("ods"));
-    let spans = if ods { ods_merged_sheets(&bytes) } else { Vec::new() };
+    let spans = if ods {
+        ods_merged_sheets(&bytes)
+    } else {
+        Vec::new()
+    };
     let unreadable = |e: String| {
         FileError::new(path, format!("cannot read the workbook: {e}")).help(
             "save it from Excel or LibreOffice as .xlsx or .ods (or export each sheet as CSV UTF-8)",
@@ -236,12 +242,14 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
             skipped.push(sheet);
             continue;
         }
-        let range = book.range(&sheet).map_err(|e| unreadable(e).in_sheet(&sheet))?;
+        let range = book
+            .range(&sheet)
+            .map_err(|e| unreadable(e).in_sheet(&sheet))?;
         let Some(layout) = layout(&range) else {
             skipped.push(sheet);
             continue;
         };
-        if spans.iter().any(|s| *s == sheet) {
+        if spans.contains(&sheet) {
             return Err(FileError::new(path, "the sheet has merged cells")
                 .in_sheet(&sheet)
                 .help("unmerge them (Format › Merge and Unmerge Cells › Unmerge) and fill each cell: a merged cell's value belongs to its first cell only"));
@@ -265,12 +273,14 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
             }
         }
         if layout.has_empty {
-            let formulas = book.formulas(&sheet).map_err(|e| unreadable(e).in_sheet(&sheet))?;
+            let formulas = book
+                .formulas(&sheet)
+                .map_err(|e| unreadable(e).in_sheet(&sheet))?;
             check_cached_values(path, &sheet, &range, &formulas)?;
         }
-        let m = parse_sheet(path, &stem, &sheet, range, layout, &sha256, limits)
-            .map_err(|mut e| {
-                e.sheet.get_or_insert(sheet.clone());
+        let m =
+            parse_sheet(path, &stem, &sheet, range, layout, &sha256, limits).map_err(|mut e| {
+                e.sheet.get_or_insert_with(|| Box::new(sheet.clone()));
                 e
             })?;
         let folder = crate::run::report_name(&m.name).to_ascii_lowercase();
@@ -471,13 +481,16 @@ fn ods_merged_sheets(bytes: &[u8]) -> Vec<String> {
         let Some(name) = attribute(body, "table:name") else {
             continue;
         };
-        let merged = ["table:number-columns-spanned=\"", "table:number-rows-spanned=\""]
-            .iter()
-            .any(|a| {
-                body.split(a)
-                    .skip(1)
-                    .any(|rest| rest.split('"').next().is_some_and(|n| n != "1"))
-            });
+        let merged = [
+            "table:number-columns-spanned=\"",
+            "table:number-rows-spanned=\"",
+        ]
+        .iter()
+        .any(|a| {
+            body.split(a)
+                .skip(1)
+                .any(|rest| rest.split('"').next().is_some_and(|n| n != "1"))
+        });
         if merged {
             out.push(name);
         }
