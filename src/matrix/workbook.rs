@@ -224,6 +224,9 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
     } else {
         Vec::new()
     };
+    // calamine finds merged regions by parsing a sheet's XML once more (as
+    // long as reading its cells): look for them only when some sheet has any.
+    let xlsx_merges = !ods && xlsx_has_merged_cells(&bytes);
     let unreadable = |e: String| {
         FileError::new(path, format!("cannot read the workbook: {e}")).help(
             "save it from Excel or LibreOffice as .xlsx or .ods (or export each sheet as CSV UTF-8)",
@@ -254,7 +257,9 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
                 .in_sheet(&sheet)
                 .help("unmerge them (Format › Merge and Unmerge Cells › Unmerge) and fill each cell: a merged cell's value belongs to its first cell only"));
         }
-        if let Book::Xlsx(x) = &mut book {
+        if let Book::Xlsx(x) = &mut book
+            && xlsx_merges
+        {
             let merged = x
                 .merge_cells_by_sheet_name(&sheet)
                 .map_err(|e| unreadable(e.to_string()).in_sheet(&sheet))?;
@@ -456,6 +461,37 @@ fn parse_sheet(
         columns,
         origin,
     ))
+}
+
+/// True when some worksheet of an .xlsx/.xlsm file has a `<mergeCell>`
+/// element (a byte search of the decompressed XML, several times faster than
+/// calamine's XML parse of it). Unreadable entries count as having merges, so
+/// calamine then looks properly.
+fn xlsx_has_merged_cells(bytes: &[u8]) -> bool {
+    use std::io::Read;
+    let Ok(mut zip) = zip::ZipArchive::new(Cursor::new(bytes)) else {
+        return true;
+    };
+    let mut xml = Vec::new();
+    for i in 0..zip.len() {
+        let Ok(mut f) = zip.by_index(i) else {
+            return true;
+        };
+        let is_sheet = f
+            .name()
+            .is_ok_and(|n| n.starts_with("xl/worksheets/") && n.ends_with(".xml"));
+        if !is_sheet {
+            continue;
+        }
+        xml.clear();
+        if f.read_to_end(&mut xml).is_err() {
+            return true;
+        }
+        if xml.windows(10).any(|w| w == b"<mergeCell") {
+            return true;
+        }
+    }
+    false
 }
 
 /// Sheets of an .ods file with merged cells (`table:number-columns-spanned`
