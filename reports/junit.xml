@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<testsuites name="casebook" tests="1961" failures="0" errors="0" skipped="5">
+<testsuites name="casebook" tests="1969" failures="0" errors="0" skipped="5">
   <testsuite name="claims" tests="17" failures="0" errors="0" skipped="5">
     <testcase classname="claims" name="parachute.M_between_1_and_2"></testcase>
     <testcase classname="claims" name="parachute.M_decreases_with_tf_T"></testcase>
@@ -8,11 +8,11 @@
     <testcase classname="claims" name="parachute.M_approx_large_tf_T"></testcase>
     <testcase classname="claims" name="boom.erratum_sigma_Tav4"></testcase>
     <testcase classname="claims" name="boom.erratum_sigma_Tav3"></testcase>
-    <testcase classname="claims" name="boom.erratum_T_av"><skipped message="info: boom_erratum/example.1.1 (sigma = codata): 607.6356073333657 °R; boom_erratum/example.2.1 (sigma = handbook_1960s): 607.4844756483869 °R"/></testcase>
+    <testcase classname="claims" name="boom.erratum_T_av"><skipped message="info: boom_erratum/example.1.1 (sigma = codata): 607.6356073333657 °R; boom_erratum/example.2.1 (sigma = handbook_1960s): 607.4844756483869 °R; notes_workbook.Boom erratum/example.1.1 (sigma = codata): 607.6356073333657 °R; notes_workbook.Boom erratum/example.2.1 (sigma = handbook_1960s): 607.4844756483869 °R"/></testcase>
     <testcase classname="claims" name="parachute.two_body.opening_load_amplified"></testcase>
     <testcase classname="claims" name="parachute.two_body.less_damping_at_altitude"></testcase>
     <testcase classname="claims" name="parachute.two_body.low_altitude_dies_out"></testcase>
-    <testcase classname="claims" name="parachute.two_body.noteworthy_above_80kft"><skipped message="info: 16 cases at or above 80,000 ft; the most damped, parachute_damping_altitude/sweep.17 (80000 ft), has decrement 0.328: the oscillation takes 2.1 cycles to halve"/></testcase>
+    <testcase classname="claims" name="parachute.two_body.noteworthy_above_80kft"><skipped message="info: 17 cases at or above 80,000 ft; the most damped, parachute_damping_altitude/sweep.17 (80000 ft), has decrement 0.328: the oscillation takes 2.1 cycles to halve"/></testcase>
     <testcase classname="claims" name="heating.spalding_chi_nearly_lowest"></testcase>
     <testcase classname="claims" name="heating.spread_exceeds_200F"></testcase>
     <testcase classname="claims" name="heating.v_peak_near_17500fps"><skipped message="info: 214 cases: V_peak 15142 to 19387 ft/s (mean 18094, -13.5 % to +10.8 % of 17,500); 11 outside ±10 %"/></testcase>
@@ -944,6 +944,18 @@
     <testcase classname="heating_radiation_equilibrium" name="white_christoph.39" file="inputs/heating_radiation_equilibrium.csv" line="12"/>
     <testcase classname="heating_radiation_equilibrium" name="white_christoph.40" file="inputs/heating_radiation_equilibrium.csv" line="12"/>
     <testcase classname="heating_radiation_equilibrium" name="white_christoph.41" file="inputs/heating_radiation_equilibrium.csv" line="12"/>
+  </testsuite>
+  <testsuite name="notes_workbook.Fig 3" tests="2" failures="0" errors="0" skipped="0">
+    <testcase classname="notes_workbook.Fig 3" name="fig3.1" file="inputs/notes_workbook.xlsx" line="7"/>
+    <testcase classname="notes_workbook.Fig 3" name="fig3.2" file="inputs/notes_workbook.xlsx" line="7"/>
+  </testsuite>
+  <testsuite name="notes_workbook.Boom erratum" tests="6" failures="0" errors="0" skipped="0">
+    <testcase classname="notes_workbook.Boom erratum" name="example.1.1" file="inputs/notes_workbook.xlsx" line="7"/>
+    <testcase classname="notes_workbook.Boom erratum" name="example.1.2" file="inputs/notes_workbook.xlsx" line="7"/>
+    <testcase classname="notes_workbook.Boom erratum" name="example.1.3" file="inputs/notes_workbook.xlsx" line="7"/>
+    <testcase classname="notes_workbook.Boom erratum" name="example.2.1" file="inputs/notes_workbook.xlsx" line="7"/>
+    <testcase classname="notes_workbook.Boom erratum" name="example.2.2" file="inputs/notes_workbook.xlsx" line="7"/>
+    <testcase classname="notes_workbook.Boom erratum" name="example.2.3" file="inputs/notes_workbook.xlsx" line="7"/>
   </testsuite>
   <testsuite name="parachute_damping_altitude" tests="31" failures="0" errors="0" skipped="0">
     <testcase classname="parachute_damping_altitude" name="sweep.01" file="inputs/parachute_damping_altitude.csv" line="8"/>
