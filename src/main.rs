@@ -307,7 +307,7 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
     }
     for m in &matrices {
         for w in &m.warnings {
-            eprintln!("warning: {}: {w}", m.path.display());
+            eprintln!("warning: {}: {w}", m.source_name());
         }
     }
     if let Some(spec) = args.shard {
@@ -475,7 +475,7 @@ fn check_command(paths: &[PathBuf], limits: &Limits) -> u8 {
         case_errors += bad;
         println!(
             "{}: {} cases{}",
-            m.path.display(),
+            m.source_name(),
             m.cases.len(),
             if bad > 0 {
                 format!(", {bad} with invalid values")

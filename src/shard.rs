@@ -223,6 +223,7 @@ pub fn write_shard(
                 .iter()
                 .map(|p| InputFile {
                     file: display_path(&p.matrix.path),
+                    sheet: p.matrix.origin.sheet.clone(),
                     sha256: p.matrix.sha256.clone(),
                 })
                 .collect(),

@@ -32,6 +32,10 @@ pub struct ManifestOptions {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct InputFile {
     pub file: String,
+    /// The worksheet, for a matrix read from a workbook (each sheet is listed
+    /// with the workbook's hash); absent for a CSV file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sheet: Option<String>,
     pub sha256: String,
 }
 

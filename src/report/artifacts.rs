@@ -23,6 +23,7 @@ pub fn manifest(run: &Run, generated: Option<&str>) -> String {
             .iter()
             .map(|m| InputFile {
                 file: display_path(&m.matrix.path),
+                sheet: m.matrix.origin.sheet.clone(),
                 sha256: m.matrix.sha256.clone(),
             })
             .collect(),
