@@ -172,6 +172,26 @@ struct RunArgs {
     /// Print nothing but errors.
     #[arg(short, long)]
     quiet: bool,
+    /// Units the pages and charts show where no `# units:` directive chooses:
+    /// `si`, or `us` (US customary: ft, ft/s, lbf, slug, lbf/ft², °F, Btu/(hr ft²) …).
+    /// results.csv and results.json stay in SI.
+    #[arg(long, value_enum, default_value_t = UnitsArg::Si)]
+    units: UnitsArg,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum UnitsArg {
+    Si,
+    Us,
+}
+
+impl From<UnitsArg> for casebook::report::display::UnitSystem {
+    fn from(u: UnitsArg) -> Self {
+        match u {
+            UnitsArg::Si => Self::Si,
+            UnitsArg::Us => Self::Us,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -278,6 +298,7 @@ fn run_command(args: RunArgs) -> u8 {
     let options = RunOptions {
         strict: args.report.strict,
         keep_going: args.keep_going,
+        units: args.units.into(),
     };
     let result = run::solve_all(matrices, errors, options, &tick);
     if let Some(b) = &bar {
@@ -354,6 +375,7 @@ fn shard_command(
     let options = RunOptions {
         strict: args.report.strict,
         keep_going: args.keep_going,
+        units: args.units.into(),
     };
     let parts = casebook::shard::solve_shard(matrices, shard, &|_| {});
     if let Err(e) = casebook::shard::write_shard(

@@ -10,6 +10,9 @@ use std::path::{Path, PathBuf};
 pub struct RunOptions {
     pub strict: bool,
     pub keep_going: bool,
+    /// The display-unit preset of the pages and charts (`--units`); results
+    /// files stay in reporting units whatever it is.
+    pub units: crate::report::display::UnitSystem,
 }
 
 /// Everything a run produced, ready to be written as a report.

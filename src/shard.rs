@@ -109,6 +109,9 @@ struct ShardManifest {
     casebook_version: String,
     shard: String,
     keep_going: bool,
+    /// The `--units` preset (older shards without it were SI).
+    #[serde(default)]
+    units: crate::report::display::UnitSystem,
     /// Every matrix file of the run, in run order (readable or not).
     files: Vec<String>,
     inputs: Vec<InputFile>,
@@ -156,6 +159,7 @@ pub fn write_shard(
             casebook_version: env!("CARGO_PKG_VERSION").into(),
             shard: shard.to_string(),
             keep_going: options.keep_going,
+            units: options.units,
             files: files.iter().map(|f| display_path(f)).collect(),
             inputs: parts
                 .iter()
@@ -285,7 +289,11 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
     };
     let n = first_shard.n;
     for (d, s, m) in &manifests {
-        if s.n != n || m.files != first.files || m.keep_going != first.keep_going {
+        if s.n != n
+            || m.files != first.files
+            || m.keep_going != first.keep_going
+            || m.units != first.units
+        {
             return Err(MergeError::Shard {
                 path: d.clone(),
                 message: format!(
@@ -396,6 +404,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
         options: RunOptions {
             strict: false,
             keep_going: first.keep_going,
+            units: first.units,
         },
     })
 }

@@ -238,6 +238,12 @@ pub trait Solver: Send + Sync {
     fn series(&self) -> &'static [&'static str] {
         &[]
     }
+    /// Names of outputs reported in a temperature unit that are differences
+    /// (intervals), not absolute temperatures: shown in °R, never °F, under
+    /// `run --units us` (none by default).
+    fn temperature_differences(&self) -> &'static [&'static str] {
+        &[]
+    }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError>;
 }
 

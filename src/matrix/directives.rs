@@ -6,16 +6,23 @@
 //! # chart: Load amplification | x=tf_T | y=M,M_approx | by=n | dashed=M_approx | log=x
 //! # include: parachute-table1
 //! # columns: n, tf_T, M                 ← columns of the HTML table (the CSV has all)
+//! # units: altitude:ft, T_peak:degF     ← display units on pages and charts
 //! ```
+//!
+//! Names are only recorded here, with their positions ([`NameAt`]);
+//! [`super::references`] checks them against the solvers' declarations once
+//! the matrix's solvers are known.
 //!
 //! Lines starting with `#` whose key is not one of these are comments.
 //! Chart options: `x=COL` and `y=COL[,COL…]` (inputs or outputs), `by=COL`
 //! (one curve per distinct value), `dashed=COL[,COL…]`, `log=x|y|xy`,
 //! `series=NAME` (plot a series the solver returns, one curve per case, e.g. a
 //! force history; `by=COL` then labels the curves by that column),
-//! `xrange=LOW..HIGH`, `yrange=LOW..HIGH`, `xlabel=…`, `ylabel=…`, `xmark=X[,X…]`, `unit=COL:UNIT[,COL:UNIT…]` (chart
-//! these columns in another unit, e.g. `unit=altitude:ft`)
-//! (dashed vertical reference lines). The first option without `=` is the chart title.
+//! `xrange=LOW..HIGH`, `yrange=LOW..HIGH`, `xlabel=…`, `ylabel=…`,
+//! `xmark=X[,X…]` (dashed vertical reference lines, in the x axis's unit),
+//! `unit=COL:UNIT[,COL:UNIT…]` (chart these columns in this unit, e.g.
+//! `unit=altitude:ft`), `label=VALUE:NAME[,…]` (legend names of `by` values).
+//! The first option without `=` is the chart title.
 
 /// A chart requested by a `# chart:` line.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -41,8 +48,41 @@ pub struct ChartSpec {
     /// Units to chart columns in (`unit=altitude:ft,V_peak:ft/s`), instead of
     /// the columns' reporting units.
     pub units: Vec<(String, String)>,
+    /// Legend names for curves, keyed by the `by` value as the legend would
+    /// print it (`label=107:BeCu,16.2:AISI 304`, `label=van_driest_ii:Van Driest II`).
+    pub labels: Vec<(String, String)>,
     /// 1-based line of the directive, for error messages.
     pub line: u64,
+    /// Every column, series and unit the chart names, with its position, so
+    /// that reading the matrix can check them against the solvers' declarations.
+    pub refs: Vec<NameAt>,
+}
+
+/// What a name in a directive refers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NameKind {
+    /// An input or output column.
+    Column,
+    /// A series a solver returns (`series=NAME`).
+    Series,
+    /// A unit for the column named just before it (`unit=COL:UNIT`, `# units:`).
+    Unit,
+}
+
+/// A name written in a directive and where: 1-based line and character column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NameAt {
+    pub name: String,
+    pub kind: NameKind,
+    pub line: u64,
+    pub column: usize,
+}
+
+/// One `COL:UNIT` entry of a `# units:` directive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnitChoice {
+    pub column: String,
+    pub unit: String,
 }
 
 /// Everything the directives of one matrix say.
@@ -54,6 +94,10 @@ pub struct Directives {
     pub includes: Vec<String>,
     /// Columns of the HTML results table (`# columns: n, tf_T, M`).
     pub columns: Option<Vec<String>>,
+    /// Display units chosen for columns (`# units: altitude:ft, T_peak:degF`).
+    pub units: Vec<UnitChoice>,
+    /// Names the `# units:` and `# columns:` directives refer to, with positions.
+    pub refs: Vec<NameAt>,
 }
 
 /// Built-in page fragments a matrix may `# include:`.
@@ -70,11 +114,22 @@ pub const INCLUDES: &[&str] = &[
 /// Parse one directive line (without the leading `#`). `Ok(false)` means the
 /// line is a plain comment.
 pub fn parse_line(d: &mut Directives, text: &str, line: u64) -> Result<bool, String> {
-    let text = text.trim();
+    parse_line_at(d, text, line, 1)
+}
+
+/// [`parse_line`] for directive text that starts at character column `base`
+/// (1-based) of its line, so recorded positions are columns of the line.
+pub fn parse_line_at(
+    d: &mut Directives,
+    text: &str,
+    line: u64,
+    base: usize,
+) -> Result<bool, String> {
     let Some((key, value)) = text.split_once(':') else {
         return Ok(false);
     };
     let value = value.trim();
+    let at = Pos { text, line, base };
     match key.trim() {
         "title" => d.title = Some(value.to_string()),
         "description" => d.description.push(value.to_string()),
@@ -87,11 +142,70 @@ pub fn parse_line(d: &mut Directives, text: &str, line: u64) -> Result<bool, Str
             }
             d.includes.push(value.to_string());
         }
-        "chart" => d.charts.push(parse_chart(value, line)?),
-        "columns" => d.columns = Some(list(value)),
+        "chart" => d.charts.push(parse_chart(value, at)?),
+        "columns" => {
+            let names = list(value);
+            for n in split_list(value) {
+                d.refs.push(at.name(n, NameKind::Column));
+            }
+            d.columns = Some(names);
+        }
+        "units" => {
+            for (col, unit) in unit_pairs(value, "# units:")? {
+                d.refs.push(at.name(col, NameKind::Column));
+                d.refs.push(at.name(unit, NameKind::Unit));
+                d.units.push(UnitChoice {
+                    column: col.to_string(),
+                    unit: unit.to_string(),
+                });
+            }
+        }
         _ => return Ok(false),
     }
     Ok(true)
+}
+
+/// Positions inside one directive's text.
+#[derive(Clone, Copy)]
+struct Pos<'t> {
+    text: &'t str,
+    line: u64,
+    base: usize,
+}
+
+impl Pos<'_> {
+    /// `part` must be a sub-slice of `text`.
+    fn name(&self, part: &str, kind: NameKind) -> NameAt {
+        let offset = (part.as_ptr() as usize).saturating_sub(self.text.as_ptr() as usize);
+        let offset = offset.min(self.text.len());
+        NameAt {
+            name: part.to_string(),
+            kind,
+            line: self.line,
+            column: self.base + self.text[..offset].chars().count(),
+        }
+    }
+}
+
+/// The trimmed, non-empty items of a comma list, as sub-slices.
+fn split_list(v: &str) -> impl Iterator<Item = &str> {
+    v.split(',').map(str::trim).filter(|s| !s.is_empty())
+}
+
+/// `COL:UNIT[, COL:UNIT…]` as trimmed sub-slices.
+fn unit_pairs<'v>(v: &'v str, what: &str) -> Result<Vec<(&'v str, &'v str)>, String> {
+    split_list(v)
+        .map(|item| {
+            item.split_once(':')
+                .map(|(c, u)| (c.trim(), u.trim()))
+                .filter(|(c, u)| !c.is_empty() && !u.is_empty())
+                .ok_or_else(|| {
+                    format!(
+                        "{what} `{item}`: expected COLUMN:UNIT[, COLUMN:UNIT…], e.g. altitude:ft"
+                    )
+                })
+        })
+        .collect()
 }
 
 fn list(v: &str) -> Vec<String> {
@@ -115,11 +229,12 @@ fn parse_range(v: &str) -> Result<(f64, f64), String> {
     }
 }
 
-fn parse_chart(value: &str, line: u64) -> Result<ChartSpec, String> {
+fn parse_chart(value: &str, at: Pos<'_>) -> Result<ChartSpec, String> {
     let mut c = ChartSpec {
-        line,
+        line: at.line,
         ..ChartSpec::default()
     };
+    let mut refs = Vec::new();
     for (i, part) in value.split('|').map(str::trim).enumerate() {
         match part.split_once('=') {
             None if i == 0 => c.title = part.to_string(),
@@ -130,12 +245,32 @@ fn parse_chart(value: &str, line: u64) -> Result<ChartSpec, String> {
             }
             Some((k, v)) => {
                 let v = v.trim();
+                let mut columns = |v| {
+                    for n in split_list(v) {
+                        refs.push(at.name(n, NameKind::Column));
+                    }
+                };
                 match k.trim() {
-                    "x" => c.x = v.to_string(),
-                    "series" => c.series = Some(v.to_string()),
-                    "y" => c.y = list(v),
-                    "by" => c.by = Some(v.to_string()),
-                    "dashed" => c.dashed = list(v),
+                    "x" => {
+                        columns(v);
+                        c.x = v.to_string();
+                    }
+                    "series" => {
+                        refs.push(at.name(v, NameKind::Series));
+                        c.series = Some(v.to_string());
+                    }
+                    "y" => {
+                        columns(v);
+                        c.y = list(v);
+                    }
+                    "by" => {
+                        columns(v);
+                        c.by = Some(v.to_string());
+                    }
+                    "dashed" => {
+                        columns(v);
+                        c.dashed = list(v);
+                    }
                     "log" => match v {
                         "x" => c.log_x = true,
                         "y" => c.log_y = true,
@@ -145,13 +280,24 @@ fn parse_chart(value: &str, line: u64) -> Result<ChartSpec, String> {
                     "xrange" => c.x_range = Some(parse_range(v)?),
                     "yrange" => c.y_range = Some(parse_range(v)?),
                     "xlabel" => c.x_label = Some(v.to_string()),
+                    "ylabel" => c.y_label = Some(v.to_string()),
                     "unit" => {
-                        for item in v.split(',').map(str::trim).filter(|i| !i.is_empty()) {
-                            let (col, unit) = item.split_once(':').ok_or_else(|| {
-                                format!("chart option unit={v}: expected COLUMN:UNIT[,COLUMN:UNIT], e.g. unit=altitude:ft")
-                            })?;
-                            c.units
-                                .push((col.trim().to_string(), unit.trim().to_string()));
+                        for (col, unit) in unit_pairs(v, "chart option unit=")? {
+                            refs.push(at.name(col, NameKind::Column));
+                            refs.push(at.name(unit, NameKind::Unit));
+                            c.units.push((col.to_string(), unit.to_string()));
+                        }
+                    }
+                    "label" => {
+                        for item in split_list(v) {
+                            let (key, name) = item
+                                .split_once(':')
+                                .map(|(a, b)| (a.trim(), b.trim()))
+                                .filter(|(a, b)| !a.is_empty() && !b.is_empty())
+                                .ok_or_else(|| {
+                                    format!("chart option label=`{item}`: expected VALUE:NAME[, VALUE:NAME…], e.g. label=107:BeCu")
+                                })?;
+                            c.labels.push((key.to_string(), name.to_string()));
                         }
                     }
                     "xmark" => {
@@ -168,10 +314,10 @@ fn parse_chart(value: &str, line: u64) -> Result<ChartSpec, String> {
                             c.x_marks.push(x);
                         }
                     }
-                    "ylabel" => c.y_label = Some(v.to_string()),
                     other => {
                         return Err(format!(
-                            "unknown chart option `{other}`; accepted: x, y, series, by, dashed, log, xrange, yrange, xlabel, ylabel, xmark, unit, xmark"
+                            "unknown chart option `{other}`; accepted: {}",
+                            CHART_OPTIONS.join(", ")
                         ));
                     }
                 }
@@ -181,8 +327,15 @@ fn parse_chart(value: &str, line: u64) -> Result<ChartSpec, String> {
     if c.series.is_none() && (c.x.is_empty() || c.y.is_empty()) {
         return Err("a chart needs x=COLUMN and y=COLUMN[,COLUMN…], or series=NAME".into());
     }
+    c.refs = refs;
     Ok(c)
 }
+
+/// Every chart option key.
+pub const CHART_OPTIONS: &[&str] = &[
+    "x", "y", "series", "by", "dashed", "log", "xrange", "yrange", "xlabel", "ylabel", "xmark",
+    "unit", "label",
+];
 
 #[cfg(test)]
 mod tests {

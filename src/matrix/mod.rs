@@ -25,6 +25,7 @@
 
 pub mod directives;
 pub mod error;
+pub mod references;
 pub mod sweep;
 
 use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, Solver, Value};
@@ -165,16 +166,27 @@ pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileE
         },
     );
     let columns = parsed?;
-    Ok(Matrix {
+    let matrix = Matrix {
         name,
         path: path.to_path_buf(),
         sha256,
-        directives: parser.directives,
-        warnings: parser.warnings,
-        solvers: parser.solvers,
+        directives: std::mem::take(&mut parser.directives),
+        warnings: std::mem::take(&mut parser.warnings),
+        solvers: std::mem::take(&mut parser.solvers),
         columns,
-        cases: parser.cases,
-    })
+        cases: std::mem::take(&mut parser.cases),
+    };
+    if let Err(p) = references::check(&matrix) {
+        return Err(FileError::new(path, p.message)
+            .at(Location {
+                line: p.at.line,
+                column: p.at.column,
+                source_line: parser.source_line(p.at.line).to_string(),
+                width: p.at.name.chars().count().max(1),
+            })
+            .help(p.help));
+    }
+    Ok(matrix)
 }
 
 fn hex(bytes: &[u8]) -> String {
@@ -408,7 +420,9 @@ impl<'a> Parser<'a> {
                 break;
             };
             let n = i as u64 + 1;
-            if let Err(msg) = directives::parse_line(&mut self.directives, rest, n) {
+            // Character column of `rest` in the line: the indent and the `#`.
+            let base = line.chars().count() - rest.chars().count() + 1;
+            if let Err(msg) = directives::parse_line_at(&mut self.directives, rest, n, base) {
                 return Err(self.line_error(n, format!("bad directive: {msg}")));
             }
         }

@@ -22,8 +22,9 @@ pub fn manifest(run: &Run, generated: Option<&str>) -> String {
     // give the same bytes (and `--jobs` never changes anything).
     let _ = write!(
         s,
-        "  \"options\": {{\"keep_going\": {}}},\n  \"inputs\": [",
-        run.options.keep_going
+        "  \"options\": {{\"keep_going\": {}, \"units\": \"{}\"}},\n  \"inputs\": [",
+        run.options.keep_going,
+        run.options.units.as_str()
     );
     for (i, m) in run.matrices.iter().enumerate() {
         let _ = write!(

@@ -7,6 +7,7 @@
 use crate::batch::MatrixResults;
 use crate::matrix::directives::ChartSpec;
 use crate::matrix::fmt_num;
+use crate::report::display::{Display, DisplayUnits};
 use crate::units::Conversion;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
@@ -71,49 +72,35 @@ fn column_unit(r: &MatrixResults, column: &str) -> Option<(&'static str, Convers
     Some((o.unit, o.conversion, exps))
 }
 
-/// How a column's values are charted: in its reporting unit, or in the unit a
-/// `unit=COL:UNIT` option asks for.
+/// How a column's values are charted: in its display unit
+/// ([`DisplayUnits`]: chart `unit=` > `# units:` > `--units` > reporting unit).
 struct Scale {
-    from: Conversion,
-    to: Conversion,
-    unit: String,
+    display: Display,
 }
 
 impl Scale {
-    fn of(r: &MatrixResults, spec: &ChartSpec, column: &str) -> Scale {
-        let (unit, from, _) = column_unit(r, column).unwrap_or(("", Conversion::IDENTITY, [0; 5]));
-        match spec.units.iter().find(|(c, _)| c == column) {
-            Some((_, u)) => match crate::units::parse(u) {
-                Ok((_, to)) => Scale {
-                    from,
-                    to,
-                    unit: u.clone(),
-                },
-                Err(_) => Scale {
-                    from,
-                    to: from,
-                    unit: unit.to_string(),
-                },
-            },
-            None => Scale {
-                from,
-                to: from,
-                unit: unit.to_string(),
-            },
+    fn of(units: &DisplayUnits, column: &str) -> Scale {
+        Scale {
+            display: units.of(column),
         }
     }
 
     /// A value in the column's reporting unit, in the chart's unit.
     fn apply(&self, v: f64) -> f64 {
-        self.to.from_si(self.from.to_si(v))
+        self.display.reported_to_display(v)
     }
 
     fn label(&self, column: &str) -> String {
-        if self.unit.is_empty() || self.unit == "-" {
+        let unit = self.display.unit_label();
+        if unit.is_empty() {
             column.to_string()
         } else {
-            format!("{column} [{}]", self.unit)
+            format!("{column} [{unit}]")
         }
+    }
+
+    fn unit_label(&self) -> String {
+        self.display.unit_label()
     }
 }
 
@@ -179,7 +166,12 @@ pub fn validate(r: &MatrixResults, spec: &ChartSpec) -> Result<(), String> {
 }
 
 /// A series chart: one curve per ok case that returned the series.
-fn prepare_series(r: &MatrixResults, spec: &ChartSpec, name: &str) -> ChartData {
+fn prepare_series(
+    r: &MatrixResults,
+    spec: &ChartSpec,
+    name: &str,
+    units: &DisplayUnits,
+) -> ChartData {
     let mut curves = Vec::new();
     let (mut x_label, mut y_label) = (String::new(), String::new());
     for (i, outcome) in r.outcomes.iter().enumerate() {
@@ -191,7 +183,7 @@ fn prepare_series(r: &MatrixResults, spec: &ChartSpec, name: &str) -> ChartData 
             (x_label, y_label) = (s.x_label.to_string(), s.y_label.to_string());
         }
         let label = match &spec.by {
-            Some(by) => format!("{by} = {}", group_key(r, spec, i, by)),
+            Some(by) => format!("{by} = {}", group_key(r, units, i, by)),
             None => r.matrix.cases[i].id.clone(),
         };
         let points: Vec<(f64, f64)> = s
@@ -226,16 +218,17 @@ fn prepare_series(r: &MatrixResults, spec: &ChartSpec, name: &str) -> ChartData 
 }
 
 /// Group, sort and downsample the data of one chart.
-pub fn prepare(r: &MatrixResults, spec: &ChartSpec) -> ChartData {
+pub fn prepare(r: &MatrixResults, spec: &ChartSpec, units: &DisplayUnits) -> ChartData {
+    let units = &units.with_chart_units(&spec.units);
     if let Some(name) = &spec.series {
-        return prepare_series(r, spec, name);
+        return prepare_series(r, spec, name, units);
     }
     let n = r.matrix.cases.len();
     let x_col = r.column(&spec.x);
     let y_cols: Vec<Option<crate::batch::ColumnRef>> = spec.y.iter().map(|y| r.column(y)).collect();
     let by_col = spec.by.as_deref().and_then(|b| r.column(b));
-    let x_scale = Scale::of(r, spec, &spec.x);
-    let y_scales: Vec<Scale> = spec.y.iter().map(|y| Scale::of(r, spec, y)).collect();
+    let x_scale = Scale::of(units, &spec.x);
+    let y_scales: Vec<Scale> = spec.y.iter().map(|y| Scale::of(units, y)).collect();
     // Groups in order of first appearance, keyed by the `by` value's bits;
     // the label text is made once per group.
     let mut groups: Vec<(Option<u64>, String, Vec<usize>)> = Vec::new();
@@ -251,7 +244,7 @@ pub fn prepare(r: &MatrixResults, spec: &ChartSpec) -> ChartData {
             Some((_, _, v)) => v.push(i),
             None => {
                 let label = match &spec.by {
-                    Some(by) => group_key(r, spec, i, by),
+                    Some(by) => group_key(r, units, i, by),
                     None => String::new(),
                 };
                 groups.push((key, label, vec![i]));
@@ -319,7 +312,7 @@ pub fn prepare(r: &MatrixResults, spec: &ChartSpec) -> ChartData {
     }
 }
 
-fn group_key(r: &MatrixResults, spec: &ChartSpec, i: usize, by: &str) -> String {
+fn group_key(r: &MatrixResults, units: &DisplayUnits, i: usize, by: &str) -> String {
     // Choice inputs group by name; numbers by their shortest text.
     let case = &r.matrix.cases[i];
     if let Some(col) = r.matrix.columns.iter().find(|c| c.name == by) {
@@ -331,10 +324,11 @@ fn group_key(r: &MatrixResults, spec: &ChartSpec, i: usize, by: &str) -> String 
             return names.get(k).copied().unwrap_or("").to_string();
         }
     }
-    let scale = Scale::of(r, spec, by);
+    let scale = Scale::of(units, by);
+    let unit = scale.unit_label();
     match r.value(i, by) {
-        Some(v) if scale.unit.is_empty() || scale.unit == "-" => fmt_num(scale.apply(v)),
-        Some(v) => format!("{} {}", fmt_num(scale.apply(v)), scale.unit),
+        Some(v) if unit.is_empty() => fmt_num(scale.apply(v)),
+        Some(v) => format!("{} {unit}", fmt_num(scale.apply(v))),
         None => "–".into(),
     }
 }
@@ -616,7 +610,7 @@ mod tests {
             ..ChartSpec::default()
         };
         assert!(validate(&r, &spec).is_ok());
-        let d = prepare(&r, &spec);
+        let d = prepare(&r, &spec, &DisplayUnits::resolve(&r, Default::default()));
         assert_eq!(d.curves.len(), 2);
         assert_eq!(d.curves[0].label, "low");
         assert_eq!(d.curves[1].points[4], (4.0, 8.0));
@@ -650,7 +644,7 @@ mod tests {
             ..ChartSpec::default()
         };
         assert!(validate(&r, &spec).is_ok());
-        let d = prepare(&r, &spec);
+        let d = prepare(&r, &spec, &DisplayUnits::resolve(&r, Default::default()));
         assert_eq!(d.x_label, "t_f [ms]");
         let xs: Vec<f64> = d.curves[0].points.iter().map(|p| p.0).collect();
         assert!(

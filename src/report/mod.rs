@@ -6,6 +6,7 @@
 
 pub mod artifacts;
 pub mod charts;
+pub mod display;
 pub mod escape;
 pub mod pages;
 pub mod results;
@@ -102,12 +103,13 @@ fn write_page(
 ) -> Result<(), ReportError> {
     let mut refs = Vec::new();
     let mut chart_errors = Vec::new();
+    let units = display::DisplayUnits::resolve(r, run.options.units);
     for (k, spec) in r.matrix.directives.charts.iter().enumerate() {
         if let Err(e) = charts::validate(r, spec) {
             chart_errors.push(e);
             continue;
         }
-        let data = charts::prepare(r, spec);
+        let data = charts::prepare(r, spec, &units);
         match charts::render(&data) {
             Ok(svg) => {
                 let file = format!("chart-{}.svg", k + 1);

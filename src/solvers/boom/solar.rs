@@ -312,6 +312,9 @@ impl Solver for SolarSolver {
     fn outputs(&self) -> &'static [OutputSpec] {
         OUTPUTS
     }
+    fn temperature_differences(&self) -> &'static [&'static str] {
+        &["dT"]
+    }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
         let num = |name: &str| inputs.require(name);
         let b = Boom {
