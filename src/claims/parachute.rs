@@ -22,7 +22,7 @@ struct Point<'a> {
 fn points(results: &[MatrixResults]) -> Vec<Point<'_>> {
     let mut out = Vec::new();
     for r in results {
-        let cols = ["n", "M", "dt_T", "M_approx", "approx_err"].map(|c| r.column(c));
+        let cols = ["n", "M", "dt_T", "M_approx_raw", "approx_err_raw"].map(|c| r.column(c));
         let [Some(n_c), Some(m_c), Some(dt_c), Some(ma_c), Some(err_c)] = cols else {
             continue;
         };
@@ -38,7 +38,7 @@ fn points(results: &[MatrixResults]) -> Vec<Point<'_>> {
                 continue;
             };
             // tf_T may be an input or follow from t_f, k, m1, m2; recover it
-            // from M_approx = 1 + n/(2π tf_T), which the solver always reports.
+            // from M_approx_raw = 1 + n/(2π tf_T), which the solver always reports.
             let tf_t = n / (2.0 * std::f64::consts::PI * (ma - 1.0));
             out.push(Point {
                 matrix: &r.matrix.name,

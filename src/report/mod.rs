@@ -105,24 +105,22 @@ fn write_page(
     let mut chart_errors = Vec::new();
     let units = display::DisplayUnits::resolve(r, run.options.units);
     for (k, spec) in r.matrix.directives.charts.iter().enumerate() {
-        if let Err(e) = charts::validate(r, spec) {
-            chart_errors.push(e);
-            continue;
-        }
-        let data = charts::prepare(r, spec, &units);
-        match charts::render(&data) {
-            Ok(svg) => {
-                let file = format!("chart-{}.svg", k + 1);
-                write_file(&sub.join(&file), svg.as_bytes())?;
-                let json = serde_json::to_string(&data).unwrap_or_default();
-                write_file(&sub.join(format!("chart-{}.json", k + 1)), json.as_bytes())?;
-                refs.push(pages::ChartRef {
-                    file,
-                    title: spec.title.clone(),
-                });
+        let data = match charts::prepare(r, spec, &units) {
+            Ok(d) => d,
+            Err(e) => {
+                chart_errors.push(e);
+                continue;
             }
-            Err(e) => chart_errors.push(format!("chart on line {}: {e}", spec.line)),
-        }
+        };
+        let svg = charts::render(&data).map_err(ReportError::Template)?;
+        let file = format!("chart-{}.svg", k + 1);
+        write_file(&sub.join(&file), svg.as_bytes())?;
+        let json = serde_json::to_string(&data).unwrap_or_default();
+        write_file(&sub.join(format!("chart-{}.json", k + 1)), json.as_bytes())?;
+        refs.push(pages::ChartRef {
+            file,
+            title: spec.title.clone(),
+        });
     }
     let page = pages::matrix_page(env, run, r, &refs, &chart_errors, generated)
         .map_err(ReportError::Template)?;

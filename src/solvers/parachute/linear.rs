@@ -119,12 +119,22 @@ static OUTPUTS: &[OutputSpec] = &[
     OutputSpec {
         name: "M_approx",
         unit: "-",
-        doc: "The Note's approximation 1 + nT/(2 pi t_f) (stated for t_f/T > 2, n > 1).",
+        doc: "The Note's approximation 1 + nT/(2 pi t_f), only where the Note states it (t_f/T > 2 and n > 1); empty elsewhere.",
     },
     OutputSpec {
         name: "approx_err",
         unit: "-",
-        doc: "Relative error of the approximation, (M_approx - M)/M.",
+        doc: "Relative error of the approximation, (M_approx - M)/M, where M_approx applies.",
+    },
+    OutputSpec {
+        name: "M_approx_raw",
+        unit: "-",
+        doc: "1 + nT/(2 pi t_f) for every case, inside the Note's domain or not.",
+    },
+    OutputSpec {
+        name: "approx_err_raw",
+        unit: "-",
+        doc: "(M_approx_raw - M)/M for every case.",
     },
     OutputSpec {
         name: "T",
@@ -232,6 +242,12 @@ fn resolve(inputs: &Inputs<'_>) -> Result<(f64, Option<Physical>), CaseError> {
     }
 }
 
+/// Whether the Note's approximation M ≈ 1 + nT/(2π t_f) is stated for this
+/// case: "for t_f/T > 2 and n > 1" (both strict).
+pub fn approx_applies(n: f64, tf_t: f64) -> bool {
+    tf_t > 2.0 && n > 1.0
+}
+
 impl Solver for LinearSolver {
     fn name(&self) -> &'static str {
         "parachute.linear"
@@ -270,6 +286,8 @@ impl Solver for LinearSolver {
         let peak = linear_model::amplification(n, tf_t).map_err(model_error)?;
         let m = peak.m;
         let m_approx = linear_model::m_approx(n, tf_t);
+        // The Note claims the approximation "for t_f/T > 2 and n > 1" only.
+        let in_domain = approx_applies(n, tf_t);
 
         // Payload force = kξ = (k/(m1 ω²)) q CdS E = (m2/(m1+m2)) q CdS E.
         let f_max = match (q, cds) {
@@ -311,6 +329,8 @@ impl Solver for LinearSolver {
             Some(m),
             Some(peak.t_max_over_tf()),
             Some(peak.dt_over_period()),
+            in_domain.then_some(m_approx),
+            in_domain.then_some((m_approx - m) / m),
             Some(m_approx),
             Some((m_approx - m) / m),
             physical.as_ref().map(|p| p.period),
@@ -362,9 +382,30 @@ mod tests {
         assert!(out(&o, "T").is_none() && out(&o, "t_max").is_none());
         assert!(out(&o, "F_max").is_none() && out(&o, "E_at").is_none());
         let m = out(&o, "M").unwrap();
-        let ma = out(&o, "M_approx").unwrap();
+        let ma = out(&o, "M_approx_raw").unwrap();
         assert!((ma - (1.0 + 1.0 / std::f64::consts::PI)).abs() < 1e-15);
-        assert!((out(&o, "approx_err").unwrap() - (ma - m) / m).abs() < 1e-15);
+        assert!((out(&o, "approx_err_raw").unwrap() - (ma - m) / m).abs() < 1e-15);
+        // Outside the Note's domain (n = 1, t_f/T = 0.5) the stated columns are empty.
+        assert!(out(&o, "M_approx").is_none() && out(&o, "approx_err").is_none());
+    }
+
+    #[test]
+    fn m_approx_only_where_the_note_states_it() {
+        for (n, tf_t, applies) in [
+            (2.0, 2.5, true),
+            (4.0, 5.0, true),
+            (2.0, 2.0, false),
+            (1.0, 3.0, false),
+            (2.0, 1.0, false),
+        ] {
+            let o = run(&[("n", n), ("tf_T", tf_t)]).unwrap();
+            let ma = out(&o, "M_approx");
+            assert_eq!(ma.is_some(), applies, "n = {n}, t_f/T = {tf_t}");
+            if let Some(ma) = ma {
+                assert!((ma - (1.0 + n / (std::f64::consts::TAU * tf_t))).abs() < 1e-15);
+                assert_eq!(Some(ma), out(&o, "M_approx_raw"));
+            }
+        }
     }
 
     #[test]

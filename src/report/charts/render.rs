@@ -1,0 +1,443 @@
+//! Drawing a prepared chart as SVG.
+//!
+//! Everything is emitted here rather than through plotters' SVG backend,
+//! which (0.3) rounds every coordinate to whole pixels — slow curves then
+//! staircase — writes text as single `<text>` elements (no sub- or
+//! superscripts), draws legend keys as solid lines whatever the series'
+//! dash, and places legends only at fixed positions whatever lies under
+//! them. What remains for a drawing layer — lines, polygons, a clip path —
+//! is a few lines of SVG, so this module writes it directly: coordinates
+//! with two decimals, text via [`super::text`], ticks via [`super::ticks`]
+//! and [`super::format`], the legend via [`super::legend`].
+
+use super::format::{self, Labels};
+use super::legend::{self, Placement, Rect};
+use super::style::{self, n};
+use super::text::{self, Anchor};
+use super::ticks::{self, Ticks};
+use super::{ChartData, LegendEntry};
+use std::fmt::Write;
+
+/// The chart's own size in px (pages scale it).
+pub const WIDTH: f64 = 820.0;
+pub const HEIGHT: f64 = 520.0;
+/// Tick labels and legend text, px (≥ 12 at the chart's own size).
+pub const TICK_PX: f64 = 14.0;
+/// Axis titles, px.
+pub const TITLE_PX: f64 = 15.0;
+const LEGEND_PX: f64 = 14.0;
+const TICK_LEN: f64 = 5.0;
+const KEY_LEN: f64 = 34.0;
+/// Marker spacing along x, px.
+const MARKER_EVERY: f64 = 70.0;
+const MARKER_SIZE: f64 = 8.0;
+
+/// One axis: range, scale and ticks.
+struct Axis {
+    lo: f64,
+    hi: f64,
+    log: bool,
+    ticks: Ticks,
+    labels: Labels,
+}
+
+impl Axis {
+    /// Position in [0, 1] of value `v`.
+    fn frac(&self, v: f64) -> f64 {
+        if self.log {
+            (v.ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
+        } else {
+            (v - self.lo) / (self.hi - self.lo)
+        }
+    }
+
+    fn new(lo: f64, hi: f64, log: bool, min: usize, max: usize) -> Axis {
+        let ticks = if log {
+            ticks::log(lo, hi, min, max)
+        } else {
+            ticks::linear(lo, hi, min, max)
+        };
+        let labels = format::labels(&ticks, log);
+        Axis {
+            lo,
+            hi,
+            log,
+            ticks,
+            labels,
+        }
+    }
+
+    fn widest_label(&self) -> f64 {
+        self.labels
+            .labels
+            .iter()
+            .map(|l| text::width(l, TICK_PX))
+            .fold(0.0, f64::max)
+    }
+
+    /// The axis title with the ×10ⁿ factor of its labels.
+    /// With a factor, the title's last `[unit]` becomes `[10ⁿ unit]`
+    /// ("altitude [10³ ft]"); a title without a unit gets "×10ⁿ".
+    fn title(&self, title: &str) -> String {
+        let Some(k) = self.labels.factor else {
+            return title.to_string();
+        };
+        match title.rfind('[') {
+            Some(i) if title[i..].contains(']') => {
+                format!("{}[{} {}", &title[..i], format::power(k), &title[i + 1..])
+            }
+            _ => format!("{title}  {}", format::factor_note(k)),
+        }
+    }
+}
+
+/// Padded data bounds of an axis.
+pub fn bounds(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return if log { (0.1, 10.0) } else { (0.0, 1.0) };
+    }
+    if log {
+        if hi <= lo {
+            return (lo / 2.0, hi * 2.0);
+        }
+        let f = (hi / lo).powf(0.03);
+        (lo / f, hi * f)
+    } else {
+        let span = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
+        (lo - 0.04 * span, hi + 0.04 * span)
+    }
+}
+
+/// The x axis with as many ticks as fit without labels touching.
+fn x_axis(lo: f64, hi: f64, log: bool, width: f64) -> Axis {
+    let mut max = 10;
+    loop {
+        let a = Axis::new(lo, hi, log, 3, max);
+        let n = a.ticks.values.len();
+        let fits = a
+            .ticks
+            .values
+            .windows(2)
+            .zip(a.labels.labels.windows(2))
+            .all(|(v, l)| {
+                let gap = (a.frac(v[1]) - a.frac(v[0])) * width;
+                gap >= (text::width(&l[0], TICK_PX) + text::width(&l[1], TICK_PX)) / 2.0 + 12.0
+            });
+        if fits || max <= 3 || n <= 3 {
+            return a;
+        }
+        max = n - 1;
+    }
+}
+
+/// The entries of the legend: declared, else one per distinct curve label.
+fn legend_entries(data: &ChartData) -> Vec<LegendEntry> {
+    if !data.legend.is_empty() {
+        return data.legend.clone();
+    }
+    let mut out: Vec<LegendEntry> = Vec::new();
+    for c in &data.curves {
+        if !out.iter().any(|e| e.label == c.label) {
+            out.push(LegendEntry {
+                label: c.label.clone(),
+                colour: Some(c.colour),
+                dashed: c.dashed,
+                marker: true,
+            });
+        }
+    }
+    out
+}
+
+/// The dash pattern of a curve: declared dashes keep their meaning; without
+/// them, the style cycle's dash.
+fn dash(dashed: bool, colour: usize, declared: bool) -> Option<&'static str> {
+    if dashed {
+        Some(style::DECLARED_DASH)
+    } else if declared {
+        None
+    } else {
+        style::DASHES[colour % style::DASHES.len()]
+    }
+}
+
+fn line_attrs(stroke: &str, dash: Option<&str>, width: f64) -> String {
+    let mut s = format!(
+        "fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{}\" stroke-linejoin=\"round\" stroke-linecap=\"butt\"",
+        n(width)
+    );
+    if let Some(d) = dash {
+        let _ = write!(s, " stroke-dasharray=\"{d}\"");
+    }
+    s
+}
+
+/// Draw `data` as a standalone SVG document.
+pub fn render(data: &ChartData) -> String {
+    let (x0, x1) = data.x_range.unwrap_or_else(|| {
+        bounds(
+            data.curves
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| p.0)),
+            data.log_x,
+        )
+    });
+    let (y0, y1) = data.y_range.unwrap_or_else(|| {
+        bounds(
+            data.curves
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| p.1)),
+            data.log_y,
+        )
+    });
+    let y = Axis::new(y0, y1, data.log_y, 4, 8);
+    let entries = legend_entries(data);
+    let show_legend = entries.len() > 1;
+    let legend_w = entries
+        .iter()
+        .map(|e| text::width(&e.label, LEGEND_PX))
+        .fold(0.0, f64::max)
+        + KEY_LEN
+        + 26.0;
+    let row = LEGEND_PX * 1.45;
+    let legend_h = entries.len() as f64 * row + 12.0;
+
+    let left = 14.0 + TITLE_PX * 1.2 + 10.0 + y.widest_label() + TICK_LEN + 6.0;
+    let (top, bottom) = (16.0, TICK_LEN + 8.0 + TICK_PX + 12.0 + TITLE_PX + 12.0);
+    let mut right = 28.0;
+    let declared = data.curves.iter().any(|c| c.dashed);
+    // One curve needs no markers to be told apart.
+    let several = data.curves.len() > 1;
+
+    let plot_for = |right: f64| Rect {
+        x: left,
+        y: top,
+        w: WIDTH - left - right,
+        h: HEIGHT - top - bottom,
+    };
+    let mut plot = plot_for(right);
+    let mut x = x_axis(x0, x1, data.log_x, plot.w);
+    let to_px = |x: &Axis, plot: &Rect, p: (f64, f64)| {
+        (
+            plot.x + x.frac(p.0) * plot.w,
+            plot.y + (1.0 - y.frac(p.1)) * plot.h,
+        )
+    };
+    let polylines = |x: &Axis, plot: &Rect| -> Vec<Vec<(f64, f64)>> {
+        let mut lines = Vec::new();
+        for c in &data.curves {
+            for run in c.runs() {
+                lines.push(run.iter().map(|&p| to_px(x, plot, p)).collect());
+            }
+        }
+        for &m in &data.x_marks {
+            lines.push(vec![to_px(x, plot, (m, y0)), to_px(x, plot, (m, y1))]);
+        }
+        lines
+    };
+    let mut legend_at = None;
+    if show_legend {
+        match legend::place(legend_w, legend_h, &plot, &polylines(&x, &plot)) {
+            Placement::Inside(r) => legend_at = Some(r),
+            Placement::Outside => {
+                right = legend_w + 24.0;
+                plot = plot_for(right);
+                x = x_axis(x0, x1, data.log_x, plot.w);
+                legend_at = Some(Rect {
+                    x: plot.x + plot.w + 14.0,
+                    y: plot.y,
+                    w: legend_w,
+                    h: legend_h,
+                });
+            }
+        }
+    }
+
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"Helvetica, Arial, 'Liberation Sans', sans-serif\" fill=\"#222\">\n<title>{}</title>\n<rect width=\"{w}\" height=\"{h}\" fill=\"#fff\"/>\n<defs><clipPath id=\"plot\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
+        crate::report::escape::xml(&data.title),
+        n(plot.x),
+        n(plot.y),
+        n(plot.w),
+        n(plot.h),
+        w = WIDTH,
+        h = HEIGHT
+    );
+    // Grid (majors only) and ticks.
+    let (px0, py1) = (plot.x, plot.y + plot.h);
+    for (v, l) in x.ticks.values.iter().zip(&x.labels.labels) {
+        let px = plot.x + x.frac(*v) * plot.w;
+        let _ = writeln!(
+            s,
+            "<path d=\"M{0} {1}V{2}M{0} {2}v{3}\" stroke=\"#e5e5e5\" stroke-width=\"1\"/><path d=\"M{0} {2}v{3}\" stroke=\"#444\"/>",
+            n(px),
+            n(plot.y),
+            n(py1),
+            n(TICK_LEN)
+        );
+        s.push_str(&text::svg(
+            l,
+            px,
+            py1 + TICK_LEN + 4.0 + TICK_PX * 0.8,
+            TICK_PX,
+            Anchor::Middle,
+            false,
+        ));
+        s.push('\n');
+    }
+    for (v, l) in y.ticks.values.iter().zip(&y.labels.labels) {
+        let py = plot.y + (1.0 - y.frac(*v)) * plot.h;
+        let _ = writeln!(
+            s,
+            "<path d=\"M{0} {1}H{2}\" stroke=\"#e5e5e5\" stroke-width=\"1\"/><path d=\"M{0} {1}h-{3}\" stroke=\"#444\"/>",
+            n(px0),
+            n(py),
+            n(plot.x + plot.w),
+            n(TICK_LEN)
+        );
+        s.push_str(&text::svg(
+            l,
+            px0 - TICK_LEN - 4.0,
+            py + TICK_PX * 0.35,
+            TICK_PX,
+            Anchor::End,
+            false,
+        ));
+        s.push('\n');
+    }
+    let _ = writeln!(
+        s,
+        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>",
+        n(plot.x),
+        n(plot.y),
+        n(plot.w),
+        n(plot.h)
+    );
+    // Axis titles.
+    s.push_str(&text::svg(
+        &x.title(&data.x_label),
+        plot.x + plot.w / 2.0,
+        HEIGHT - 14.0,
+        TITLE_PX,
+        Anchor::Middle,
+        false,
+    ));
+    s.push('\n');
+    s.push_str(&text::svg(
+        &y.title(&data.y_label),
+        14.0 + TITLE_PX,
+        plot.y + plot.h / 2.0,
+        TITLE_PX,
+        Anchor::Middle,
+        true,
+    ));
+    s.push('\n');
+    // Reference lines and curves, clipped to the plot area.
+    s.push_str("<g clip-path=\"url(#plot)\">\n");
+    for &m in &data.x_marks {
+        let (a, b) = (to_px(&x, &plot, (m, y0)), to_px(&x, &plot, (m, y1)));
+        let _ = writeln!(
+            s,
+            "<path d=\"M{} {}L{} {}\" {}/>",
+            n(a.0),
+            n(a.1),
+            n(b.0),
+            n(b.1),
+            line_attrs("#777", Some("4 4"), 1.2)
+        );
+    }
+    for c in &data.curves {
+        let colour = style::colour(c.colour);
+        let mut d = String::new();
+        let mut marks = Vec::new();
+        // Markers every MARKER_EVERY px of x, in a phase of their own per
+        // curve (dashed curves half a period on) so they rarely coincide.
+        let phase = 11.0 * (c.colour % 6) as f64 + if c.dashed { MARKER_EVERY / 2.0 } else { 0.0 };
+        let mut next_mark = plot.x + 10.0 + phase;
+        for run in c.runs() {
+            for (k, &p) in run.iter().enumerate() {
+                let q = to_px(&x, &plot, p);
+                let _ = write!(d, "{}{} {}", if k == 0 { "M" } else { "L" }, n(q.0), n(q.1));
+                if several && q.0 >= next_mark {
+                    marks.push(q);
+                    next_mark = q.0 + MARKER_EVERY;
+                }
+            }
+        }
+        let _ = writeln!(
+            s,
+            "<path d=\"{d}\" {}/>",
+            line_attrs(colour, dash(c.dashed, c.colour, declared), 2.0)
+        );
+        for (mx, my) in marks {
+            s.push_str(&style::marker_svg(
+                style::marker(c.colour),
+                mx,
+                my,
+                MARKER_SIZE,
+                colour,
+                c.dashed,
+            ));
+        }
+        s.push('\n');
+    }
+    s.push_str("</g>\n");
+    // Legend.
+    if let Some(r) = legend_at {
+        let _ = writeln!(
+            s,
+            "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"#fff\" fill-opacity=\"0.92\" stroke=\"#bbb\"/>",
+            n(r.x),
+            n(r.y),
+            n(r.w),
+            n(r.h)
+        );
+        for (i, e) in entries.iter().enumerate() {
+            let cy = r.y + 6.0 + row * (i as f64 + 0.5);
+            let colour = e.colour.map_or("#555", style::colour);
+            let dash = dash(
+                e.dashed,
+                e.colour.unwrap_or(0),
+                declared || e.colour.is_none(),
+            );
+            let _ = write!(
+                s,
+                "<path d=\"M{} {}h{}\" {}/>",
+                n(r.x + 8.0),
+                n(cy),
+                n(KEY_LEN),
+                line_attrs(colour, dash, 2.0)
+            );
+            if e.marker
+                && let Some(k) = e.colour
+            {
+                s.push_str(&style::marker_svg(
+                    style::marker(k),
+                    r.x + 8.0 + KEY_LEN / 2.0,
+                    cy,
+                    MARKER_SIZE,
+                    colour,
+                    e.dashed,
+                ));
+            }
+            s.push_str(&text::svg(
+                &e.label,
+                r.x + 16.0 + KEY_LEN,
+                cy + LEGEND_PX * 0.35,
+                LEGEND_PX,
+                Anchor::Start,
+                false,
+            ));
+            s.push('\n');
+        }
+    }
+    s.push_str("</svg>\n");
+    s
+}
