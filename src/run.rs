@@ -38,12 +38,35 @@ impl Run {
             .filter(|c| c.status == claims::Status::Fail)
             .count()
     }
-    /// The exit code: 2 unreadable input, 1 a failed case (or claim with
-    /// `--strict`), 0 otherwise.
+    /// Every figure a `# chart:` asks for that cannot be drawn (nothing to
+    /// draw: no ok case has the values): (matrix index, message). Such a
+    /// matrix counts as failed on the index, in summary.md and junit.xml,
+    /// and the run exits 1.
+    pub fn figure_errors(&self) -> Vec<(usize, String)> {
+        let mut out = Vec::new();
+        for (k, m) in self.matrices.iter().enumerate() {
+            if m.matrix.directives.charts.is_empty() {
+                continue;
+            }
+            let units = crate::report::display::DisplayUnits::resolve(m, self.options.units);
+            for spec in &m.matrix.directives.charts {
+                if let Err(e) = crate::report::charts::prepare(m, spec, &units) {
+                    out.push((k, e));
+                }
+            }
+        }
+        out
+    }
+
+    /// The exit code: 2 unreadable input, 1 a failed case, a figure that
+    /// cannot be drawn (or a failed claim with `--strict`), 0 otherwise.
     pub fn exit_code(&self) -> i32 {
         if !self.failed_files.is_empty() {
             2
-        } else if self.error_count() > 0 || (self.options.strict && self.failed_claims() > 0) {
+        } else if self.error_count() > 0
+            || !self.figure_errors().is_empty()
+            || (self.options.strict && self.failed_claims() > 0)
+        {
             1
         } else {
             0

@@ -129,11 +129,24 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
         suites.push_str("</testcase>\n");
     }
     suites.push_str("  </testsuite>\n");
-    for m in &run.matrices {
+    let figure_errors = run.figure_errors();
+    for (k, m) in run.matrices.iter().enumerate() {
         let name = xml(&m.matrix.name);
         let file = xml(&display_path(&m.matrix.path));
         let mut body = String::new();
         let (mut tests, mut errors, mut listed_ok, mut listed_err) = (0, 0, 0, 0);
+        let mut failures = 0;
+        for (_, msg) in figure_errors.iter().filter(|(i, _)| *i == k) {
+            tests += 1;
+            failures += 1;
+            let _ = writeln!(
+                body,
+                "    <testcase classname=\"{name}\" name=\"figure\" file=\"{file}\"><failure message=\"{}\" type=\"figure\">{file}: {}</failure></testcase>",
+                xml(msg),
+                xml(msg)
+            );
+        }
+        totals.1 += failures;
         let (mut more_ok, mut more_err) = (0usize, 0usize);
         for (i, case) in m.matrix.cases.iter().enumerate() {
             match &m.outcomes[i] {
@@ -184,7 +197,7 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
         totals.2 += errors;
         let _ = writeln!(
             suites,
-            "  <testsuite name=\"{name}\" tests=\"{tests}\" failures=\"0\" errors=\"{errors}\" skipped=\"0\"{stamp}>"
+            "  <testsuite name=\"{name}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\" skipped=\"0\"{stamp}>"
         );
         suites.push_str(&body);
         suites.push_str("  </testsuite>\n");
@@ -229,6 +242,22 @@ pub fn summary(run: &Run) -> String {
             m.ok_count(),
             m.error_count()
         );
+    }
+    let figure_errors = run.figure_errors();
+    if !figure_errors.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Figures that could not be drawn\n\n{} figure(s); their matrices count as failed.\n",
+            figure_errors.len()
+        );
+        for (k, msg) in &figure_errors {
+            let _ = writeln!(
+                s,
+                "- **{}**: {}",
+                markdown_cell(&run.matrices[*k].matrix.name),
+                markdown_cell(msg)
+            );
+        }
     }
     s.push_str("\n## Claims\n\n| status | claim | measured |\n|---|---|---|\n");
     for c in &run.claims {

@@ -140,10 +140,12 @@ fn status_class(s: Status) -> &'static str {
 
 /// The index page.
 pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Result<String, String> {
+    let figure_errors = run.figure_errors();
     let matrices: Vec<Value> = run
         .matrices
         .iter()
-        .map(|m| {
+        .enumerate()
+        .map(|(k, m)| {
             context! {
                 name => m.matrix.name.clone(),
                 href => format!("{}/", crate::run::report_name(&m.matrix.name)),
@@ -152,6 +154,7 @@ pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Resul
                 cases => m.matrix.cases.len(),
                 ok => m.ok_count(),
                 error => m.error_count(),
+                figure_errors => figure_errors.iter().filter(|(i, _)| *i == k).count(),
             }
         })
         .collect();
