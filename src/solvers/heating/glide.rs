@@ -165,29 +165,14 @@ static OUTPUTS: &[OutputSpec] = &[
         doc: "Peak centreline radiation-equilibrium temperature over the fully turbulent part and the trajectory.",
     },
     OutputSpec {
-        name: "T_peak_F",
-        unit: "degF",
-        doc: "T_peak in degrees Fahrenheit (the Note's unit).",
-    },
-    OutputSpec {
         name: "V_peak",
         unit: "m/s",
         doc: "Flight speed at the peak.",
     },
     OutputSpec {
-        name: "V_peak_fps",
-        unit: "ft/s",
-        doc: "V_peak in ft/s.",
-    },
-    OutputSpec {
         name: "altitude_peak",
         unit: "m",
         doc: "Geometric altitude at the peak (US 1976 atmosphere).",
-    },
-    OutputSpec {
-        name: "altitude_peak_ft",
-        unit: "ft",
-        doc: "altitude_peak in ft.",
     },
     OutputSpec {
         name: "x_peak",
@@ -323,10 +308,7 @@ impl Solver for GlideSolver {
         let t = s.point.wall.t;
         let values = vec![
             Some(t),
-            Some(t),
             Some(s.v),
-            Some(s.v),
-            Some(s.glide.atm.z),
             Some(s.glide.atm.z),
             Some(s.x_ft),
             Some(s.q),
