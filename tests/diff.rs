@@ -63,7 +63,7 @@ fn changes_cases_and_statuses_are_listed() {
     // The chart changed, so an overlay with old (dashed) and new curves exists.
     let svg = std::fs::read_to_string(t.path().join("diffpage/m-chart-1.svg")).unwrap();
     assert!(
-        svg.contains("old: M") && svg.contains("new: M"),
+        svg.contains("old: n = 2") && svg.contains("new: n = 2.5"),
         "overlay legend missing"
     );
 

@@ -339,6 +339,8 @@ pub fn json(d: &Diff) -> String {
 pub fn overlay(old: &ChartData, new: &ChartData) -> ChartData {
     let mut o = new.clone();
     o.title = format!("{} — old (dashed) vs new", new.title);
+    // One legend entry per curve: the old and new ones are told apart there.
+    o.legend.clear();
     for c in &mut o.curves {
         c.label = format!("new: {}", c.label);
         c.dashed = false;

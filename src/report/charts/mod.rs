@@ -13,10 +13,10 @@
 //!
 //! * where a row of the group has no value for the column (an output left
 //!   empty outside the domain its statement covers, e.g. `M_approx`);
-//! * at a jump: between neighbours whose |Δy| exceeds both a quarter of the
-//!   curve's y span and 6 × the median |Δy| of the curve (a branch switch of
-//!   an argmax, say). A smooth steep stretch keeps its many comparable steps
-//!   and is not broken. See [`jump_breaks`].
+//! * at a jump: between neighbours whose |Δy| exceeds a quarter of the
+//!   curve's y span and whose slope exceeds 6 × the curve's typical slope
+//!   (a branch switch of an argmax, say). A smooth steep stretch keeps its
+//!   many comparable slopes and is not broken. See [`jump_breaks`].
 
 pub mod format;
 pub mod legend;
@@ -397,7 +397,10 @@ fn prepare_columns(r: &MatrixResults, spec: &ChartSpec, units: &DisplayUnits) ->
 }
 
 /// Jump rule (see the module doc): indices `i` where the step from point
-/// i−1 to i exceeds a quarter of the curve's y span and 6 × the median step.
+/// i−1 to i exceeds a quarter of the curve's y span and its slope exceeds
+/// 6 × the typical slope: the larger of the median |Δy/Δx| and the mean
+/// slope (y span / x span). Slopes, not steps, so unevenly spaced points — a
+/// scan refined near its peak — are judged alike.
 pub fn jump_breaks(points: &[(f64, f64)]) -> Vec<usize> {
     if points.len() < 8 {
         return Vec::new();
@@ -407,15 +410,35 @@ pub fn jump_breaks(points: &[(f64, f64)]) -> Vec<usize> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
             (a.min(p.1), b.max(p.1))
         });
-    let mut steps: Vec<f64> = points.windows(2).map(|w| (w[1].1 - w[0].1).abs()).collect();
-    let mut sorted = steps.clone();
-    sorted.sort_by(f64::total_cmp);
-    let median = sorted[sorted.len() / 2];
-    let limit = (0.25 * (hi - lo)).max(6.0 * median);
-    steps
-        .iter_mut()
+    let slope = |w: &[(f64, f64)]| {
+        let dx = (w[1].0 - w[0].0).abs();
+        let dy = (w[1].1 - w[0].1).abs();
+        if dx > 0.0 {
+            dy / dx
+        } else if dy > 0.0 {
+            f64::INFINITY
+        } else {
+            0.0
+        }
+    };
+    let mut slopes: Vec<f64> = points.windows(2).map(slope).collect();
+    slopes.sort_by(f64::total_cmp);
+    let median = slopes[slopes.len() / 2];
+    // Refined points crowd where a curve is flat; the curve's mean slope
+    // keeps the median of those from making every ordinary step a "jump".
+    let x_span = points[points.len() - 1].0 - points[0].0;
+    let typical = if x_span > 0.0 {
+        median.max((hi - lo) / x_span)
+    } else {
+        median
+    };
+    let min_step = 0.25 * (hi - lo);
+    points
+        .windows(2)
         .enumerate()
-        .filter(|(_, d)| **d > limit && limit > 0.0)
+        .filter(|(_, w)| {
+            (w[1].1 - w[0].1).abs() > min_step && slope(w) > 6.0 * typical && min_step > 0.0
+        })
         .map(|(k, _)| k + 1)
         .collect()
 }
@@ -610,6 +633,16 @@ mod tests {
         // Steep but smooth (every step alike): no break.
         let steep: Vec<(f64, f64)> = (0..20).map(|i| (i as f64, 50.0 * i as f64)).collect();
         assert!(jump_breaks(&steep).is_empty());
+        // A sparse end of a scan refined near its peak: big step, ordinary slope.
+        let mut refined: Vec<(f64, f64)> = (0..20)
+            .map(|i| (10.0 + 0.1 * i as f64, 1.0 + 0.05 * i as f64))
+            .collect();
+        refined.insert(0, (0.0, -10.0));
+        assert!(
+            jump_breaks(&refined).is_empty(),
+            "{:?}",
+            jump_breaks(&refined)
+        );
         let c = Curve {
             label: String::new(),
             colour: 0,
@@ -706,5 +739,40 @@ mod tests {
         assert!(!a.contains("<script>"), "{a}");
         assert!(a.contains("&lt;script&gt;"));
         assert_eq!(a, render(&data).unwrap());
+    }
+
+    #[test]
+    fn no_text_under_12_px() {
+        let data = ChartData {
+            title: "t".into(),
+            x_label: "Re_x".into(),
+            y_label: "q_w [W/m^{2}]".into(),
+            log_x: true,
+            log_y: false,
+            x_range: None,
+            y_range: None,
+            x_marks: vec![],
+            curves: (0..3)
+                .map(|k| Curve {
+                    label: format!("T_{k}"),
+                    colour: k,
+                    dashed: false,
+                    points: vec![(1e5, 1e-4 * k as f64), (1e9, 2e-3)],
+                    breaks: vec![],
+                })
+                .collect(),
+            legend: vec![],
+        };
+        let svg = render(&data).unwrap();
+        let sizes: Vec<f64> = svg
+            .split("font-size=\"")
+            .skip(1)
+            .map(|r| r[..r.find('"').unwrap()].parse().unwrap())
+            .collect();
+        assert!(sizes.len() > 10, "{svg}");
+        assert!(sizes.iter().all(|&px| px >= 12.0), "{sizes:?}");
+        // Superscripts are drawn (10⁵ on the log axis); the factor is in the unit.
+        assert!(svg.contains("baseline") || svg.contains("dy=\"-"), "{svg}");
+        assert!(svg.contains("> [10</tspan>"), "{svg}");
     }
 }

@@ -22,10 +22,10 @@ use std::fmt::Write;
 pub const WIDTH: f64 = 820.0;
 pub const HEIGHT: f64 = 520.0;
 /// Tick labels and legend text, px (≥ 12 at the chart's own size).
-pub const TICK_PX: f64 = 14.0;
+pub const TICK_PX: f64 = 15.0;
 /// Axis titles, px.
-pub const TITLE_PX: f64 = 15.0;
-const LEGEND_PX: f64 = 14.0;
+pub const TITLE_PX: f64 = 16.0;
+const LEGEND_PX: f64 = 15.0;
 const TICK_LEN: f64 = 5.0;
 const KEY_LEN: f64 = 34.0;
 /// Marker spacing along x, px.

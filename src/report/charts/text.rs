@@ -81,8 +81,9 @@ pub fn literal(s: &str) -> String {
     out
 }
 
-/// Size of sub- and superscripts relative to the text.
-const SCRIPT: f64 = 0.72;
+/// Size of sub- and superscripts relative to the text: 0.82 × 15 px ≥ 12 px,
+/// the smallest text a chart may have at its own size.
+const SCRIPT: f64 = 0.82;
 
 /// Approximate advance width of one character in ems (Helvetica/Arial-like
 /// metrics; a slight overestimate is safe for overlap tests).
