@@ -51,11 +51,13 @@ impl Axis {
         }
     }
 
-    fn new(lo: f64, hi: f64, log: bool, min: usize, max: usize) -> Axis {
-        let ticks = if log {
-            ticks::log(lo, hi, min, max)
+    /// `widen`: the range is not fixed, so a log axis may grow to end on a
+    /// tick rather than crowd its labels.
+    fn new(lo: f64, hi: f64, log: bool, min: usize, max: usize, widen: bool) -> Axis {
+        let (lo, hi, ticks) = if log {
+            ticks::log_widened(lo, hi, min, max, widen)
         } else {
-            ticks::linear(lo, hi, min, max)
+            (lo, hi, ticks::linear(lo, hi, min, max))
         };
         let labels = format::labels(&ticks, log);
         Axis {
@@ -114,10 +116,10 @@ pub fn bounds(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 }
 
 /// The x axis with as many ticks as fit without labels touching.
-fn x_axis(lo: f64, hi: f64, log: bool, width: f64) -> Axis {
+fn x_axis(lo: f64, hi: f64, log: bool, width: f64, widen: bool) -> Axis {
     let mut max = 10;
     loop {
-        let a = Axis::new(lo, hi, log, 3, max);
+        let a = Axis::new(lo, hi, log, 3, max, widen);
         let n = a.ticks.values.len();
         let fits = a
             .ticks
@@ -195,7 +197,8 @@ pub fn render(data: &ChartData) -> String {
             data.log_y,
         )
     });
-    let y = Axis::new(y0, y1, data.log_y, 4, 8);
+    let y = Axis::new(y0, y1, data.log_y, 4, 8, data.y_range.is_none());
+    let (y0, y1) = (y.lo, y.hi);
     let entries = legend_entries(data);
     let show_legend = entries.len() > 1;
     let legend_w = entries
@@ -221,7 +224,7 @@ pub fn render(data: &ChartData) -> String {
         h: HEIGHT - top - bottom,
     };
     let mut plot = plot_for(right);
-    let mut x = x_axis(x0, x1, data.log_x, plot.w);
+    let mut x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
     let to_px = |x: &Axis, plot: &Rect, p: (f64, f64)| {
         (
             plot.x + x.frac(p.0) * plot.w,
@@ -247,7 +250,7 @@ pub fn render(data: &ChartData) -> String {
             Placement::Outside => {
                 right = legend_w + 24.0;
                 plot = plot_for(right);
-                x = x_axis(x0, x1, data.log_x, plot.w);
+                x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
                 legend_at = Some(Rect {
                     x: plot.x + plot.w + 14.0,
                     y: plot.y,

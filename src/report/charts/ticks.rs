@@ -75,39 +75,69 @@ pub fn linear(lo: f64, hi: f64, min: usize, max: usize) -> Ticks {
     }
 }
 
+/// Subdivisions of a decade tried in turn on a log axis spanning too few
+/// decades.
+const SUBS: [&[f64]; 3] = [
+    &[1.0, 2.0, 5.0],
+    &[1.0, 2.0, 3.0, 5.0],
+    &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+];
+
+/// How far (as a factor) a log axis may be widened to end on a tick.
+const MAX_WIDEN: f64 = 1.5;
+
 /// Log ticks in `[lo, hi]` (both > 0): at least `min` of them.
 pub fn log(lo: f64, hi: f64, min: usize, max: usize) -> Ticks {
+    log_widened(lo, hi, min, max, false).2
+}
+
+/// Log ticks as [`log`], but an axis that would otherwise need the crowded
+/// 1…9 subdivision may be widened by up to [`MAX_WIDEN`] at either end to the
+/// next 1-2-5 or 1-2-3-5 tick: (new lo, new hi, ticks).
+pub fn log_widened(lo: f64, hi: f64, min: usize, max: usize, widen: bool) -> (f64, f64, Ticks) {
     if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
-        return linear(lo, hi, min, max);
+        return (lo, hi, linear(lo, hi, min, max));
     }
     let (d0, d1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
-    let inside = |v: f64| v >= lo * (1.0 - 1e-12) && v <= hi * (1.0 + 1e-12);
+    let inside = |v: f64, lo: f64, hi: f64| v >= lo * (1.0 - 1e-12) && v <= hi * (1.0 + 1e-12);
     let decades: Vec<f64> = (d0..=d1)
         .map(|k| 10f64.powi(k))
-        .filter(|&v| inside(v))
+        .filter(|&v| inside(v, lo, hi))
         .collect();
     if decades.len() >= min {
         // Many decades: every n-th, so labels do not crowd.
         let stride = decades.len().div_ceil(max.max(1));
-        return Ticks {
-            values: decades.iter().copied().step_by(stride.max(1)).collect(),
-            step: None,
-        };
+        let values = decades.iter().copied().step_by(stride.max(1)).collect();
+        return (lo, hi, Ticks { values, step: None });
     }
-    for subs in [
-        &[1.0, 2.0, 5.0][..],
-        &[1.0, 2.0, 3.0, 5.0],
-        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
-    ] {
-        let values: Vec<f64> = (d0..=d1)
-            .flat_map(|k| subs.iter().map(move |s| s * 10f64.powi(k)))
-            .filter(|&v| inside(v))
+    for (k, subs) in SUBS.iter().enumerate() {
+        let grid: Vec<f64> = (d0 - 1..=d1 + 1)
+            .flat_map(|d| subs.iter().map(move |s| s * 10f64.powi(d)))
             .collect();
-        if values.len() >= min && values.len() <= max {
-            return Ticks { values, step: None };
+        let ends = if widen && k + 1 < SUBS.len() {
+            let below = grid
+                .iter()
+                .rev()
+                .copied()
+                .find(|&g| g <= lo)
+                .filter(|&g| lo / g <= MAX_WIDEN);
+            let above = grid
+                .iter()
+                .copied()
+                .find(|&g| g >= hi)
+                .filter(|&g| g / hi <= MAX_WIDEN);
+            vec![(lo, hi), (below.unwrap_or(lo), above.unwrap_or(hi))]
+        } else {
+            vec![(lo, hi)]
+        };
+        for (a, b) in ends {
+            let values: Vec<f64> = grid.iter().copied().filter(|&v| inside(v, a, b)).collect();
+            if values.len() >= min && values.len() <= max {
+                return (a, b, Ticks { values, step: None });
+            }
         }
     }
-    linear(lo, hi, min, max)
+    (lo, hi, linear(lo, hi, min, max))
 }
 
 #[cfg(test)]
@@ -174,6 +204,18 @@ mod tests {
         // Many decades: decades only.
         let t = log(1e5, 1e9, 4, 10);
         assert!(close(&t.values, &[1e5, 1e6, 1e7, 1e8, 1e9]), "{t:?}");
+    }
+
+    #[test]
+    fn narrow_log_axes_widen_to_a_tick_instead_of_crowding() {
+        // heating_methods' St: 3.1e-4 … 2.2e-3.
+        let (lo, hi, t) = log_widened(3.1e-4, 2.2e-3, 4, 8, true);
+        assert!(close(&t.values, &[3e-4, 5e-4, 1e-3, 2e-3, 3e-3]), "{t:?}");
+        assert!(close(&[lo, hi], &[3e-4, 3e-3]), "{lo} {hi}");
+        // Not allowed to widen: the 1…9 subdivision.
+        let (lo, _, t) = log_widened(3.1e-4, 2.2e-3, 4, 8, false);
+        assert_eq!(lo, 3.1e-4);
+        assert_eq!(t.values.len(), 8, "{t:?}");
     }
 
     #[test]
