@@ -191,6 +191,26 @@ struct RunArgs {
     /// it (Kubernetes Indexed Jobs: the Job's `completions`).
     #[arg(long, value_name = "N", requires = "shard")]
     shards: Option<u64>,
+    /// Units the pages and charts show where no `# units:` directive chooses:
+    /// `si`, or `us` (US customary: ft, ft/s, lbf, slug, lbf/ft², °F, Btu/(hr ft²) …).
+    /// results.csv and results.json stay in SI.
+    #[arg(long, value_enum, default_value_t = UnitsArg::Si)]
+    units: UnitsArg,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum UnitsArg {
+    Si,
+    Us,
+}
+
+impl From<UnitsArg> for casebook::report::display::UnitSystem {
+    fn from(u: UnitsArg) -> Self {
+        match u {
+            UnitsArg::Si => Self::Si,
+            UnitsArg::Us => Self::Us,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -330,6 +350,7 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
     let options = RunOptions {
         strict: g.strict,
         keep_going: args.keep_going,
+        units: args.units.into(),
     };
     let result = run::solve_all(matrices, errors, options, &tick);
     if let Some(b) = &bar {
@@ -407,6 +428,7 @@ fn shard_command(
     let options = RunOptions {
         strict: g.strict,
         keep_going: args.keep_going,
+        units: args.units.into(),
     };
     let parts = casebook::shard::solve_shard(matrices, shard, &|_| {});
     if let Err(e) = casebook::shard::write_shard(

@@ -218,6 +218,7 @@ pub fn write_shard(
             casebook_version: env!("CARGO_PKG_VERSION").into(),
             shard: shard.to_string(),
             keep_going: options.keep_going,
+            units: options.units,
             files: files.iter().map(|f| display_path(f)).collect(),
             inputs: parts
                 .iter()
@@ -350,7 +351,11 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
     };
     let n = first_shard.n;
     for (d, s, m) in &manifests {
-        if s.n != n || m.files != first.files || m.keep_going != first.keep_going {
+        if s.n != n
+            || m.files != first.files
+            || m.keep_going != first.keep_going
+            || m.units != first.units
+        {
             return Err(MergeError::Shard {
                 path: d.clone(),
                 message: format!(
@@ -463,6 +468,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
         options: RunOptions {
             strict: false,
             keep_going: first.keep_going,
+            units: first.units,
         },
     })
 }

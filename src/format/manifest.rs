@@ -26,6 +26,9 @@ pub struct Manifest {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ManifestOptions {
     pub keep_going: bool,
+    /// The `--units` preset the pages and charts use (results files stay SI).
+    #[serde(default)]
+    pub units: crate::report::display::UnitSystem,
 }
 
 /// An input matrix file and its SHA-256 (hex).

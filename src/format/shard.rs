@@ -18,6 +18,9 @@ pub struct ShardManifest {
     /// `K/N`.
     pub shard: String,
     pub keep_going: bool,
+    /// The `--units` preset (shards written without it were SI).
+    #[serde(default)]
+    pub units: crate::report::display::UnitSystem,
     /// Every matrix file of the run, in run order (readable or not).
     pub files: Vec<String>,
     pub inputs: Vec<InputFile>,

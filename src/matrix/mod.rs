@@ -27,6 +27,7 @@ pub mod dialect;
 pub mod directives;
 pub mod error;
 pub mod record;
+pub mod references;
 pub mod sweep;
 pub mod workbook;
 
@@ -209,7 +210,7 @@ pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileE
         read_as: dialect.describe(),
         ..Origin::default()
     };
-    Ok(parser.into_matrix(file_stem(path), sha256, columns, origin))
+    parser.into_matrix(file_stem(path), sha256, columns, origin)
 }
 
 /// The file name without its extension: a matrix's name.
@@ -388,10 +389,11 @@ impl<'a> Parser<'a> {
         sha256: String,
         columns: Vec<InputColumn>,
         origin: Origin,
-    ) -> Matrix {
-        Matrix {
+    ) -> Result<Matrix, FileError> {
+        let (path, source) = (self.path, self.source);
+        let matrix = Matrix {
             name,
-            path: self.path.to_path_buf(),
+            path: path.to_path_buf(),
             sha256,
             directives: self.directives,
             warnings: self.warnings,
@@ -399,7 +401,21 @@ impl<'a> Parser<'a> {
             columns,
             cases: self.cases,
             origin,
+        };
+        // Names in directives (charts, `# units:`, `# columns:`) must exist.
+        if let Err(p) = references::check(&matrix) {
+            let e = match source {
+                Source::Sheet(grid) => grid.cell_error(path, p.at.line, 0, p.message),
+                Source::Text { text, .. } => FileError::new(path, p.message).at(Location {
+                    line: p.at.line,
+                    column: p.at.column,
+                    source_line: source_line_of(text, p.at.line).to_string(),
+                    width: p.at.name.chars().count().max(1),
+                }),
+            };
+            return Err(e.help(p.help));
         }
+        Ok(matrix)
     }
 
     /// The CSV text (empty for a worksheet).
@@ -512,14 +528,17 @@ impl<'a> Parser<'a> {
             let Some(rest) = trimmed.strip_prefix('#') else {
                 break;
             };
-            self.directive(rest, i as u64 + 1)?;
+            // Character column of `rest` in the line: the indent and the `#`.
+            let base = line.chars().count() - rest.chars().count() + 1;
+            self.directive(rest, i as u64 + 1, base)?;
         }
         Ok(())
     }
 
-    /// One directive (the text after `#`) on line or row `n`.
-    fn directive(&mut self, rest: &str, n: u64) -> Result<(), FileError> {
-        if let Err(msg) = directives::parse_line(&mut self.directives, rest, n) {
+    /// One directive (the text after `#`) on line or row `n`; `base` is the
+    /// 1-based character column where `rest` starts.
+    fn directive(&mut self, rest: &str, n: u64, base: usize) -> Result<(), FileError> {
+        if let Err(msg) = directives::parse_line_at(&mut self.directives, rest, n, base) {
             let e = match self.source {
                 Source::Sheet(_) => self.cell_error(n, 0, format!("bad directive: {msg}")),
                 Source::Text { .. } => self.line_error(n, format!("bad directive: {msg}")),

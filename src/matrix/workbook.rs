@@ -431,7 +431,7 @@ fn parse_sheet(
     if c0 == 0 {
         for (i, row) in grid.range.rows().enumerate().take(layout.header) {
             if let Some(rest) = starts_with_hash(&row[0]) {
-                parser.directive(rest, row_no(i))?;
+                parser.directive(rest, row_no(i), 1)?;
             }
         }
     }
@@ -455,12 +455,12 @@ fn parse_sheet(
         sheet: Some(sheet.to_string()),
         ..Origin::default()
     };
-    Ok(parser.into_matrix(
+    parser.into_matrix(
         format!("{stem}.{sheet}"),
         sha256.to_string(),
         columns,
         origin,
-    ))
+    )
 }
 
 /// True when some worksheet of an .xlsx/.xlsm file has a `<mergeCell>`
