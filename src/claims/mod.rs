@@ -80,3 +80,73 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     claims.extend(glide::evaluate(results));
     claims
 }
+
+/// What a claim is about: the solver whose cases it checks and the outputs it
+/// reads, so that a page can show the claim beside the figure of those
+/// outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Subject {
+    pub solver: &'static str,
+    pub outputs: &'static [&'static str],
+}
+
+/// The subject of every claim, by id (see each family's `evaluate` for the
+/// check itself); `None` for an id not listed here.
+pub fn subject(id: &str) -> Option<Subject> {
+    const LINEAR: &str = "parachute.linear";
+    const TWO_BODY: &str = "parachute.two_body";
+    const BOOM: &str = "boom.solar";
+    const GLIDE: &str = "heating.glide";
+    let (solver, outputs): (&'static str, &'static [&'static str]) = match id {
+        "parachute.M_between_1_and_2" | "parachute.M_decreases_with_tf_T" => (LINEAR, &["M"]),
+        "parachute.M_approx_large_tf_T" => (LINEAR, &["M", "M_approx", "approx_err"]),
+        "parachute.t_max_n1" | "parachute.t_max_near_tf_plus_T_over_4" => {
+            (LINEAR, &["dt_T", "t_max_tf"])
+        }
+        "parachute.two_body.opening_load_amplified" => (TWO_BODY, &["E_history", "E_max"]),
+        "parachute.two_body.low_altitude_dies_out" | "parachute.two_body.less_damping_at_altitude" => {
+            (TWO_BODY, &["E_history", "log_decrement"])
+        }
+        "parachute.two_body.noteworthy_above_80kft" => (TWO_BODY, &["log_decrement"]),
+        "boom.erratum_T_av" => (BOOM, &["T_av"]),
+        "boom.erratum_sigma_Tav4" | "boom.erratum_sigma_Tav3" => (BOOM, &["T_av"]),
+        "heating.spread_exceeds_200F" | "heating.spalding_chi_nearly_lowest" => {
+            (GLIDE, &["T_peak", "T_peak_F"])
+        }
+        "heating.v_peak_near_17500fps" => (GLIDE, &["V_peak", "V_peak_fps"]),
+        "heating.altitude_increases_with_alpha" => {
+            (GLIDE, &["altitude_peak", "altitude_peak_ft"])
+        }
+        "heating.corr3d_below_13pct_at_50" => (GLIDE, &["corr3d"]),
+        _ => return None,
+    };
+    Some(Subject { solver, outputs })
+}
+
+#[cfg(test)]
+mod subject_tests {
+    use super::subject;
+    use crate::solvers;
+
+    /// Every claim a run can produce has a subject naming a registered solver
+    /// and outputs that solver declares (or series it returns): a new claim
+    /// without one would be shown on no matrix page.
+    #[test]
+    fn every_claim_has_a_declared_subject() {
+        let claims = super::evaluate(&[]);
+        assert!(!claims.is_empty());
+        for c in &claims {
+            let s = subject(c.id).unwrap_or_else(|| panic!("claim {} has no subject", c.id));
+            let solver = solvers::ALL
+                .iter()
+                .find(|x| x.name() == s.solver)
+                .unwrap_or_else(|| panic!("claim {}: unknown solver {}", c.id, s.solver));
+            for o in s.outputs {
+                let declared = solver.outputs().iter().any(|d| d.name == *o)
+                    || solver.series().contains(o);
+                assert!(declared, "claim {}: {} declares no output {o}", c.id, s.solver);
+            }
+        }
+        assert!(subject("no.such_claim").is_none());
+    }
+}

@@ -6,6 +6,7 @@
 //! # chart: Load amplification | x=tf_T | y=M,M_approx | by=n | dashed=M_approx | log=x
 //! # include: parachute-table1
 //! # columns: n, tf_T, M                 ← columns of the HTML table (the CSV has all)
+//! # group: Parachute Note               ← the index lists matrices by group
 //! ```
 //!
 //! Lines starting with `#` whose key is not one of these are comments.
@@ -54,6 +55,9 @@ pub struct Directives {
     pub includes: Vec<String>,
     /// Columns of the HTML results table (`# columns: n, tf_T, M`).
     pub columns: Option<Vec<String>>,
+    /// The item of the source the matrix reproduces (`# group: Parachute
+    /// Note`); the index lists matrices under their group.
+    pub group: Option<String>,
 }
 
 /// Built-in page fragments a matrix may `# include:`.
@@ -89,6 +93,19 @@ pub fn parse_line(d: &mut Directives, text: &str, line: u64) -> Result<bool, Str
         }
         "chart" => d.charts.push(parse_chart(value, line)?),
         "columns" => d.columns = Some(list(value)),
+        "group" => {
+            if value.is_empty() {
+                return Err("`# group:` needs a name, e.g. `# group: Parachute Note`".into());
+            }
+            if let Some(old) = &d.group
+                && old != value
+            {
+                return Err(format!(
+                    "second `# group:` `{value}`; this matrix is already in group `{old}` (a matrix belongs to one group)"
+                ));
+            }
+            d.group = Some(value.to_string());
+        }
         _ => return Ok(false),
     }
     Ok(true)
@@ -204,6 +221,18 @@ mod tests {
         assert_eq!(c.y, vec!["M", "M_approx"]);
         assert_eq!(c.by.as_deref(), Some("n"));
         assert!(c.log_x && !c.log_y);
+    }
+
+    #[test]
+    fn group_directive() {
+        let mut d = Directives::default();
+        assert!(parse_line(&mut d, " group: Parachute Note", 1).unwrap());
+        assert_eq!(d.group.as_deref(), Some("Parachute Note"));
+        // Repeating the same group is harmless; a second, different one is not.
+        assert!(parse_line(&mut d, " group: Parachute Note", 2).unwrap());
+        let e = parse_line(&mut d, " group: Heating Note", 3).unwrap_err();
+        assert!(e.contains("Parachute Note") && e.contains("Heating Note"), "{e}");
+        assert!(parse_line(&mut Directives::default(), " group:  ", 1).is_err());
     }
 
     #[test]

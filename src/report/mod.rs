@@ -6,6 +6,7 @@
 
 pub mod artifacts;
 pub mod charts;
+pub mod display;
 pub mod escape;
 pub mod pages;
 pub mod results;

@@ -1,0 +1,163 @@
+//! Numbers as a report page shows them: at most [`SIGNIFICANT`] significant
+//! digits, a real minus sign (U+2212), powers of ten written as ×10ⁿ (the
+//! exponent kept apart so the page can set it as a superscript that never
+//! wraps), and round-off noise shown as 0. results.csv keeps every digit.
+
+/// Significant digits on a page (the report contract: at most 8).
+pub const SIGNIFICANT: usize = 8;
+
+/// A value is round-off noise, and shown as 0, when its magnitude is below
+/// this fraction of the largest magnitude in its column (its *scale*).
+///
+/// Why 1e-10: at [`SIGNIFICANT`] = 8 digits, the column's largest value
+/// resolves steps of 1e-8 of itself, so anything smaller than that is below
+/// what the column can show next to it; two more decades of margin keep
+/// genuinely small data (a density falling 6 decades over an atmosphere, a
+/// heat flux over 4) well clear of the cut, while an `f64` cancellation
+/// residue (≈ 1e-16 of the operands, e.g. 5.55e-17 in a column of order 1e-1)
+/// falls far below it.
+pub const NOISE_FRACTION: f64 = 1e-10;
+
+/// Fixed notation is used for magnitudes in `[1e-4, 1e8)`; outside it,
+/// mantissa ×10^exponent.
+const FIXED_MIN_EXP: i32 = -4;
+const FIXED_MAX_EXP: i32 = 8;
+
+/// A number ready for a page: `mantissa` alone, or `mantissa ×10^exponent`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PageNumber {
+    pub mantissa: String,
+    /// The power of ten (with a real minus), when written in scientific form.
+    pub exponent: Option<String>,
+}
+
+impl PageNumber {
+    /// Plain text (`1.5×10^−7` written `1.5×10−7` would be ambiguous, so the
+    /// exponent is marked with `^` here); pages use the two parts.
+    pub fn plain(&self) -> String {
+        match &self.exponent {
+            Some(e) => format!("{}×10^{e}", self.mantissa),
+            None => self.mantissa.clone(),
+        }
+    }
+}
+
+/// Replace ASCII hyphen-minus by the minus sign U+2212.
+fn real_minus(s: &str) -> String {
+    s.replace('-', "\u{2212}")
+}
+
+fn trim_zeros(s: &str) -> &str {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        s
+    }
+}
+
+/// `v` for a page, given the largest magnitude in its column (`scale`; pass
+/// `v.abs()` or 0 when there is no column).
+pub fn page_number(v: f64, scale: f64) -> PageNumber {
+    if !v.is_finite() {
+        let text = if v.is_nan() {
+            "NaN"
+        } else if v > 0.0 {
+            "∞"
+        } else {
+            "−∞"
+        };
+        return PageNumber {
+            mantissa: text.into(),
+            exponent: None,
+        };
+    }
+    if v == 0.0 || v.abs() < NOISE_FRACTION * scale {
+        return PageNumber {
+            mantissa: "0".into(),
+            exponent: None,
+        };
+    }
+    // Round to SIGNIFICANT digits first: the exponent of the *rounded* value
+    // decides the notation (9.999999999 rounds to 10, not 9.99…).
+    let sci = format!("{v:.*e}", SIGNIFICANT - 1);
+    let (m, e) = sci.split_once('e').unwrap_or((&sci, "0"));
+    let exp: i32 = e.parse().unwrap_or(0);
+    if (FIXED_MIN_EXP..FIXED_MAX_EXP).contains(&exp) {
+        let decimals = (SIGNIFICANT as i32 - 1 - exp).max(0) as usize;
+        let fixed = format!("{v:.decimals$}");
+        PageNumber {
+            mantissa: real_minus(trim_zeros(&fixed)),
+            exponent: None,
+        }
+    } else {
+        PageNumber {
+            mantissa: real_minus(trim_zeros(m)),
+            exponent: Some(real_minus(&exp.to_string())),
+        }
+    }
+}
+
+/// Largest finite magnitude among `values` (0 when there is none).
+pub fn scale_of(values: impl IntoIterator<Item = f64>) -> f64 {
+    values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0, |m, v| m.max(v.abs()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn text(v: f64, scale: f64) -> String {
+        page_number(v, scale).plain()
+    }
+
+    #[test]
+    fn at_most_eight_significant_digits() {
+        assert_eq!(text(233.42724986811317, 0.0), "233.42725");
+        assert_eq!(text(1.9993421562398415, 0.0), "1.9993422");
+        assert_eq!(text(2.0, 0.0), "2");
+        assert_eq!(text(12_345_678.9, 0.0), "12345679");
+        assert_eq!(text(0.5, 0.0), "0.5");
+        assert_eq!(text(1e-4, 0.0), "0.0001");
+    }
+
+    #[test]
+    fn rounding_carries_into_the_exponent() {
+        assert_eq!(text(9.9999999999, 0.0), "10");
+        assert_eq!(text(99_999_999.7, 0.0), "1×10^8");
+    }
+
+    #[test]
+    fn scientific_outside_the_fixed_range_with_a_real_minus() {
+        let p = page_number(-1.5e-7, 0.0);
+        assert_eq!(p.mantissa, "\u{2212}1.5");
+        assert_eq!(p.exponent.as_deref(), Some("\u{2212}7"));
+        assert_eq!(text(6.02214076e23, 0.0), "6.0221408×10^23");
+        assert_eq!(text(-0.25, 0.0), "\u{2212}0.25");
+    }
+
+    #[test]
+    fn noise_relative_to_the_column_scale_is_zero() {
+        // A cancellation residue in a column of order 0.1 is shown as 0 …
+        assert_eq!(text(5.55e-17, 0.1), "0");
+        assert_eq!(text(-5.6e-17, 0.1), "0");
+        // … but the same number in a column of its own order is data,
+        assert_eq!(text(5.55e-17, 6e-17), "5.55×10^\u{2212}17");
+        // and six decades below the scale (an atmosphere's density) too.
+        assert_eq!(text(6.958e-6, 1.225), "6.958×10^\u{2212}6");
+    }
+
+    #[test]
+    fn non_finite_values_are_named() {
+        assert_eq!(text(f64::NAN, 1.0), "NaN");
+        assert_eq!(text(f64::NEG_INFINITY, 1.0), "−∞");
+    }
+
+    #[test]
+    fn scale_ignores_non_finite_values() {
+        assert_eq!(scale_of([1.0, -3.0, f64::NAN, f64::INFINITY]), 3.0);
+        assert_eq!(scale_of(std::iter::empty()), 0.0);
+    }
+}
