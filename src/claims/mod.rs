@@ -104,7 +104,8 @@ pub fn subject(id: &str) -> Option<Subject> {
             (LINEAR, &["dt_T", "t_max_tf"])
         }
         "parachute.two_body.opening_load_amplified" => (TWO_BODY, &["E_history", "E_max"]),
-        "parachute.two_body.low_altitude_dies_out" | "parachute.two_body.less_damping_at_altitude" => {
+        "parachute.two_body.low_altitude_dies_out"
+        | "parachute.two_body.less_damping_at_altitude" => {
             (TWO_BODY, &["E_history", "log_decrement"])
         }
         "parachute.two_body.noteworthy_above_80kft" => (TWO_BODY, &["log_decrement"]),
@@ -114,9 +115,7 @@ pub fn subject(id: &str) -> Option<Subject> {
             (GLIDE, &["T_peak", "T_peak_F"])
         }
         "heating.v_peak_near_17500fps" => (GLIDE, &["V_peak", "V_peak_fps"]),
-        "heating.altitude_increases_with_alpha" => {
-            (GLIDE, &["altitude_peak", "altitude_peak_ft"])
-        }
+        "heating.altitude_increases_with_alpha" => (GLIDE, &["altitude_peak", "altitude_peak_ft"]),
         "heating.corr3d_below_13pct_at_50" => (GLIDE, &["corr3d"]),
         _ => return None,
     };
@@ -142,9 +141,13 @@ mod subject_tests {
                 .find(|x| x.name() == s.solver)
                 .unwrap_or_else(|| panic!("claim {}: unknown solver {}", c.id, s.solver));
             for o in s.outputs {
-                let declared = solver.outputs().iter().any(|d| d.name == *o)
-                    || solver.series().contains(o);
-                assert!(declared, "claim {}: {} declares no output {o}", c.id, s.solver);
+                let declared =
+                    solver.outputs().iter().any(|d| d.name == *o) || solver.series().contains(o);
+                assert!(
+                    declared,
+                    "claim {}: {} declares no output {o}",
+                    c.id, s.solver
+                );
             }
         }
         assert!(subject("no.such_claim").is_none());

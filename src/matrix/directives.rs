@@ -231,7 +231,10 @@ mod tests {
         // Repeating the same group is harmless; a second, different one is not.
         assert!(parse_line(&mut d, " group: Parachute Note", 2).unwrap());
         let e = parse_line(&mut d, " group: Heating Note", 3).unwrap_err();
-        assert!(e.contains("Parachute Note") && e.contains("Heating Note"), "{e}");
+        assert!(
+            e.contains("Parachute Note") && e.contains("Heating Note"),
+            "{e}"
+        );
         assert!(parse_line(&mut Directives::default(), " group:  ", 1).is_err());
     }
 

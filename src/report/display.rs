@@ -1,7 +1,8 @@
 //! Numbers as a report page shows them: at most [`SIGNIFICANT`] significant
-//! digits, a real minus sign (U+2212), powers of ten written as ×10ⁿ (the
-//! exponent kept apart so the page can set it as a superscript that never
-//! wraps), and round-off noise shown as 0. results.csv keeps every digit.
+//! digits, a real minus sign (U+2212), powers of ten written ×10ⁿ with real
+//! superscript characters (one unbreakable word: the page never wraps an
+//! exponent at its minus sign, and copied text keeps its meaning), and
+//! round-off noise shown as 0. results.csv keeps every digit.
 
 /// Significant digits on a page (the report contract: at most 8).
 pub const SIGNIFICANT: usize = 8;
@@ -23,23 +24,18 @@ pub const NOISE_FRACTION: f64 = 1e-10;
 const FIXED_MIN_EXP: i32 = -4;
 const FIXED_MAX_EXP: i32 = 8;
 
-/// A number ready for a page: `mantissa` alone, or `mantissa ×10^exponent`.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct PageNumber {
-    pub mantissa: String,
-    /// The power of ten (with a real minus), when written in scientific form.
-    pub exponent: Option<String>,
-}
-
-impl PageNumber {
-    /// Plain text (`1.5×10^−7` written `1.5×10−7` would be ambiguous, so the
-    /// exponent is marked with `^` here); pages use the two parts.
-    pub fn plain(&self) -> String {
-        match &self.exponent {
-            Some(e) => format!("{}×10^{e}", self.mantissa),
-            None => self.mantissa.clone(),
-        }
-    }
+/// Superscript form of an exponent: `-7` → `⁻⁷`.
+fn superscript(exp: i32) -> String {
+    exp.to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '\u{207B}',
+            '1' => '\u{00B9}',
+            '2' => '\u{00B2}',
+            '3' => '\u{00B3}',
+            d => char::from_u32(0x2070 + d.to_digit(10).unwrap_or(0)).unwrap_or(d),
+        })
+        .collect()
 }
 
 /// Replace ASCII hyphen-minus by the minus sign U+2212.
@@ -57,7 +53,7 @@ fn trim_zeros(s: &str) -> &str {
 
 /// `v` for a page, given the largest magnitude in its column (`scale`; pass
 /// `v.abs()` or 0 when there is no column).
-pub fn page_number(v: f64, scale: f64) -> PageNumber {
+pub fn page_number(v: f64, scale: f64) -> String {
     if !v.is_finite() {
         let text = if v.is_nan() {
             "NaN"
@@ -66,16 +62,10 @@ pub fn page_number(v: f64, scale: f64) -> PageNumber {
         } else {
             "−∞"
         };
-        return PageNumber {
-            mantissa: text.into(),
-            exponent: None,
-        };
+        return text.into();
     }
     if v == 0.0 || v.abs() < NOISE_FRACTION * scale {
-        return PageNumber {
-            mantissa: "0".into(),
-            exponent: None,
-        };
+        return "0".into();
     }
     // Round to SIGNIFICANT digits first: the exponent of the *rounded* value
     // decides the notation (9.999999999 rounds to 10, not 9.99…).
@@ -85,15 +75,9 @@ pub fn page_number(v: f64, scale: f64) -> PageNumber {
     if (FIXED_MIN_EXP..FIXED_MAX_EXP).contains(&exp) {
         let decimals = (SIGNIFICANT as i32 - 1 - exp).max(0) as usize;
         let fixed = format!("{v:.decimals$}");
-        PageNumber {
-            mantissa: real_minus(trim_zeros(&fixed)),
-            exponent: None,
-        }
+        real_minus(trim_zeros(&fixed))
     } else {
-        PageNumber {
-            mantissa: real_minus(trim_zeros(m)),
-            exponent: Some(real_minus(&exp.to_string())),
-        }
+        format!("{}×10{}", real_minus(trim_zeros(m)), superscript(exp))
     }
 }
 
@@ -110,7 +94,7 @@ mod tests {
     use super::*;
 
     fn text(v: f64, scale: f64) -> String {
-        page_number(v, scale).plain()
+        page_number(v, scale)
     }
 
     #[test]
@@ -126,15 +110,14 @@ mod tests {
     #[test]
     fn rounding_carries_into_the_exponent() {
         assert_eq!(text(9.9999999999, 0.0), "10");
-        assert_eq!(text(99_999_999.7, 0.0), "1×10^8");
+        assert_eq!(text(99_999_999.7, 0.0), "1×10⁸");
     }
 
     #[test]
     fn scientific_outside_the_fixed_range_with_a_real_minus() {
-        let p = page_number(-1.5e-7, 0.0);
-        assert_eq!(p.mantissa, "\u{2212}1.5");
-        assert_eq!(p.exponent.as_deref(), Some("\u{2212}7"));
-        assert_eq!(text(6.02214076e23, 0.0), "6.0221408×10^23");
+        assert_eq!(text(-1.5e-7, 0.0), "\u{2212}1.5×10\u{207B}\u{2077}");
+        assert_eq!(text(6.02214076e23, 0.0), "6.0221408×10²³");
+        assert_eq!(text(1.25e10, 0.0), "1.25×10¹⁰");
         assert_eq!(text(-0.25, 0.0), "\u{2212}0.25");
     }
 
@@ -144,9 +127,9 @@ mod tests {
         assert_eq!(text(5.55e-17, 0.1), "0");
         assert_eq!(text(-5.6e-17, 0.1), "0");
         // … but the same number in a column of its own order is data,
-        assert_eq!(text(5.55e-17, 6e-17), "5.55×10^\u{2212}17");
+        assert_eq!(text(5.55e-17, 6e-17), "5.55×10⁻¹⁷");
         // and six decades below the scale (an atmosphere's density) too.
-        assert_eq!(text(6.958e-6, 1.225), "6.958×10^\u{2212}6");
+        assert_eq!(text(6.958e-6, 1.225), "6.958×10⁻⁶");
     }
 
     #[test]

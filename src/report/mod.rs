@@ -93,19 +93,15 @@ fn write_with(
     f(&mut w).and_then(|()| w.flush()).map_err(io_err(path))
 }
 
-/// The charts and the HTML page of one matrix.
-fn write_page(
-    env: &minijinja::Environment<'_>,
-    run: &Run,
+/// The charts of one matrix, written into `sub`.
+fn write_charts(
     r: &crate::batch::MatrixResults,
     sub: &Path,
-    generated: Option<&str>,
-) -> Result<(), ReportError> {
-    let mut refs = Vec::new();
-    let mut chart_errors = Vec::new();
+) -> Result<pages::Figures, ReportError> {
+    let mut figures = pages::Figures::default();
     for (k, spec) in r.matrix.directives.charts.iter().enumerate() {
         if let Err(e) = charts::validate(r, spec) {
-            chart_errors.push(e);
+            figures.errors.push(e);
             continue;
         }
         let data = charts::prepare(r, spec);
@@ -115,17 +111,33 @@ fn write_page(
                 write_file(&sub.join(&file), svg.as_bytes())?;
                 let json = serde_json::to_string(&data).unwrap_or_default();
                 write_file(&sub.join(format!("chart-{}.json", k + 1)), json.as_bytes())?;
-                refs.push(pages::ChartRef {
+                figures.charts.push(pages::ChartRef {
                     file,
                     title: spec.title.clone(),
+                    spec: k,
                 });
             }
-            Err(e) => chart_errors.push(format!("chart on line {}: {e}", spec.line)),
+            Err(e) => figures
+                .errors
+                .push(format!("chart on line {}: {e}", spec.line)),
         }
     }
-    let page = pages::matrix_page(env, run, r, &refs, &chart_errors, generated)
-        .map_err(ReportError::Template)?;
-    write_file(&sub.join("index.html"), page.as_bytes())
+    Ok(figures)
+}
+
+/// The charts and the HTML page of matrix `mi`.
+fn write_page(
+    env: &minijinja::Environment<'_>,
+    run: &Run,
+    mi: usize,
+    sub: &Path,
+    generated: Option<&str>,
+) -> Result<pages::Figures, ReportError> {
+    let figures = write_charts(&run.matrices[mi], sub)?;
+    let page =
+        pages::matrix_page(env, run, mi, &figures, generated).map_err(ReportError::Template)?;
+    write_file(&sub.join("index.html"), page.as_bytes())?;
+    Ok(figures)
 }
 
 /// Write the whole report of `run` into `out`, atomically.
@@ -274,7 +286,8 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
     let generated = generated_time();
     let generated = generated.as_deref();
     let env = pages::environment(opts.templates.as_deref()).map_err(ReportError::Template)?;
-    for r in &run.matrices {
+    let mut figures = Vec::with_capacity(run.matrices.len());
+    for (mi, r) in run.matrices.iter().enumerate() {
         if crate::interrupt::requested() {
             return Err(ReportError::Interrupted);
         }
@@ -289,13 +302,13 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
                     || write_with(&sub.join("results.json"), |w| results::write_json(r, w)),
                 )
             },
-            || write_page(&env, run, r, &sub, generated),
+            || write_page(&env, run, mi, &sub, generated),
         );
         csv?;
         json?;
-        page?;
+        figures.push(page?);
     }
-    let index = pages::index(&env, run, generated).map_err(ReportError::Template)?;
+    let index = pages::index(&env, run, &figures, generated).map_err(ReportError::Template)?;
     write_file(&dir.join("index.html"), index.as_bytes())?;
     if opts.xlsx {
         let bytes = xlsx::workbook(run).map_err(|e| ReportError::Xlsx(e.to_string()))?;

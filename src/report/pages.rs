@@ -2,15 +2,15 @@
 //! (`include_str!`) and can be overridden with `--templates DIR`; auto-escaping
 //! is on for every `.html` template, so text from CSV files is always escaped.
 
-use super::table::{self, Cell, RowMaker};
+use super::display;
+use super::table::{self, Cell, Role, RowMaker};
 use crate::batch::MatrixResults;
-use crate::claims::Status;
+use crate::claims::{self, Claim, Status};
+use crate::matrix::directives::ChartSpec;
 use crate::run::{Run, display_path};
 use minijinja::{Environment, Value, context};
 use std::path::Path;
 
-/// Rows shown in a matrix page's table; the rest are in results.csv.
-pub const MAX_TABLE_ROWS: usize = 500;
 /// Failed cases listed on a matrix page.
 pub const MAX_ERROR_ROWS: usize = 200;
 
@@ -112,12 +112,14 @@ pub fn fmt_sig(v: f64) -> String {
     }
 }
 
-fn cell_text(c: &Cell<'_>) -> (String, bool) {
+/// One cell as the page shows it (`scale`: the column's largest magnitude,
+/// for the round-off rule of [`display::page_number`]).
+fn cell_text(c: &Cell<'_>, scale: f64) -> (String, bool) {
     match *c {
         Cell::Empty => (String::new(), false),
         Cell::Text(t) => (t.to_string(), false),
-        Cell::Number(v) => (fmt_sig(v), true),
-        Cell::Integer(v) => (v.to_string(), true),
+        Cell::Number(v) => (display::page_number(v, scale), true),
+        Cell::Integer(v) => (v.to_string().replace('-', "\u{2212}"), true),
         Cell::Bool(b) => (b.to_string(), false),
     }
 }
@@ -138,32 +140,171 @@ fn status_class(s: Status) -> &'static str {
     }
 }
 
-/// The index page.
-pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Result<String, String> {
-    let matrices: Vec<Value> = run
-        .matrices
-        .iter()
-        .map(|m| {
-            context! {
-                name => m.matrix.name.clone(),
-                href => format!("{}/", crate::run::report_name(&m.matrix.name)),
-                title => m.matrix.directives.title.clone().unwrap_or_default(),
-                solvers => m.matrix.solvers.iter().map(|s| s.name()).collect::<Vec<_>>().join(", "),
-                cases => m.matrix.cases.len(),
-                ok => m.ok_count(),
-                error => m.error_count(),
+/// A chart embedded in a matrix page.
+pub struct ChartRef {
+    pub file: String,
+    pub title: String,
+    /// Position of its `# chart:` directive in the matrix.
+    pub spec: usize,
+}
+
+/// The figures of one matrix as written: the charts drawn and the error of
+/// each chart that could not be drawn (which fails the matrix on the index).
+#[derive(Default)]
+pub struct Figures {
+    pub charts: Vec<ChartRef>,
+    pub errors: Vec<String>,
+}
+
+/// Where a claim is shown: on a matrix page, beside the figure of the
+/// `# chart:` directive at `chart`, or (None) in the page's claims section.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ClaimHome {
+    pub claim: usize,
+    pub chart: Option<usize>,
+}
+
+fn charts_output(spec: &ChartSpec, outputs: &[&str]) -> bool {
+    spec.y.iter().any(|y| outputs.contains(&y.as_str()))
+        || spec.series.as_deref().is_some_and(|s| outputs.contains(&s))
+}
+
+/// The claims of each matrix page (aligned with `run.matrices`). A claim is
+/// shown on the pages of its solver that chart one of its outputs, beside
+/// the first such chart; when no page charts them, on every page of its
+/// solver. A claim without a [`claims::subject`] is on the index only.
+pub fn claim_homes(run: &Run) -> Vec<Vec<ClaimHome>> {
+    let mut homes = vec![Vec::new(); run.matrices.len()];
+    for (ci, c) in run.claims.iter().enumerate() {
+        let Some(subject) = claims::subject(c.id) else {
+            continue;
+        };
+        let of_solver: Vec<usize> = (0..run.matrices.len())
+            .filter(|&m| {
+                run.matrices[m]
+                    .matrix
+                    .solvers
+                    .iter()
+                    .any(|s| s.name() == subject.solver)
+            })
+            .collect();
+        let charted: Vec<(usize, usize)> = of_solver
+            .iter()
+            .filter_map(|&m| {
+                run.matrices[m]
+                    .matrix
+                    .directives
+                    .charts
+                    .iter()
+                    .position(|spec| charts_output(spec, subject.outputs))
+                    .map(|k| (m, k))
+            })
+            .collect();
+        if charted.is_empty() {
+            for m in of_solver {
+                homes[m].push(ClaimHome {
+                    claim: ci,
+                    chart: None,
+                });
             }
-        })
+        } else {
+            for (m, k) in charted {
+                homes[m].push(ClaimHome {
+                    claim: ci,
+                    chart: Some(k),
+                });
+            }
+        }
+    }
+    homes
+}
+
+fn claim_value(c: &Claim, href: Option<String>) -> Value {
+    context! {
+        id => c.id, source => c.source, statement => c.statement, check => c.check,
+        status => c.status.as_str(), status_class => status_class(c.status), detail => c.detail.clone(),
+        href => href,
+    }
+}
+
+/// The group a matrix is listed under on the index (`# group:`).
+fn group_of(r: &MatrixResults) -> &str {
+    r.matrix
+        .directives
+        .group
+        .as_deref()
+        .unwrap_or("Other matrices")
+}
+
+/// The index page: matrices under their groups (in order of first
+/// appearance), each with a thumbnail of its first figure and the verdict of
+/// its claims; then every claim, linked to the page that shows it.
+pub fn index(
+    env: &Environment<'_>,
+    run: &Run,
+    figures: &[Figures],
+    generated: Option<&str>,
+) -> Result<String, String> {
+    let homes = claim_homes(run);
+    let mut groups: Vec<(String, Vec<Value>)> = Vec::new();
+    for (mi, m) in run.matrices.iter().enumerate() {
+        let href = format!("{}/", crate::run::report_name(&m.matrix.name));
+        let fig = figures.get(mi);
+        let thumb = fig
+            .and_then(|f| f.charts.first())
+            .map(|c| format!("{href}{}", c.file));
+        let figure_errors = fig.map_or(0, |f| f.errors.len());
+        let count = |st: Status| {
+            homes[mi]
+                .iter()
+                .filter(|h| run.claims[h.claim].status == st)
+                .count()
+        };
+        let failed = m.error_count() > 0 || figure_errors > 0 || count(Status::Fail) > 0;
+        let entry = context! {
+            name => m.matrix.name.clone(),
+            href => href,
+            title => m.matrix.directives.title.clone().unwrap_or_else(|| m.matrix.name.clone()),
+            solvers => m.matrix.solvers.iter().map(|s| s.name()).collect::<Vec<_>>().join(", "),
+            cases => m.matrix.cases.len(),
+            ok => m.ok_count(),
+            error => m.error_count(),
+            figure_errors => figure_errors,
+            failed => failed,
+            thumb => thumb,
+            claims_pass => count(Status::Pass),
+            claims_fail => count(Status::Fail),
+            claims_other => count(Status::Info) + count(Status::NotEvaluated),
+        };
+        let g = group_of(m);
+        match groups.iter_mut().find(|(name, _)| name == g) {
+            Some((_, list)) => list.push(entry),
+            None => groups.push((g.to_string(), vec![entry])),
+        }
+    }
+    let groups: Vec<Value> = groups
+        .into_iter()
+        .enumerate()
+        .map(|(i, (name, matrices))| context! { name => name, id => format!("group-{}", i + 1), matrices => matrices })
         .collect();
+    // Each claim links to the first page that shows it.
+    let mut home_page: Vec<Option<String>> = vec![None; run.claims.len()];
+    for (mi, hs) in homes.iter().enumerate() {
+        for h in hs {
+            home_page[h.claim].get_or_insert_with(|| {
+                format!(
+                    "{}/index.html#claim-{}",
+                    crate::run::report_name(&run.matrices[mi].matrix.name),
+                    run.claims[h.claim].id
+                )
+            });
+        }
+    }
     let claims: Vec<Value> = run
         .claims
         .iter()
-        .map(|c| {
-            context! {
-                id => c.id, source => c.source, statement => c.statement, check => c.check,
-                status => c.status.as_str(), status_class => status_class(c.status), detail => c.detail.clone(),
-            }
-        })
+        .zip(home_page)
+        .map(|(c, href)| claim_value(c, href))
         .collect();
     let failed_files: Vec<Value> = run
         .failed_files
@@ -171,6 +312,7 @@ pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Resul
         .map(|f| context! { position => f.position(), message => f.message.clone() })
         .collect();
     let count = |s: Status| run.claims.iter().filter(|c| c.status == s).count();
+    let figure_errors: usize = figures.iter().map(|f| f.errors.len()).sum();
     env.get_template("index.html")
         .and_then(|t| {
             t.render(context! {
@@ -179,7 +321,8 @@ pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Resul
                 version => env!("CARGO_PKG_VERSION"),
                 generated => generated,
                 inputs => inputs_footer(run),
-                matrices => matrices,
+                groups => groups,
+                matrix_count => run.matrices.len(),
                 failed_files => failed_files,
                 claims => claims,
                 claims_pass => count(Status::Pass),
@@ -188,6 +331,7 @@ pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Resul
                 total_cases => run.case_count(),
                 total_ok => run.case_count() - run.error_count(),
                 total_error => run.error_count(),
+                figure_errors => figure_errors,
             })
         })
         .map_err(|e| format!("rendering index.html: {e:#}"))
@@ -232,86 +376,252 @@ fn input_summaries(r: &MatrixResults) -> Vec<String> {
             }
             nums.sort_by(f64::total_cmp);
             nums.dedup();
+            let scale = display::scale_of(nums.iter().copied());
+            let show = |v: f64| display::page_number(v, scale);
             if nums.len() <= 8 {
-                nums.iter()
-                    .map(|v| fmt_sig(*v))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                nums.iter().map(|v| show(*v)).collect::<Vec<_>>().join(", ")
             } else {
                 format!(
                     "{} values from {} to {}",
                     nums.len(),
-                    fmt_sig(nums[0]),
-                    fmt_sig(nums[nums.len() - 1])
+                    show(nums[0]),
+                    show(nums[nums.len() - 1])
                 )
             }
         })
         .collect()
 }
 
-/// The columns of the page's table: those a `# columns:` directive names
-/// (after `case` and `status`), or else every column that is not empty in all
-/// of the rows shown. results.csv always has every column.
-fn shown_columns(r: &MatrixResults, cols: &[table::Column], maker: &RowMaker<'_>) -> Vec<usize> {
-    if let Some(names) = &r.matrix.directives.columns {
-        let mut shown: Vec<usize> = vec![0, 2];
-        if r.error_count() > 0 {
-            shown.push(3);
-        }
-        shown.extend(
-            names
-                .iter()
-                .filter_map(|n| cols.iter().position(|c| c.name == n)),
-        );
-        return shown;
-    }
-    let n = r.matrix.cases.len().min(MAX_TABLE_ROWS);
-    let mut used = vec![false; cols.len()];
-    let mut cells = Vec::with_capacity(cols.len());
-    for i in 0..n {
-        maker.row(i, &mut cells);
-        for (u, c) in used.iter_mut().zip(&cells) {
-            *u |= !matches!(c, Cell::Empty);
-        }
-    }
-    (0..cols.len()).filter(|&k| used[k]).collect()
+/// A matrix with more cases than this shows a summary table instead of
+/// every row (results.csv has them all).
+pub const MAX_FULL_ROWS: usize = 100;
+/// Groups shown in a summary table; the rest are counted.
+pub const MAX_SUMMARY_GROUPS: usize = 40;
+
+/// What one pass over the table says about each column.
+struct ColumnStats {
+    /// Not empty in some row.
+    used: Vec<bool>,
+    /// Largest magnitude of its numbers (for the round-off rule).
+    scale: Vec<f64>,
+    /// How often its cell changes from one row to the next.
+    changes: Vec<usize>,
 }
 
-/// A chart embedded in a matrix page.
-pub struct ChartRef {
-    pub file: String,
-    pub title: String,
+fn column_stats(r: &MatrixResults, ncols: usize, maker: &RowMaker<'_>) -> ColumnStats {
+    let mut st = ColumnStats {
+        used: vec![false; ncols],
+        scale: vec![0.0; ncols],
+        changes: vec![0; ncols],
+    };
+    let (mut cells, mut prev) = (Vec::with_capacity(ncols), Vec::with_capacity(ncols));
+    for i in 0..r.matrix.cases.len() {
+        maker.row(i, &mut cells);
+        for (k, c) in cells.iter().enumerate() {
+            st.used[k] |= !matches!(c, Cell::Empty);
+            match *c {
+                Cell::Number(v) if v.is_finite() => st.scale[k] = st.scale[k].max(v.abs()),
+                Cell::Integer(v) => st.scale[k] = st.scale[k].max(v.unsigned_abs() as f64),
+                _ => {}
+            }
+            if i > 0 && prev.get(k) != Some(c) {
+                st.changes[k] += 1;
+            }
+        }
+        std::mem::swap(&mut cells, &mut prev);
+    }
+    st
+}
+
+/// The columns of the page's table, key columns first: `case` (with `solver`
+/// when the matrix has several and `status` when a case failed), then the
+/// columns a `# columns:` directive names, or else the inputs that vary
+/// (constant ones are in the inputs table) and every output that is not
+/// empty in all rows. results.csv always has every column.
+fn shown_columns(r: &MatrixResults, cols: &[table::Column], st: &ColumnStats) -> Vec<usize> {
+    let mut shown: Vec<usize> = vec![0];
+    if r.matrix.solvers.len() > 1 {
+        shown.push(1);
+    }
+    if r.error_count() > 0 {
+        shown.push(2);
+    }
+    if let Some(names) = &r.matrix.directives.columns {
+        for k in names
+            .iter()
+            .filter_map(|n| cols.iter().position(|c| c.name == n))
+        {
+            if !shown.contains(&k) {
+                shown.push(k);
+            }
+        }
+        return shown;
+    }
+    shown.extend((0..cols.len()).filter(|&k| {
+        st.used[k]
+            && match cols[k].role {
+                Role::Meta => false,
+                Role::Input => st.changes[k] > 0,
+                Role::Output => true,
+            }
+    }));
+    shown
+}
+
+/// The results table of a matrix page: every row of a small matrix, or a
+/// summary of a big one.
+fn results_table<'r>(r: &'r MatrixResults) -> Value {
+    let cols = table::columns(r);
+    let maker = RowMaker::new(r);
+    let st = column_stats(r, cols.len(), &maker);
+    let shown = shown_columns(r, &cols, &st);
+    let n = r.matrix.cases.len();
+    let headers: Vec<Value> = shown
+        .iter()
+        .map(|&k| {
+            let c = &cols[k];
+            let unit = match c.unit {
+                Some("-") => "–",
+                Some(u) => u,
+                None => "",
+            };
+            context! { name => c.name, unit => unit, key => c.role != Role::Output }
+        })
+        .collect();
+    let mut cells = Vec::with_capacity(cols.len());
+    let row_value = |i: usize, label: Option<&str>, cells: &mut Vec<Cell<'r>>| {
+        maker.row(i, cells);
+        let cs: Vec<Value> = shown
+            .iter()
+            .map(|&k| {
+                let (text, num) = cell_text(&cells[k], st.scale[k]);
+                context! { text => text, num => num }
+            })
+            .collect();
+        context! { label => label, cells => cs, error => r.outcomes[i].is_err() }
+    };
+    if n <= MAX_FULL_ROWS {
+        let rows: Vec<Value> = (0..n).map(|i| row_value(i, None, &mut cells)).collect();
+        return context! {
+            headers => headers,
+            summary => false,
+            sections => vec![context! { title => None::<String>, rows => rows }],
+        };
+    }
+    // Summary: one group per combination of the varying inputs other than
+    // the fastest-changing one (the innermost sweep).
+    let inputs: Vec<usize> = (0..cols.len())
+        .filter(|&k| cols[k].role == Role::Input && st.changes[k] > 0)
+        .collect();
+    let fastest = inputs.iter().copied().max_by_key(|&k| (st.changes[k], k));
+    let keys: Vec<usize> = inputs.into_iter().filter(|&k| Some(k) != fastest).collect();
+    struct Group {
+        title: String,
+        first: usize,
+        last: usize,
+        count: usize,
+        failed: usize,
+        min: Vec<f64>,
+        max: Vec<f64>,
+    }
+    let mut groups: Vec<Group> = Vec::new();
+    let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    for i in 0..n {
+        maker.row(i, &mut cells);
+        let title = keys
+            .iter()
+            .map(|&k| format!("{} = {}", cols[k].name, cell_text(&cells[k], st.scale[k]).0))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let g = *index.entry(title.clone()).or_insert_with(|| {
+            groups.push(Group {
+                title,
+                first: i,
+                last: i,
+                count: 0,
+                failed: 0,
+                min: vec![f64::INFINITY; shown.len()],
+                max: vec![f64::NEG_INFINITY; shown.len()],
+            });
+            groups.len() - 1
+        });
+        let g = &mut groups[g];
+        g.last = i;
+        g.count += 1;
+        if r.outcomes[i].is_err() {
+            g.failed += 1;
+            continue;
+        }
+        for (j, &k) in shown.iter().enumerate() {
+            let v = match cells[k] {
+                Cell::Number(v) if v.is_finite() => v,
+                Cell::Integer(v) => v as f64,
+                _ => continue,
+            };
+            g.min[j] = g.min[j].min(v);
+            g.max[j] = g.max[j].max(v);
+        }
+    }
+    let group_count = groups.len();
+    let sections: Vec<Value> = groups
+        .iter()
+        .take(MAX_SUMMARY_GROUPS)
+        .map(|g| {
+            let extreme = |label: &str, v: &[f64]| {
+                let cs: Vec<Value> = shown
+                    .iter()
+                    .zip(v)
+                    .map(|(&k, &x)| {
+                        let text = if x.is_finite() {
+                            display::page_number(x, st.scale[k])
+                        } else {
+                            String::new()
+                        };
+                        context! { text => text, num => true }
+                    })
+                    .collect();
+                context! { label => label, cells => cs, error => false }
+            };
+            let mut title = if g.title.is_empty() {
+                format!("all {} cases", g.count)
+            } else {
+                format!("{} — {} cases", g.title, g.count)
+            };
+            if g.failed > 0 {
+                title.push_str(&format!(", {} failed", g.failed));
+            }
+            let rows = vec![
+                row_value(g.first, Some("first"), &mut cells),
+                row_value(g.last, Some("last"), &mut cells),
+                extreme("min", &g.min),
+                extreme("max", &g.max),
+            ];
+            context! { title => title, rows => rows }
+        })
+        .collect();
+    let by: Vec<&str> = keys.iter().map(|&k| cols[k].name).collect();
+    context! {
+        headers => headers,
+        summary => true,
+        by => by,
+        fastest => fastest.map(|k| cols[k].name),
+        sections => sections,
+        groups => group_count,
+        groups_truncated => group_count.saturating_sub(MAX_SUMMARY_GROUPS),
+    }
 }
 
 /// The page of one matrix.
 pub fn matrix_page(
     env: &Environment<'_>,
     run: &Run,
-    r: &MatrixResults,
-    charts: &[ChartRef],
-    chart_errors: &[String],
+    mi: usize,
+    figures: &Figures,
     generated: Option<&str>,
 ) -> Result<String, String> {
-    let cols = table::columns(r);
-    let maker = RowMaker::new(r);
-    let mut cells = Vec::with_capacity(cols.len());
+    let r = &run.matrices[mi];
     let n = r.matrix.cases.len();
-    let shown = shown_columns(r, &cols, &maker);
-    let headers: Vec<String> = shown.iter().map(|&k| cols[k].header()).collect();
-    let rows: Vec<Value> = (0..n.min(MAX_TABLE_ROWS))
-        .map(|i| {
-            maker.row(i, &mut cells);
-            let cs: Vec<Value> = shown
-                .iter()
-                .map(|&k| &cells[k])
-                .map(|c| {
-                    let (text, num) = cell_text(c);
-                    context! { text => text, num => num }
-                })
-                .collect();
-            context! { cells => cs, error => r.outcomes[i].is_err() }
-        })
-        .collect();
+    let homes = claim_homes(run).swap_remove(mi);
     let failed: Vec<usize> = (0..n).filter(|&i| r.outcomes[i].is_err()).collect();
     let errors: Vec<Value> = failed
         .iter()
@@ -330,7 +640,10 @@ pub fn matrix_page(
         .iter()
         .zip(input_summaries(r))
         .filter(|(_, values)| !values.is_empty())
-        .map(|(c, values)| context! { name => c.name, unit => c.unit, values => values })
+        .map(|(c, values)| {
+            let unit = if c.unit == "-" { "–" } else { c.unit };
+            context! { name => c.name, unit => unit, values => values }
+        })
         .collect();
     let d = &r.matrix.directives;
     let solvers: Vec<Value> = r
@@ -339,10 +652,32 @@ pub fn matrix_page(
         .iter()
         .map(|s| context! { name => s.name(), title => s.title() })
         .collect();
-    let charts: Vec<Value> = charts
+    let claims_beside = |spec: Option<usize>| -> Vec<Value> {
+        homes
+            .iter()
+            .filter(|h| h.chart == spec)
+            .map(|h| claim_value(&run.claims[h.claim], None))
+            .collect()
+    };
+    let charts: Vec<Value> = figures
+        .charts
         .iter()
-        .map(|c| context! { file => c.file.clone(), title => c.title.clone() })
+        .enumerate()
+        .map(|(i, c)| {
+            context! {
+                number => i + 1, file => c.file.clone(), title => c.title.clone(),
+                claims => claims_beside(Some(c.spec)),
+            }
+        })
         .collect();
+    // Claims whose figure was not drawn join the page's claims section.
+    let drawn: Vec<usize> = figures.charts.iter().map(|c| c.spec).collect();
+    let other_claims: Vec<Value> = homes
+        .iter()
+        .filter(|h| h.chart.is_none_or(|k| !drawn.contains(&k)))
+        .map(|h| claim_value(&run.claims[h.claim], None))
+        .collect();
+    let results = results_table(r);
     env.get_template("matrix.html")
         .and_then(|t| {
             t.render(context! {
@@ -360,13 +695,12 @@ pub fn matrix_page(
                 error => r.error_count(),
                 solvers => solvers,
                 charts => charts,
-                chart_errors => chart_errors.to_vec(),
+                chart_errors => figures.errors.clone(),
+                claims => other_claims,
                 inputs_summary => inputs_summary,
                 errors => errors,
                 errors_truncated => failed.len().saturating_sub(MAX_ERROR_ROWS),
-                headers => headers,
-                rows => rows,
-                rows_truncated => n > MAX_TABLE_ROWS,
+                results => results,
             })
         })
         .map_err(|e| format!("rendering the page of {}: {e:#}", r.matrix.name))
