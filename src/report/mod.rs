@@ -8,6 +8,7 @@ pub mod artifacts;
 pub mod charts;
 pub mod display;
 pub mod escape;
+pub mod page_number;
 pub mod pages;
 pub mod results;
 pub mod table;
@@ -97,6 +98,7 @@ fn write_with(
 fn write_charts(
     r: &crate::batch::MatrixResults,
     sub: &Path,
+    units: &display::DisplayUnits,
 ) -> Result<pages::Figures, ReportError> {
     let mut figures = pages::Figures::default();
     for (k, spec) in r.matrix.directives.charts.iter().enumerate() {
@@ -104,7 +106,7 @@ fn write_charts(
             figures.errors.push(e);
             continue;
         }
-        let data = charts::prepare(r, spec);
+        let data = charts::prepare(r, spec, units);
         match charts::render(&data) {
             Ok(svg) => {
                 let file = format!("chart-{}.svg", k + 1);
@@ -133,9 +135,11 @@ fn write_page(
     sub: &Path,
     generated: Option<&str>,
 ) -> Result<pages::Figures, ReportError> {
-    let figures = write_charts(&run.matrices[mi], sub)?;
-    let page =
-        pages::matrix_page(env, run, mi, &figures, generated).map_err(ReportError::Template)?;
+    let r = &run.matrices[mi];
+    let units = display::DisplayUnits::resolve(r, run.options.units);
+    let figures = write_charts(r, sub, &units)?;
+    let page = pages::matrix_page(env, run, mi, &figures, &units, generated)
+        .map_err(ReportError::Template)?;
     write_file(&sub.join("index.html"), page.as_bytes())?;
     Ok(figures)
 }

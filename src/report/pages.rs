@@ -2,7 +2,8 @@
 //! (`include_str!`) and can be overridden with `--templates DIR`; auto-escaping
 //! is on for every `.html` template, so text from CSV files is always escaped.
 
-use super::display;
+use super::display::{Display, DisplayUnits};
+use super::page_number;
 use super::table::{self, Cell, Role, RowMaker};
 use crate::batch::MatrixResults;
 use crate::claims::{self, Claim, Status};
@@ -118,7 +119,7 @@ fn cell_text(c: &Cell<'_>, scale: f64) -> (String, bool) {
     match *c {
         Cell::Empty => (String::new(), false),
         Cell::Text(t) => (t.to_string(), false),
-        Cell::Number(v) => (display::page_number(v, scale), true),
+        Cell::Number(v) => (page_number::page_number(v, scale), true),
         Cell::Integer(v) => (v.to_string().replace('-', "\u{2212}"), true),
         Cell::Bool(b) => (b.to_string(), false),
     }
@@ -337,8 +338,39 @@ pub fn index(
         .map_err(|e| format!("rendering index.html: {e:#}"))
 }
 
+/// The display units of each table column (meta columns as they are).
+fn column_displays(cols: &[table::Column], units: &DisplayUnits) -> Vec<Display> {
+    cols.iter()
+        .map(|c| match c.role {
+            Role::Meta => Display::PLAIN,
+            Role::Input | Role::Output => units.of(c.name),
+        })
+        .collect()
+}
+
+/// A row's cells in display units.
+fn to_display<'r>(cells: &mut [Cell<'r>], displays: &[Display]) {
+    for (c, d) in cells.iter_mut().zip(displays) {
+        if let Cell::Number(v) = c {
+            *v = d.reported_to_display(*v);
+        }
+    }
+}
+
+/// The unit row's text of a column.
+fn unit_text(c: &table::Column, d: &Display) -> String {
+    match c.role {
+        Role::Meta => String::new(),
+        _ => {
+            let u = d.unit_label();
+            if u.is_empty() && c.unit.is_some() { "–".into() } else { u }
+        }
+    }
+}
+
 /// A short description of the values each input column takes (one pass).
-fn input_summaries(r: &MatrixResults) -> Vec<String> {
+fn input_summaries(r: &MatrixResults, units: &DisplayUnits) -> Vec<String> {
+    let displays = column_displays(&table::columns(r), units);
     let ncols = r.matrix.columns.len();
     let mut nums: Vec<Vec<f64>> = vec![Vec::new(); ncols];
     let mut texts: Vec<Vec<String>> = vec![Vec::new(); ncols];
@@ -346,6 +378,7 @@ fn input_summaries(r: &MatrixResults) -> Vec<String> {
     let mut cells = Vec::new();
     for i in 0..r.matrix.cases.len() {
         maker.row(i, &mut cells);
+        to_display(&mut cells, &displays);
         for c in 0..ncols {
             match cells[table::META.len() + c] {
                 Cell::Number(v) => nums[c].push(v),
@@ -376,8 +409,8 @@ fn input_summaries(r: &MatrixResults) -> Vec<String> {
             }
             nums.sort_by(f64::total_cmp);
             nums.dedup();
-            let scale = display::scale_of(nums.iter().copied());
-            let show = |v: f64| display::page_number(v, scale);
+            let scale = page_number::scale_of(nums.iter().copied());
+            let show = |v: f64| page_number::page_number(v, scale);
             if nums.len() <= 8 {
                 nums.iter().map(|v| show(*v)).collect::<Vec<_>>().join(", ")
             } else {
@@ -408,7 +441,8 @@ struct ColumnStats {
     changes: Vec<usize>,
 }
 
-fn column_stats(r: &MatrixResults, ncols: usize, maker: &RowMaker<'_>) -> ColumnStats {
+fn column_stats(r: &MatrixResults, displays: &[Display], maker: &RowMaker<'_>) -> ColumnStats {
+    let ncols = displays.len();
     let mut st = ColumnStats {
         used: vec![false; ncols],
         scale: vec![0.0; ncols],
@@ -417,6 +451,7 @@ fn column_stats(r: &MatrixResults, ncols: usize, maker: &RowMaker<'_>) -> Column
     let (mut cells, mut prev) = (Vec::with_capacity(ncols), Vec::with_capacity(ncols));
     for i in 0..r.matrix.cases.len() {
         maker.row(i, &mut cells);
+        to_display(&mut cells, displays);
         for (k, c) in cells.iter().enumerate() {
             st.used[k] |= !matches!(c, Cell::Empty);
             match *c {
@@ -470,27 +505,24 @@ fn shown_columns(r: &MatrixResults, cols: &[table::Column], st: &ColumnStats) ->
 
 /// The results table of a matrix page: every row of a small matrix, or a
 /// summary of a big one.
-fn results_table<'r>(r: &'r MatrixResults) -> Value {
+fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
     let cols = table::columns(r);
+    let displays = column_displays(&cols, units);
     let maker = RowMaker::new(r);
-    let st = column_stats(r, cols.len(), &maker);
+    let st = column_stats(r, &displays, &maker);
     let shown = shown_columns(r, &cols, &st);
     let n = r.matrix.cases.len();
     let headers: Vec<Value> = shown
         .iter()
         .map(|&k| {
             let c = &cols[k];
-            let unit = match c.unit {
-                Some("-") => "–",
-                Some(u) => u,
-                None => "",
-            };
-            context! { name => c.name, unit => unit, key => c.role != Role::Output }
+            context! { name => c.name, unit => unit_text(c, &displays[k]), key => c.role != Role::Output }
         })
         .collect();
     let mut cells = Vec::with_capacity(cols.len());
     let row_value = |i: usize, label: Option<&str>, cells: &mut Vec<Cell<'r>>| {
         maker.row(i, cells);
+        to_display(cells, &displays);
         let cs: Vec<Value> = shown
             .iter()
             .map(|&k| {
@@ -528,6 +560,7 @@ fn results_table<'r>(r: &'r MatrixResults) -> Value {
     let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for i in 0..n {
         maker.row(i, &mut cells);
+        to_display(&mut cells, &displays);
         let title = keys
             .iter()
             .map(|&k| format!("{} = {}", cols[k].name, cell_text(&cells[k], st.scale[k]).0))
@@ -573,7 +606,7 @@ fn results_table<'r>(r: &'r MatrixResults) -> Value {
                     .zip(v)
                     .map(|(&k, &x)| {
                         let text = if x.is_finite() {
-                            display::page_number(x, st.scale[k])
+                            page_number::page_number(x, st.scale[k])
                         } else {
                             String::new()
                         };
@@ -617,6 +650,7 @@ pub fn matrix_page(
     run: &Run,
     mi: usize,
     figures: &Figures,
+    units: &DisplayUnits,
     generated: Option<&str>,
 ) -> Result<String, String> {
     let r = &run.matrices[mi];
@@ -638,10 +672,14 @@ pub fn matrix_page(
         .matrix
         .columns
         .iter()
-        .zip(input_summaries(r))
+        .zip(input_summaries(r, units))
         .filter(|(_, values)| !values.is_empty())
         .map(|(c, values)| {
-            let unit = if c.unit == "-" { "–" } else { c.unit };
+            let numeric = matches!(c.kind, crate::solver::ParamKind::Number(_));
+            let unit = match units.of(c.name).unit_label() {
+                u if u.is_empty() && numeric => "–".to_string(),
+                u => u,
+            };
             context! { name => c.name, unit => unit, values => values }
         })
         .collect();
@@ -677,7 +715,7 @@ pub fn matrix_page(
         .filter(|h| h.chart.is_none_or(|k| !drawn.contains(&k)))
         .map(|h| claim_value(&run.claims[h.claim], None))
         .collect();
-    let results = results_table(r);
+    let results = results_table(r, units);
     env.get_template("matrix.html")
         .and_then(|t| {
             t.render(context! {
