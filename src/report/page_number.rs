@@ -26,7 +26,10 @@ const FIXED_MAX_EXP: i32 = 8;
 
 /// Superscript form of an exponent: `-7` → `⁻⁷`.
 fn superscript(exp: i32) -> String {
-    exp.to_string().chars().map(super::display::superscript).collect()
+    exp.to_string()
+        .chars()
+        .map(super::display::superscript)
+        .collect()
 }
 
 /// Replace ASCII hyphen-minus by the minus sign U+2212.

@@ -363,7 +363,11 @@ fn unit_text(c: &table::Column, d: &Display) -> String {
         Role::Meta => String::new(),
         _ => {
             let u = d.unit_label();
-            if u.is_empty() && c.unit.is_some() { "–".into() } else { u }
+            if u.is_empty() && c.unit.is_some() {
+                "–".into()
+            } else {
+                u
+            }
         }
     }
 }

@@ -1,0 +1,543 @@
+//! The default report in a real browser: every page rendered by headless
+//! Chromium at 1400 px and 420 px, printed to A4 PDF, and measured.
+//!
+//! Report pages carry no script, so the measuring is done by a harness page
+//! this test writes next to them: it loads each page (and each chart SVG) in
+//! an iframe of the wanted width, measures the rendered boxes and writes the
+//! results into its own DOM, which `chromium --dump-dom` prints. Asserted:
+//! no page-level horizontal overflow at 420 px, every image loads, no figure
+//! error, every matrix page prints to at most [`MAX_PRINT_PAGES`] A4 pages;
+//! and for every chart: ≥ 4 labelled y ticks and ≥ 3 x ticks, no two text
+//! boxes overlapping, no text under 12 px at the chart's own size, no
+//! round-off noise as a label. Screenshots (and the PDFs) go to
+//! `target/browser-screenshots/` for CI to publish.
+//!
+//! Without Chromium the test says so loudly and is skipped, except under CI
+//! (`CI` set), where it fails: it must never pass silently.
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The report contract: a matrix page prints to at most this many A4 pages.
+const MAX_PRINT_PAGES: usize = 8;
+const WIDTHS: [u32; 2] = [1400, 420];
+const PHONE: u32 = 420;
+const MIN_Y_TICKS: usize = 4;
+const MIN_X_TICKS: usize = 3;
+const MIN_TEXT_PX: f64 = 12.0;
+const INSTALL: &str = "apt-get install -y chromium";
+
+fn find_chromium() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("CHROMIUM").map(PathBuf::from) {
+        return p.is_file().then_some(p);
+    }
+    let path = std::env::var_os("PATH")?;
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .flat_map(|name| std::env::split_paths(&path).map(move |d| d.join(name)))
+        .find(|p| p.is_file())
+}
+
+struct Chromium {
+    exe: PathBuf,
+    scratch: PathBuf,
+}
+
+impl Chromium {
+    /// One headless Chromium run with a fresh profile; returns stdout.
+    fn run(&self, args: &[String], url: &str) -> String {
+        let profile = tempfile::tempdir_in(&self.scratch).expect("profile folder");
+        let out = Command::new(&self.exe)
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--no-first-run",
+                "--hide-scrollbars",
+                "--allow-file-access-from-files",
+            ])
+            .arg(format!("--user-data-dir={}", profile.path().display()))
+            .args(args)
+            .arg(url)
+            .output()
+            .expect("chromium starts");
+        assert!(
+            out.status.success(),
+            "chromium {args:?} {url} failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+}
+
+fn url(p: &Path) -> String {
+    format!("file://{}", p.display())
+}
+
+/// Pages of the report: `index.html`, then `<matrix>/index.html` sorted.
+fn pages(report: &Path) -> Vec<String> {
+    let mut pages: Vec<String> = std::fs::read_dir(report)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().join("index.html").is_file())
+        .map(|e| format!("{}/index.html", e.file_name().to_string_lossy()))
+        .collect();
+    pages.sort();
+    pages.insert(0, "index.html".into());
+    pages
+}
+
+/// The measuring harness (JavaScript lives here only, never in the report).
+fn harness(pages: &[String], width: u32) -> String {
+    let list = pages
+        .iter()
+        .map(|p| format!("\"{p}\""))
+        .collect::<Vec<_>>()
+        .join(",");
+    format!(
+        r#"<!DOCTYPE html><html><head><meta charset="utf-8"></head><body>
+<pre id="out">pending</pre>
+<script>
+const PAGES = [{list}];
+const WIDTH = {width};
+function load(src, w, h) {{
+  return new Promise(resolve => {{
+    const f = document.createElement('iframe');
+    f.style.width = w + 'px'; f.style.height = h + 'px'; f.style.border = '0';
+    f.onload = () => resolve(f);
+    f.src = src; document.body.appendChild(f);
+  }});
+}}
+function settle(doc) {{
+  return Promise.all([...doc.images].map(i => i.complete ? null :
+    new Promise(r => {{ i.onload = r; i.onerror = r; }})));
+}}
+async function chart(src) {{
+  const f = await load(src, 2000, 2000);
+  const svg = f.contentDocument.documentElement;
+  const w = parseFloat(svg.getAttribute('width')) || 800;
+  const h = parseFloat(svg.getAttribute('height')) || 500;
+  f.style.width = w + 'px'; f.style.height = h + 'px';
+  const texts = [...f.contentDocument.querySelectorAll('text')].map(t => {{
+    const r = t.getBoundingClientRect();
+    const ctm = t.getScreenCTM();
+    const scale = ctm ? Math.hypot(ctm.a, ctm.b) : 1;
+    const size = parseFloat(getComputedStyle(t).fontSize) * scale;
+    return {{ text: t.textContent, cls: t.getAttribute('class') || '',
+      left: r.left, right: r.right, top: r.top, bottom: r.bottom, size: size }};
+  }}).filter(t => t.text.trim() !== '');
+  f.remove();
+  return {{ src: src, width: w, height: h, texts: texts }};
+}}
+async function page(p) {{
+  const f = await load(p, WIDTH, 900);
+  const d = f.contentDocument;
+  await settle(d);
+  const e = d.documentElement;
+  const broken = [...d.images].filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.getAttribute('src'));
+  const errors = [...d.querySelectorAll('.figure-errors')].map(x => x.textContent.trim());
+  const base = p.replace(/[^/]*$/, '');
+  const charts = [...new Set([...d.querySelectorAll('figure img')].map(i => base + i.getAttribute('src')))];
+  const r = {{ page: p, scrollWidth: e.scrollWidth, clientWidth: e.clientWidth, height: e.scrollHeight,
+    broken: broken, errors: errors, charts: [] }};
+  f.remove();
+  if (WIDTH === 1400) for (const c of charts) r.charts.push(await chart(c));
+  return r;
+}}
+(async () => {{
+  const out = [];
+  for (const p of PAGES) out.push(await page(p));
+  document.getElementById('out').textContent = '@@' + 'BEGIN' + JSON.stringify(out) + '@@' + 'END';
+}})();
+</script></body></html>"#
+    )
+}
+
+/// What the harness measured, parsed from the dumped DOM.
+fn measurements(dom: &str) -> serde_json::Value {
+    let begin = dom
+        .find("@@BEGIN")
+        .expect("the harness finished (no result in the DOM)")
+        + 7;
+    let end = dom[begin..].find("@@END").expect("result end marker") + begin;
+    let json = dom[begin..end]
+        .replace("&amp;", "&")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&quot;", "\"");
+    serde_json::from_str(&json).expect("harness JSON")
+}
+
+/// `1.5×10⁻⁷`, `−0.25`, `10⁵` as a number (None for words).
+fn label_value(text: &str) -> Option<f64> {
+    let sup = |c: char| match c {
+        '⁰' => Some('0'),
+        '¹' => Some('1'),
+        '²' => Some('2'),
+        '³' => Some('3'),
+        '⁴' => Some('4'),
+        '⁵' => Some('5'),
+        '⁶' => Some('6'),
+        '⁷' => Some('7'),
+        '⁸' => Some('8'),
+        '⁹' => Some('9'),
+        '⁻' => Some('-'),
+        _ => None,
+    };
+    let t = text.trim().replace('\u{2212}', "-");
+    let (mantissa, exp) = match t.split_once("×10").or_else(|| t.split_once("x10")) {
+        Some((m, e)) => (m.to_string(), Some(e.to_string())),
+        None if t.starts_with("10") && t[2..].chars().next().is_some_and(|c| sup(c).is_some()) => {
+            ("1".to_string(), Some(t[2..].to_string()))
+        }
+        None => (t.clone(), None),
+    };
+    let exp: i32 = match exp {
+        Some(e) => e
+            .trim_start_matches('^')
+            .chars()
+            .map(|c| sup(c).unwrap_or(c))
+            .collect::<String>()
+            .parse()
+            .ok()?,
+        None => 0,
+    };
+    let m: f64 = mantissa.trim().parse().ok()?;
+    Some(m * 10f64.powi(exp))
+}
+
+/// A label that shows floating-point residue instead of a number.
+fn is_noise(text: &str) -> bool {
+    let t = text.replace('\u{2212}', "-");
+    let exp_noise = ["e-1", "e-2", "×10⁻¹", "×10⁻²"].iter().any(|p| {
+        t.contains(p)
+            && t.split(p).nth(1).is_some_and(|r| {
+                r.chars()
+                    .next()
+                    .is_some_and(|c| c.is_ascii_digit() || "⁰¹²³⁴⁵⁶⁷⁸⁹".contains(c))
+            })
+    });
+    exp_noise || label_value(text).is_some_and(|v| v != 0.0 && v.abs() < 1e-12)
+}
+
+#[derive(Debug, Clone)]
+struct Text {
+    text: String,
+    class: String,
+    left: f64,
+    right: f64,
+    top: f64,
+    bottom: f64,
+    size: f64,
+}
+
+fn texts(chart: &serde_json::Value) -> Vec<Text> {
+    chart["texts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| Text {
+            text: t["text"].as_str().unwrap_or("").to_string(),
+            class: t["cls"].as_str().unwrap_or("").to_string(),
+            left: t["left"].as_f64().unwrap_or(0.0),
+            right: t["right"].as_f64().unwrap_or(0.0),
+            top: t["top"].as_f64().unwrap_or(0.0),
+            bottom: t["bottom"].as_f64().unwrap_or(0.0),
+            size: t["size"].as_f64().unwrap_or(0.0),
+        })
+        .collect()
+}
+
+/// Largest set of numeric labels sharing one coordinate (within 1.5 px).
+fn aligned(labels: &[&Text], key: impl Fn(&Text) -> f64) -> usize {
+    labels
+        .iter()
+        .map(|a| {
+            labels
+                .iter()
+                .filter(|b| (key(a) - key(b)).abs() <= 1.5)
+                .count()
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+/// (x ticks, y ticks) of a chart: by class (`tick-x`, `tick-y`) when the
+/// SVG marks them, else by geometry — x tick labels share a baseline, y tick
+/// labels a right edge.
+fn tick_counts(ts: &[Text]) -> (usize, usize) {
+    let by_class = |c: &str| {
+        ts.iter()
+            .filter(|t| t.class.split(' ').any(|x| x == c))
+            .count()
+    };
+    if ts.iter().any(|t| t.class.contains("tick-")) {
+        return (by_class("tick-x"), by_class("tick-y"));
+    }
+    let numeric: Vec<&Text> = ts
+        .iter()
+        .filter(|t| label_value(&t.text).is_some())
+        .collect();
+    (
+        aligned(&numeric, |t| t.bottom),
+        aligned(&numeric, |t| t.right),
+    )
+}
+
+fn overlap(a: &Text, b: &Text) -> f64 {
+    let w = a.right.min(b.right) - a.left.max(b.left);
+    let h = a.bottom.min(b.bottom) - a.top.max(b.top);
+    if w > 0.0 && h > 0.0 { w * h } else { 0.0 }
+}
+
+/// Every problem of one chart.
+fn chart_problems(chart: &serde_json::Value) -> Vec<String> {
+    let src = chart["src"].as_str().unwrap_or("?");
+    let ts = texts(chart);
+    let mut out = Vec::new();
+    let (x, y) = tick_counts(&ts);
+    if y < MIN_Y_TICKS {
+        out.push(format!(
+            "{src}: {y} labelled y ticks (want ≥ {MIN_Y_TICKS})"
+        ));
+    }
+    if x < MIN_X_TICKS {
+        out.push(format!(
+            "{src}: {x} labelled x ticks (want ≥ {MIN_X_TICKS})"
+        ));
+    }
+    let small: Vec<&Text> = ts.iter().filter(|t| t.size + 1e-6 < MIN_TEXT_PX).collect();
+    if let Some(t) = small.iter().min_by(|a, b| a.size.total_cmp(&b.size)) {
+        out.push(format!(
+            "{src}: {} texts under {MIN_TEXT_PX} px, e.g. `{}` at {:.1} px",
+            small.len(),
+            t.text.trim(),
+            t.size
+        ));
+    }
+    for t in ts.iter().filter(|t| is_noise(&t.text)) {
+        out.push(format!(
+            "{src}: round-off noise as a label: `{}`",
+            t.text.trim()
+        ));
+    }
+    let mut overlaps = Vec::new();
+    for (i, a) in ts.iter().enumerate() {
+        for b in &ts[i + 1..] {
+            // Boxes that merely touch (shared edges, anti-aliasing) are not
+            // overlaps: require a square pixel of common area.
+            if overlap(a, b) > 1.0 {
+                overlaps.push(format!("`{}` and `{}`", a.text.trim(), b.text.trim()));
+            }
+        }
+    }
+    if !overlaps.is_empty() {
+        out.push(format!(
+            "{src}: {} overlapping text pairs: {}",
+            overlaps.len(),
+            overlaps
+                .iter()
+                .take(4)
+                .cloned()
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    out
+}
+
+fn pdf_pages(pdf: &[u8]) -> usize {
+    let needle = b"/Type /Page";
+    pdf.windows(needle.len() + 1)
+        .filter(|w| &w[..needle.len()] == needle && w[needle.len()] != b's')
+        .count()
+}
+
+#[test]
+fn default_report_in_chromium() {
+    let Some(exe) = find_chromium() else {
+        let msg = format!(
+            "\n\n*** tests/browser.rs SKIPPED: Chromium not found (install it: `{INSTALL}`, or set CHROMIUM=/path/to/chromium) ***\n"
+        );
+        if std::env::var_os("CI").is_some() {
+            panic!("{msg}(CI is set: the browser test must run)");
+        }
+        eprintln!("{msg}");
+        return;
+    };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let tmp = tempfile::tempdir().unwrap();
+    let report = tmp.path().join("reports");
+    let out = Command::new(env!("CARGO_BIN_EXE_casebook"))
+        .args(["run", "-o"])
+        .arg(&report)
+        .arg(root.join("inputs"))
+        .env_remove("SOURCE_DATE_EPOCH")
+        .output()
+        .unwrap();
+    assert_eq!(common::code(&out), 0, "{}", common::stderr(&out));
+    let shots = root.join("target/browser-screenshots");
+    let _ = std::fs::remove_dir_all(&shots);
+    std::fs::create_dir_all(&shots).unwrap();
+    let chromium = Chromium {
+        exe,
+        scratch: tmp.path().to_path_buf(),
+    };
+    let pages = pages(&report);
+    let mut problems = Vec::new();
+    let mut heights: BTreeMap<(String, u32), u64> = BTreeMap::new();
+    let mut charts_checked = 0;
+    for width in WIDTHS {
+        let h = report.join(format!("harness-{width}.html"));
+        std::fs::write(&h, harness(&pages, width)).unwrap();
+        let dom = chromium.run(
+            &[
+                "--virtual-time-budget=120000".into(),
+                "--window-size=1600,1000".into(),
+                "--dump-dom".into(),
+            ],
+            &url(&h),
+        );
+        std::fs::remove_file(&h).unwrap();
+        let m = measurements(&dom);
+        for p in m.as_array().unwrap() {
+            let page = p["page"].as_str().unwrap().to_string();
+            let (sw, cw) = (
+                p["scrollWidth"].as_f64().unwrap(),
+                p["clientWidth"].as_f64().unwrap(),
+            );
+            if width == PHONE && sw > cw {
+                problems.push(format!(
+                    "{page} at {width} px: the page scrolls sideways ({sw} px wide in {cw} px)"
+                ));
+            }
+            for b in p["broken"].as_array().unwrap() {
+                problems.push(format!("{page}: image {b} does not load"));
+            }
+            for e in p["errors"].as_array().unwrap() {
+                problems.push(format!(
+                    "{page}: figure error: {}",
+                    e.as_str().unwrap_or("")
+                ));
+            }
+            for c in p["charts"].as_array().unwrap() {
+                charts_checked += 1;
+                problems.extend(chart_problems(c));
+            }
+            heights.insert((page, width), p["height"].as_f64().unwrap_or(2000.0) as u64);
+        }
+    }
+    assert!(charts_checked > 0, "no chart was measured");
+    // Screenshots and prints: two Chromium processes at a time.
+    let shoot = |page: &String| -> Option<String> {
+        let stem = page
+            .trim_end_matches("/index.html")
+            .trim_end_matches(".html");
+        for width in WIDTHS {
+            let h = heights.get(&(page.clone(), width)).copied().unwrap_or(2000);
+            let png = shots.join(format!("{stem}-{width}.png"));
+            chromium.run(
+                &[
+                    format!("--window-size={width},{}", h.clamp(600, 16000)),
+                    format!("--screenshot={}", png.display()),
+                ],
+                &url(&report.join(page)),
+            );
+            assert!(png.is_file(), "no screenshot {}", png.display());
+        }
+        let pdf = shots.join(format!("{stem}.pdf"));
+        chromium.run(
+            &[
+                "--no-pdf-header-footer".into(),
+                format!("--print-to-pdf={}", pdf.display()),
+            ],
+            &url(&report.join(page)),
+        );
+        let n = pdf_pages(&std::fs::read(&pdf).unwrap());
+        assert!(n > 0, "{page}: the PDF has no pages");
+        eprintln!("{page}: {n} A4 pages");
+        (page != "index.html" && n > MAX_PRINT_PAGES)
+            .then(|| format!("{page}: prints to {n} A4 pages (at most {MAX_PRINT_PAGES})"))
+    };
+    let printed: Vec<Option<String>> = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..2)
+            .map(|w| {
+                let (pages, shoot) = (&pages, &shoot);
+                s.spawn(move || {
+                    pages
+                        .iter()
+                        .skip(w)
+                        .step_by(2)
+                        .map(shoot)
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|h| h.join().expect("a screenshot worker panicked"))
+            .collect()
+    });
+    problems.extend(printed.into_iter().flatten());
+    eprintln!(
+        "browser: {} pages, {charts_checked} charts measured; screenshots and PDFs in {}",
+        pages.len(),
+        shots.display()
+    );
+    assert!(
+        problems.is_empty(),
+        "{} problems in the rendered report:\n  {}",
+        problems.len(),
+        problems.join("\n  ")
+    );
+}
+
+#[test]
+fn label_parsing_and_noise() {
+    assert_eq!(label_value("0.25"), Some(0.25));
+    assert_eq!(label_value("\u{2212}2"), Some(-2.0));
+    assert_eq!(label_value("10⁵"), Some(1e5));
+    assert_eq!(label_value("2×10⁻³"), Some(2e-3));
+    assert_eq!(label_value("t_f/T"), None);
+    assert!(is_noise("-5.6e-17"));
+    assert!(is_noise("5.55×10⁻¹⁷"));
+    assert!(!is_noise("1e-5"));
+    assert!(!is_noise("0"));
+    assert!(!is_noise("2×10⁻³"));
+}
+
+#[test]
+fn geometry_finds_ticks_and_overlaps() {
+    let t = |text: &str, left: f64, top: f64| Text {
+        text: text.into(),
+        class: String::new(),
+        left,
+        right: left + 20.0,
+        top,
+        bottom: top + 12.0,
+        size: 12.0,
+    };
+    // Three x labels on one baseline, four y labels right-aligned.
+    let ts = vec![
+        t("0", 100.0, 500.0),
+        t("1", 200.0, 500.0),
+        t("2", 300.0, 500.0),
+        t("0", 50.0, 400.0),
+        t("1", 50.0, 300.0),
+        t("2", 50.0, 200.0),
+        t("3", 50.0, 100.0),
+        t("title", 150.0, 10.0),
+    ];
+    assert_eq!(tick_counts(&ts), (3, 4));
+    assert_eq!(overlap(&ts[0], &ts[1]), 0.0);
+    assert!(overlap(&t("a", 0.0, 0.0), &t("b", 10.0, 5.0)) > 1.0);
+    assert_eq!(
+        pdf_pages(b"<< /Type /Pages >> << /Type /Page >> << /Type /Page/"),
+        2
+    );
+}
