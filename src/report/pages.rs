@@ -507,6 +507,63 @@ fn shown_columns(r: &MatrixResults, cols: &[table::Column], st: &ColumnStats) ->
     shown
 }
 
+/// Human names of column values, from the charts' `label=VALUE:NAME`
+/// options for their `by` column (e.g. `k_wall` 107 → "BeCu").
+struct ValueLabels {
+    /// (column index, VALUE as written, its number if it is one, NAME)
+    labels: Vec<(usize, String, Option<f64>, String)>,
+}
+
+impl ValueLabels {
+    fn new(r: &MatrixResults, cols: &[table::Column]) -> ValueLabels {
+        let mut labels = Vec::new();
+        for spec in &r.matrix.directives.charts {
+            let Some(k) = spec.by.as_deref().and_then(|by| {
+                cols.iter()
+                    .position(|c| c.role != Role::Meta && c.name == by)
+            }) else {
+                continue;
+            };
+            for (value, name) in &spec.labels {
+                if !labels.iter().any(|(j, v, _, _)| *j == k && v == value) {
+                    let number = value.replace('\u{2212}', "-").parse::<f64>().ok();
+                    labels.push((k, value.clone(), number, name.clone()));
+                }
+            }
+        }
+        ValueLabels { labels }
+    }
+
+    /// The name of the value of cell `c` of column `k`, if one is given.
+    fn of(&self, k: usize, c: &Cell<'_>) -> Option<&str> {
+        self.labels
+            .iter()
+            .find(|(j, value, number, _)| {
+                *j == k
+                    && match *c {
+                        Cell::Text(t) => t == value,
+                        Cell::Number(v) => {
+                            number.is_some_and(|n| (n - v).abs() <= 1e-9 * n.abs().max(v.abs()))
+                        }
+                        Cell::Integer(v) => number.is_some_and(|n| n == v as f64),
+                        _ => false,
+                    }
+            })
+            .map(|(_, _, _, name)| name.as_str())
+    }
+
+    /// Cell text with its name: `Sommer & Short` for a choice, `BeCu (107)`
+    /// for a number.
+    fn cell(&self, k: usize, c: &Cell<'_>, scale: f64) -> (String, bool) {
+        let (text, num) = cell_text(c, scale);
+        match self.of(k, c) {
+            Some(name) if num => (format!("{name} ({text})"), false),
+            Some(name) => (name.to_string(), false),
+            None => (text, num),
+        }
+    }
+}
+
 /// The results table of a matrix page: every row of a small matrix, or a
 /// summary of a big one.
 fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
@@ -515,6 +572,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
     let maker = RowMaker::new(r);
     let st = column_stats(r, &displays, &maker);
     let shown = shown_columns(r, &cols, &st);
+    let names = ValueLabels::new(r, &cols);
     let n = r.matrix.cases.len();
     let headers: Vec<Value> = shown
         .iter()
@@ -530,7 +588,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
         let cs: Vec<Value> = shown
             .iter()
             .map(|&k| {
-                let (text, num) = cell_text(&cells[k], st.scale[k]);
+                let (text, num) = names.cell(k, &cells[k], st.scale[k]);
                 context! { text => text, num => num }
             })
             .collect();
@@ -567,7 +625,13 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
         to_display(&mut cells, &displays);
         let title = keys
             .iter()
-            .map(|&k| format!("{} = {}", cols[k].name, cell_text(&cells[k], st.scale[k]).0))
+            .map(|&k| {
+                format!(
+                    "{} = {}",
+                    cols[k].name,
+                    names.cell(k, &cells[k], st.scale[k]).0
+                )
+            })
             .collect::<Vec<_>>()
             .join(", ");
         let g = *index.entry(title.clone()).or_insert_with(|| {
@@ -728,7 +792,7 @@ pub fn matrix_page(
                 root => "../",
                 version => env!("CARGO_PKG_VERSION"),
                 generated => generated,
-                inputs => inputs_footer(run),
+                inputs => vec![context! { file => display_path(&r.matrix.path), sha256 => r.matrix.sha256.clone() }],
                 description => d.description.clone(),
                 includes => d.includes.clone(),
                 file => display_path(&r.matrix.path),
