@@ -244,6 +244,12 @@ pub trait Solver: Send + Sync {
     fn temperature_differences(&self) -> &'static [&'static str] {
         &[]
     }
+    /// The human name of value `choice` of choice parameter `param`, for
+    /// tables and legends (`sommer_short` → "Sommer & Short"); `None` shows
+    /// the value as written.
+    fn choice_label(&self, _param: &str, _choice: &str) -> Option<&'static str> {
+        None
+    }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError>;
 }
 

@@ -22,6 +22,9 @@ pub enum Analogy {
 /// Matrix names, in the order of [`Analogy::ALL`].
 pub const ANALOGY_NAMES: &[&str] = &["reynolds", "colburn", "von_karman"];
 
+/// Display names, in the order of [`ANALOGY_NAMES`].
+pub const ANALOGY_LABELS: &[&str] = &["Reynolds", "Colburn", "von Kármán"];
+
 impl Analogy {
     pub const ALL: [Analogy; 3] = [Analogy::Reynolds, Analogy::Colburn, Analogy::VonKarman];
 

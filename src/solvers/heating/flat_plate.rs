@@ -267,6 +267,9 @@ impl Solver for FlatPlateSolver {
     fn name(&self) -> &'static str {
         "heating.flat_plate"
     }
+    fn choice_label(&self, param: &str, choice: &str) -> Option<&'static str> {
+        super::choice_label(param, choice)
+    }
     fn title(&self) -> &'static str {
         "Turbulent flat-plate skin friction and heating by a named method, with the radiation-equilibrium wall temperature"
     }

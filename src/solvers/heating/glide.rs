@@ -268,6 +268,9 @@ impl Solver for GlideSolver {
     fn name(&self) -> &'static str {
         "heating.glide"
     }
+    fn choice_label(&self, param: &str, choice: &str) -> Option<&'static str> {
+        super::choice_label(param, choice)
+    }
     fn title(&self) -> &'static str {
         "Peak centreline radiation-equilibrium temperature of a flat delta wing on an equilibrium glide at peak turbulent heating (heating Note, Fig. 2)"
     }

@@ -41,6 +41,9 @@ pub enum IncompressibleLaw {
 /// Matrix names, in the order of [`IncompressibleLaw::ALL`].
 pub const LAW_NAMES: &[&str] = &["karman_schoenherr", "schultz_grunow", "spalding", "white"];
 
+/// Display names, in the order of [`LAW_NAMES`].
+pub const LAW_LABELS: &[&str] = &["Kármán–Schoenherr", "Schultz-Grunow", "Spalding", "White"];
+
 /// The laws accept 10 ≤ Re ≤ 1e15 (the transformed Reynolds number F_Rx Re_x
 /// of a cold hypersonic wall may lie well below the physical one).
 pub const RE_MIN: f64 = 10.0;

@@ -79,6 +79,16 @@ pub const METHOD_NAMES: &[&str] = &[
     "white_christoph",
 ];
 
+/// Display names (authors as the heating Note cites them), in the order of
+/// [`METHOD_NAMES`].
+pub const METHOD_LABELS: &[&str] = &[
+    "Eckert",
+    "Sommer & Short",
+    "Van Driest II",
+    "Spalding & Chi",
+    "White & Christoph",
+];
+
 impl Method {
     pub const ALL: [Method; 5] = [
         Method::Eckert,
