@@ -388,6 +388,10 @@ fn input_summaries(r: &MatrixResults, units: &DisplayUnits) -> Vec<String> {
                 Cell::Number(v) => nums[c].push(v),
                 Cell::Integer(v) => nums[c].push(v as f64),
                 Cell::Text(t) => {
+                    let solver = r.matrix.solvers[r.matrix.cases[i].solver];
+                    let t = solver
+                        .choice_label(r.matrix.columns[c].name, t)
+                        .unwrap_or(t);
                     if texts[c].len() < 20 && !texts[c].iter().any(|x| x == t) {
                         texts[c].push(t.to_string());
                     }
@@ -507,6 +511,9 @@ fn shown_columns(r: &MatrixResults, cols: &[table::Column], st: &ColumnStats) ->
     shown
 }
 
+/// The solver of a row and the parameter of a column, for choice names.
+type ChoiceOf<'a> = (&'a dyn crate::solver::Solver, &'a str);
+
 /// Human names of column values, from the charts' `label=VALUE:NAME`
 /// options for their `by` column (e.g. `k_wall` 107 → "BeCu").
 struct ValueLabels {
@@ -554,12 +561,25 @@ impl ValueLabels {
 
     /// Cell text with its name: `Sommer & Short` for a choice, `BeCu (107)`
     /// for a number.
-    fn cell(&self, k: usize, c: &Cell<'_>, scale: f64) -> (String, bool) {
+    /// A choice without a chart label takes the solver's display name.
+    fn cell(
+        &self,
+        k: usize,
+        c: &Cell<'_>,
+        scale: f64,
+        choice: Option<ChoiceOf<'_>>,
+    ) -> (String, bool) {
         let (text, num) = cell_text(c, scale);
         match self.of(k, c) {
             Some(name) if num => (format!("{name} ({text})"), false),
             Some(name) => (name.to_string(), false),
-            None => (text, num),
+            None => match (c, choice) {
+                (Cell::Text(t), Some((solver, param))) => (
+                    solver.choice_label(param, t).unwrap_or(t).to_string(),
+                    false,
+                ),
+                _ => (text, num),
+            },
         }
     }
 }
@@ -573,6 +593,10 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
     let st = column_stats(r, &displays, &maker);
     let shown = shown_columns(r, &cols, &st);
     let names = ValueLabels::new(r, &cols);
+    let choice_of = |i: usize, k: usize| -> Option<ChoiceOf<'_>> {
+        (cols[k].role == Role::Input)
+            .then(|| (r.matrix.solvers[r.matrix.cases[i].solver], cols[k].name))
+    };
     let n = r.matrix.cases.len();
     let headers: Vec<Value> = shown
         .iter()
@@ -588,7 +612,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
         let cs: Vec<Value> = shown
             .iter()
             .map(|&k| {
-                let (text, num) = names.cell(k, &cells[k], st.scale[k]);
+                let (text, num) = names.cell(k, &cells[k], st.scale[k], choice_of(i, k));
                 context! { text => text, num => num }
             })
             .collect();
@@ -629,7 +653,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
                 format!(
                     "{} = {}",
                     cols[k].name,
-                    names.cell(k, &cells[k], st.scale[k]).0
+                    names.cell(k, &cells[k], st.scale[k], choice_of(i, k)).0
                 )
             })
             .collect::<Vec<_>>()

@@ -73,17 +73,32 @@ pub fn choice_label(param: &str, choice: &str) -> Option<&'static str> {
         "analogy" => (analogy::ANALOGY_NAMES, analogy::ANALOGY_LABELS),
         _ => return None,
     };
-    names.iter().position(|n| *n == choice).and_then(|i| labels.get(i).copied())
+    names
+        .iter()
+        .position(|n| *n == choice)
+        .and_then(|i| labels.get(i).copied())
 }
 
 #[cfg(test)]
 mod label_tests {
     #[test]
     fn every_choice_has_a_label() {
-        assert_eq!(super::methods::METHOD_NAMES.len(), super::methods::METHOD_LABELS.len());
-        assert_eq!(super::incompressible::LAW_NAMES.len(), super::incompressible::LAW_LABELS.len());
-        assert_eq!(super::analogy::ANALOGY_NAMES.len(), super::analogy::ANALOGY_LABELS.len());
-        assert_eq!(super::choice_label("method", "sommer_short"), Some("Sommer & Short"));
+        assert_eq!(
+            super::methods::METHOD_NAMES.len(),
+            super::methods::METHOD_LABELS.len()
+        );
+        assert_eq!(
+            super::incompressible::LAW_NAMES.len(),
+            super::incompressible::LAW_LABELS.len()
+        );
+        assert_eq!(
+            super::analogy::ANALOGY_NAMES.len(),
+            super::analogy::ANALOGY_LABELS.len()
+        );
+        assert_eq!(
+            super::choice_label("method", "sommer_short"),
+            Some("Sommer & Short")
+        );
         assert_eq!(super::choice_label("method", "nope"), None);
         assert_eq!(super::choice_label("gas", "perfect"), None);
     }
