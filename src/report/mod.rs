@@ -102,27 +102,23 @@ fn write_charts(
 ) -> Result<pages::Figures, ReportError> {
     let mut figures = pages::Figures::default();
     for (k, spec) in r.matrix.directives.charts.iter().enumerate() {
-        if let Err(e) = charts::validate(r, spec) {
-            figures.errors.push(e);
-            continue;
-        }
-        let data = charts::prepare(r, spec, units);
-        match charts::render(&data) {
-            Ok(svg) => {
-                let file = format!("chart-{}.svg", k + 1);
-                write_file(&sub.join(&file), svg.as_bytes())?;
-                let json = serde_json::to_string(&data).unwrap_or_default();
-                write_file(&sub.join(format!("chart-{}.json", k + 1)), json.as_bytes())?;
-                figures.charts.push(pages::ChartRef {
-                    file,
-                    title: spec.title.clone(),
-                    spec: k,
-                });
+        let data = match charts::prepare(r, spec, units) {
+            Ok(d) => d,
+            Err(e) => {
+                figures.errors.push(e);
+                continue;
             }
-            Err(e) => figures
-                .errors
-                .push(format!("chart on line {}: {e}", spec.line)),
-        }
+        };
+        let svg = charts::render(&data).map_err(ReportError::Template)?;
+        let file = format!("chart-{}.svg", k + 1);
+        write_file(&sub.join(&file), svg.as_bytes())?;
+        let json = serde_json::to_string(&data).unwrap_or_default();
+        write_file(&sub.join(format!("chart-{}.json", k + 1)), json.as_bytes())?;
+        figures.charts.push(pages::ChartRef {
+            file,
+            title: spec.title.clone(),
+            spec: k,
+        });
     }
     Ok(figures)
 }
