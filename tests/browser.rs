@@ -127,8 +127,19 @@ async function chart(src) {{
     const r = t.getBoundingClientRect();
     const ctm = t.getScreenCTM();
     const scale = ctm ? Math.hypot(ctm.a, ctm.b) : 1;
-    const size = parseFloat(getComputedStyle(t).fontSize) * scale;
-    return {{ text: t.textContent, cls: t.getAttribute('class') || '',
+    const base = parseFloat(getComputedStyle(t).fontSize);
+    let size = base * scale, text = '';
+    const spans = [...t.querySelectorAll('tspan')];
+    if (spans.length === 0) text = t.textContent;
+    for (const sp of spans) {{
+      const fs = parseFloat(getComputedStyle(sp).fontSize);
+      if (sp.textContent.trim() !== '') size = Math.min(size, fs * scale);
+      const dy = parseFloat(sp.getAttribute('dy') || '0');
+      // A smaller span raised or lowered is a super- or subscript.
+      const mark = fs < base && dy < 0 ? '^' : fs < base && dy > 0 ? '_' : '';
+      text += mark + sp.textContent;
+    }}
+    return {{ text: text, cls: t.getAttribute('class') || '',
       left: r.left, right: r.right, top: r.top, bottom: r.bottom, size: size }};
   }}).filter(t => t.text.trim() !== '');
   f.remove();
@@ -192,7 +203,12 @@ fn label_value(text: &str) -> Option<f64> {
     let t = text.trim().replace('\u{2212}', "-");
     let (mantissa, exp) = match t.split_once("×10").or_else(|| t.split_once("x10")) {
         Some((m, e)) => (m.to_string(), Some(e.to_string())),
-        None if t.starts_with("10") && t[2..].chars().next().is_some_and(|c| sup(c).is_some()) => {
+        None if t.starts_with("10")
+            && t[2..]
+                .chars()
+                .next()
+                .is_some_and(|c| c == '^' || sup(c).is_some()) =>
+        {
             ("1".to_string(), Some(t[2..].to_string()))
         }
         None => (t.clone(), None),
@@ -211,18 +227,16 @@ fn label_value(text: &str) -> Option<f64> {
     Some(m * 10f64.powi(exp))
 }
 
-/// A label that shows floating-point residue instead of a number.
+/// A label that shows floating-point residue instead of a number: a value
+/// below 1e-10 in magnitude (none of the report's axes has data that small;
+/// `f64` cancellation leaves residues of order 1e-16 of the operands).
 fn is_noise(text: &str) -> bool {
     let t = text.replace('\u{2212}', "-");
-    let exp_noise = ["e-1", "e-2", "×10⁻¹", "×10⁻²"].iter().any(|p| {
-        t.contains(p)
-            && t.split(p).nth(1).is_some_and(|r| {
-                r.chars()
-                    .next()
-                    .is_some_and(|c| c.is_ascii_digit() || "⁰¹²³⁴⁵⁶⁷⁸⁹".contains(c))
-            })
+    let v = label_value(&t).or_else(|| {
+        // `5.6e-17` is not the page's own format but is what noise looks like.
+        t.trim().parse::<f64>().ok()
     });
-    exp_noise || label_value(text).is_some_and(|v| v != 0.0 && v.abs() < 1e-12)
+    v.is_some_and(|v| v != 0.0 && v.abs() < 1e-10)
 }
 
 #[derive(Debug, Clone)]
@@ -503,6 +517,8 @@ fn label_parsing_and_noise() {
     assert_eq!(label_value("\u{2212}2"), Some(-2.0));
     assert_eq!(label_value("10⁵"), Some(1e5));
     assert_eq!(label_value("2×10⁻³"), Some(2e-3));
+    assert_eq!(label_value("10^\u{2212}5"), Some(1e-5));
+    assert_eq!(label_value("3×10^4"), Some(3e4));
     assert_eq!(label_value("t_f/T"), None);
     assert!(is_noise("-5.6e-17"));
     assert!(is_noise("5.55×10⁻¹⁷"));

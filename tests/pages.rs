@@ -127,3 +127,43 @@ fn a_bad_group_directive_is_a_file_error() {
     let e = stderr(&o);
     assert!(e.contains("m.csv:2") && e.contains("group"), "{e}");
 }
+
+#[test]
+fn a_figure_that_cannot_be_drawn_fails_its_matrix_everywhere() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    // M_approx is left empty where the Note does not state it (n = 1): the
+    // chart has nothing to draw although every case is ok.
+    write(
+        d,
+        "m.csv",
+        "# chart: Approximation | x=tf_T | y=M_approx\ncase,solver,n [-],tf_T [-]\na,parachute.linear,1,0.5;3\n",
+    );
+    let o = casebook(d, &["run", "m.csv"]);
+    assert!(matches!(code(&o), 0 | 1), "{}", stderr(&o));
+    let index = page(d, "index.html");
+    assert!(
+        index.contains("card failed"),
+        "the index marks the matrix failed"
+    );
+    assert!(index.contains("1 figure not drawn"));
+    assert!(page(d, "m/index.html").contains("Figures not drawn"));
+    let summary = page(d, "summary.md");
+    assert!(
+        summary.contains("| m | failed | 2 | 2 | 0 | 1 |"),
+        "{summary}"
+    );
+    assert!(summary.contains("## Figures not drawn"));
+    let junit = page(d, "junit.xml");
+    assert!(junit.contains("type=\"figure error\""), "{junit}");
+    // And a matrix whose figures are fine is not failed.
+    write(
+        d,
+        "ok.csv",
+        "# chart: M | x=tf_T | y=M\ncase,solver,n [-],tf_T [-]\na,parachute.linear,2,0.5;3\n",
+    );
+    let o = casebook(d, &["run", "ok.csv"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(!page(d, "index.html").contains("card failed"));
+    assert!(page(d, "summary.md").contains("| ok | ok | 2 | 2 | 0 | 0 |"));
+}

@@ -129,11 +129,23 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
         suites.push_str("</testcase>\n");
     }
     suites.push_str("  </testsuite>\n");
-    for m in &run.matrices {
+    let figures = figure_errors(run);
+    for (m, figure_errors) in run.matrices.iter().zip(&figures) {
         let name = xml(&m.matrix.name);
         let file = xml(&display_path(&m.matrix.path));
         let mut body = String::new();
         let (mut tests, mut errors, mut listed_ok, mut listed_err) = (0, 0, 0, 0);
+        for (k, e) in figure_errors.iter().enumerate() {
+            tests += 1;
+            errors += 1;
+            let _ = writeln!(
+                body,
+                "    <testcase classname=\"{name}\" name=\"figure not drawn {}\" file=\"{file}\"><error message=\"{}\" type=\"figure error\">{}</error></testcase>",
+                k + 1,
+                xml(e),
+                xml(e)
+            );
+        }
         let (mut more_ok, mut more_err) = (0usize, 0usize);
         for (i, case) in m.matrix.cases.iter().enumerate() {
             match &m.outcomes[i] {
@@ -200,6 +212,24 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
     s
 }
 
+/// Why each chart of each matrix cannot be drawn (aligned with
+/// `run.matrices`): the same check the page makes, so the index, summary.md
+/// and junit.xml agree that such a matrix failed.
+pub fn figure_errors(run: &Run) -> Vec<Vec<String>> {
+    run.matrices
+        .iter()
+        .map(|r| {
+            let units = super::display::DisplayUnits::resolve(r, run.options.units);
+            r.matrix
+                .directives
+                .charts
+                .iter()
+                .filter_map(|spec| super::charts::prepare(r, spec, &units).err())
+                .collect()
+        })
+        .collect()
+}
+
 /// Failed cases listed in summary.md.
 const MAX_SUMMARY_ERRORS: usize = 50;
 
@@ -219,16 +249,32 @@ pub fn summary(run: &Run) -> String {
             .count(),
         run.failed_claims()
     );
-    s.push_str("| matrix | cases | ok | failed |\n|---|---:|---:|---:|\n");
-    for m in &run.matrices {
+    let figures = figure_errors(run);
+    s.push_str("| matrix | status | cases | ok | failed | figures not drawn |\n|---|---|---:|---:|---:|---:|\n");
+    for (m, fig) in run.matrices.iter().zip(&figures) {
+        let failed = m.error_count() > 0 || !fig.is_empty();
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} |",
             markdown_cell(&m.matrix.name),
+            if failed { "failed" } else { "ok" },
             m.matrix.cases.len(),
             m.ok_count(),
-            m.error_count()
+            m.error_count(),
+            fig.len()
         );
+    }
+    let bad: Vec<(&str, &String)> = run
+        .matrices
+        .iter()
+        .zip(&figures)
+        .flat_map(|(m, f)| f.iter().map(move |e| (m.matrix.name.as_str(), e)))
+        .collect();
+    if !bad.is_empty() {
+        s.push_str("\n## Figures not drawn\n\n| matrix | problem |\n|---|---|\n");
+        for (m, e) in bad {
+            let _ = writeln!(s, "| {} | {} |", markdown_cell(m), markdown_cell(e));
+        }
     }
     s.push_str("\n## Claims\n\n| status | claim | measured |\n|---|---|---|\n");
     for c in &run.claims {
