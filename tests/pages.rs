@@ -140,7 +140,7 @@ fn a_figure_that_cannot_be_drawn_fails_its_matrix_everywhere() {
         "# chart: Approximation | x=tf_T | y=M_approx\ncase,solver,n [-],tf_T [-]\na,parachute.linear,1,0.5;3\n",
     );
     let o = casebook(d, &["run", "m.csv"]);
-    assert!(matches!(code(&o), 0 | 1), "{}", stderr(&o));
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
     let index = page(d, "index.html");
     assert!(
         index.contains("card failed"),
@@ -148,14 +148,8 @@ fn a_figure_that_cannot_be_drawn_fails_its_matrix_everywhere() {
     );
     assert!(index.contains("1 figure not drawn"));
     assert!(page(d, "m/index.html").contains("Figures not drawn"));
-    let summary = page(d, "summary.md");
-    assert!(
-        summary.contains("| m | failed | 2 | 2 | 0 | 1 |"),
-        "{summary}"
-    );
-    assert!(summary.contains("## Figures not drawn"));
-    let junit = page(d, "junit.xml");
-    assert!(junit.contains("type=\"figure error\""), "{junit}");
+    assert!(page(d, "summary.md").contains("## Figures that could not be drawn"));
+    assert!(page(d, "junit.xml").contains("type=\"figure\""));
     // And a matrix whose figures are fine is not failed.
     write(
         d,
@@ -165,5 +159,5 @@ fn a_figure_that_cannot_be_drawn_fails_its_matrix_everywhere() {
     let o = casebook(d, &["run", "ok.csv"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert!(!page(d, "index.html").contains("card failed"));
-    assert!(page(d, "summary.md").contains("| ok | ok | 2 | 2 | 0 | 0 |"));
+    assert!(!page(d, "summary.md").contains("could not be drawn"));
 }

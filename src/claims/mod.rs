@@ -112,10 +112,10 @@ pub fn subject(id: &str) -> Option<Subject> {
         "boom.erratum_T_av" => (BOOM, &["T_av"]),
         "boom.erratum_sigma_Tav4" | "boom.erratum_sigma_Tav3" => (BOOM, &["T_av"]),
         "heating.spread_exceeds_200F" | "heating.spalding_chi_nearly_lowest" => {
-            (GLIDE, &["T_peak", "T_peak_F"])
+            (GLIDE, &["T_peak"])
         }
-        "heating.v_peak_near_17500fps" => (GLIDE, &["V_peak", "V_peak_fps"]),
-        "heating.altitude_increases_with_alpha" => (GLIDE, &["altitude_peak", "altitude_peak_ft"]),
+        "heating.v_peak_near_17500fps" => (GLIDE, &["V_peak"]),
+        "heating.altitude_increases_with_alpha" => (GLIDE, &["altitude_peak"]),
         "heating.corr3d_below_13pct_at_50" => (GLIDE, &["corr3d"]),
         _ => return None,
     };
