@@ -571,6 +571,9 @@ impl ValueLabels {
     ) -> (String, bool) {
         let (text, num) = cell_text(c, scale);
         match self.of(k, c) {
+            // A legend name that already shows the number (`ε_i = 0`) adds
+            // nothing to the table: the number alone.
+            Some(name) if num && name.contains(text.as_str()) => (text, num),
             Some(name) if num => (format!("{name} ({text})"), false),
             Some(name) => (name.to_string(), false),
             None => match (c, choice) {
