@@ -55,7 +55,7 @@ fn a_figure_that_cannot_be_drawn_fails_the_matrix() {
     assert!(junit.contains("type=\"figure\""), "{junit}");
     assert!(junit.contains("failures=\"1\""), "{junit}");
     let index = std::fs::read_to_string(out.join("index.html")).unwrap();
-    assert!(index.contains("+ 1 figure"), "{index}");
+    assert!(index.contains("1 figure not drawn"), "{index}");
     // A drawable chart of the same matrix passes.
     write(
         t.path(),

@@ -8,6 +8,7 @@ pub mod artifacts;
 pub mod charts;
 pub mod display;
 pub mod escape;
+pub mod page_number;
 pub mod pages;
 pub mod results;
 pub mod table;
@@ -96,22 +97,18 @@ fn write_with(
     f(&mut w).and_then(|()| w.flush()).map_err(io_err(path))
 }
 
-/// The charts and the HTML page of one matrix.
-fn write_page(
-    env: &minijinja::Environment<'_>,
-    run: &Run,
+/// The charts of one matrix, written into `sub`.
+fn write_charts(
     r: &crate::batch::MatrixResults,
     sub: &Path,
-    generated: Option<&str>,
-) -> Result<(), ReportError> {
-    let mut refs = Vec::new();
-    let mut chart_errors = Vec::new();
-    let units = display::DisplayUnits::resolve(r, run.options.units);
+    units: &display::DisplayUnits,
+) -> Result<pages::Figures, ReportError> {
+    let mut figures = pages::Figures::default();
     for (k, spec) in r.matrix.directives.charts.iter().enumerate() {
-        let data = match charts::prepare(r, spec, &units) {
+        let data = match charts::prepare(r, spec, units) {
             Ok(d) => d,
             Err(e) => {
-                chart_errors.push(e);
+                figures.errors.push(e);
                 continue;
             }
         };
@@ -120,14 +117,30 @@ fn write_page(
         write_file(&sub.join(&file), svg.as_bytes())?;
         let json = serde_json::to_string(&data).unwrap_or_default();
         write_file(&sub.join(format!("chart-{}.json", k + 1)), json.as_bytes())?;
-        refs.push(pages::ChartRef {
+        figures.charts.push(pages::ChartRef {
             file,
             title: spec.title.clone(),
+            spec: k,
         });
     }
-    let page = pages::matrix_page(env, run, r, &refs, &chart_errors, generated)
+    Ok(figures)
+}
+
+/// The charts and the HTML page of matrix `mi`.
+fn write_page(
+    env: &minijinja::Environment<'_>,
+    run: &Run,
+    mi: usize,
+    sub: &Path,
+    generated: Option<&str>,
+) -> Result<pages::Figures, ReportError> {
+    let r = &run.matrices[mi];
+    let units = display::DisplayUnits::resolve(r, run.options.units);
+    let figures = write_charts(r, sub, &units)?;
+    let page = pages::matrix_page(env, run, mi, &figures, &units, generated)
         .map_err(ReportError::Template)?;
-    write_file(&sub.join("index.html"), page.as_bytes())
+    write_file(&sub.join("index.html"), page.as_bytes())?;
+    Ok(figures)
 }
 
 /// Write the whole report of `run` into `out`, atomically.
@@ -276,7 +289,8 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
     let generated = generated_time();
     let generated = generated.as_deref();
     let env = pages::environment(opts.templates.as_deref()).map_err(ReportError::Template)?;
-    for r in &run.matrices {
+    let mut figures = Vec::with_capacity(run.matrices.len());
+    for (mi, r) in run.matrices.iter().enumerate() {
         if crate::interrupt::requested() {
             return Err(ReportError::Interrupted);
         }
@@ -298,16 +312,16 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
                     },
                 )
             },
-            || write_page(&env, run, r, &sub, generated),
+            || write_page(&env, run, mi, &sub, generated),
         );
         csv?;
         json?;
-        page?;
+        figures.push(page?);
         write_with(&sub.join(format::RESULTS_SCHEMA), |w| {
             results::write_schema(r, w)
         })?;
     }
-    let index = pages::index(&env, run, generated).map_err(ReportError::Template)?;
+    let index = pages::index(&env, run, &figures, generated).map_err(ReportError::Template)?;
     write_file(&dir.join("index.html"), index.as_bytes())?;
     if opts.xlsx {
         let bytes = xlsx::workbook(run).map_err(|e| ReportError::Xlsx(e.to_string()))?;
