@@ -10,7 +10,8 @@
 //! ≤ 1e-6; (b) the drag impulse equals the momentum lost (and equals an
 //! independent quadrature of the drag over the dense force history);
 //! (c) convergence as the tolerance tightens; (d) the measured logarithmic
-//! decrement agrees with the linearised prediction where damping is light.
+//! decrement agrees with the prediction linearised about the post-inflation
+//! equilibrium within 0.5 % where damping is light.
 
 use super::linear_model;
 use super::two_body_model::{self, Params};
@@ -186,7 +187,7 @@ static OUTPUTS: &[OutputSpec] = &[
     OutputSpec {
         name: "zeta_linear",
         unit: "-",
-        doc: "Linearised damping ratio at full inflation (roots of s^3 + b s^2 + omega^2 s + b k/m2, b = rho CdS_o v1/m1; about rho V CdS_o/(2 m1 omega)).",
+        doc: "Linearised damping ratio about the post-inflation equilibrium (roots of s^3 + b s^2 + omega^2 s + b k/m2, b = rho CdS_o V/m1 with V the centre-of-mass velocity at full inflation; about rho V CdS_o/(2 m1 omega)).",
     },
     OutputSpec {
         name: "log_decrement_linear",

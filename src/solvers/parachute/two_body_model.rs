@@ -55,7 +55,12 @@
 //! `b`, `ζ ≈ (b/2ω) m₂/(m₁+m₂)`; in the infinite-mass limit `ζ = ρ V C_DS_o/(2m₁ω)`.
 //! At a fixed dynamic pressure `ρV = √(2 q_s ρ)`, so `ζ ∝ √ρ`: the thinner the
 //! air, the less damped the oscillation — the Note's altitude effect.
-//! [`linear_damping`] evaluates this at the state of full inflation.
+//! [`linear_damping`] evaluates this about the post-inflation equilibrium:
+//! `V` is the centre-of-mass velocity at full inflation
+//! ([`equilibrium_velocity`]), about which the relative velocity oscillates
+//! with zero mean — not the parachute's momentary velocity at `t_f`, which
+//! still lags the payload's by the inflation transient's `ξ̇` and would
+//! under-predict the damping (by 2–8 % on a Fig. 3-like system).
 //!
 //! # Measured decrement
 //!
@@ -160,7 +165,8 @@ pub struct Solution {
     pub log_decrement: Option<f64>,
     /// Periods it was measured over (1), 0 if not measured.
     pub decrement_periods: usize,
-    /// Linearised damping at full inflation.
+    /// Linearised damping about the post-inflation equilibrium
+    /// ([`equilibrium_velocity`] at full inflation).
     pub damping: Damping,
     /// Payload and parachute velocity at t_end [m/s].
     pub v2_end: f64,
@@ -229,6 +235,21 @@ pub fn linear_damping(rho: f64, cds: f64, v1: f64, m1: f64, m2: f64, k: f64) -> 
             omega_d: None,
         }
     }
+}
+
+/// The velocity the post-inflation oscillation settles about: the centre of
+/// mass velocity `V = (m₁v₁ + m₂v₂)/(m₁ + m₂)` at full inflation.
+///
+/// The line force is internal, so it leaves `V` unchanged; only the drag
+/// (slowly, at `D/(m₁+m₂)`) decelerates it. About the decelerating
+/// equilibrium both bodies move at `V` and the relative velocity `ξ̇`
+/// oscillates about zero: `v₁ = V − ξ̇ m₂/(m₁+m₂)`, `v₂ = V + ξ̇ m₁/(m₁+m₂)`.
+/// Linearising the drag `½ρC_DS_o v₁²` about `v₁ = V` (not about the
+/// parachute's instantaneous velocity at `t_f`, which lags `V` by the
+/// momentary `ξ̇`) gives the damping of [`linear_damping`]. For `m₂ ≫ m₁`,
+/// `V` is the payload's velocity.
+pub fn equilibrium_velocity(m1: f64, m2: f64, v1: f64, v2: f64) -> f64 {
+    (m1 * v1 + m2 * v2) / (m1 + m2)
 }
 
 fn check(p: &Params) -> Result<(), TwoBodyError> {
@@ -431,7 +452,8 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
         steps += s.stats().accepted;
         y = *s.y();
         if damping.is_none() {
-            damping = Some(linear_damping(p.rho, p.cds, y[2] - y[1], p.m1, p.m2, p.k));
+            let v = equilibrium_velocity(p.m1, p.m2, y[2] - y[1], y[2]);
+            damping = Some(linear_damping(p.rho, p.cds, v, p.m1, p.m2, p.k));
         }
     }
     let e_end = e_of(&y);
@@ -640,6 +662,90 @@ mod tests {
             (m / l - 1.0).abs() <= 0.15,
             "sea level: measured {m}, linear {l}"
         );
+    }
+
+    /// The issue-tracker's Fig. 3-like system (m₁ 16 kg, m₂ 1e6 kg, C_DS_o
+    /// 10 m², q 2000 Pa, k 15,791 N/m, t_f 0.2 s, n 2) at `alt_ft`.
+    fn fig3_like(alt_ft: f64) -> Params {
+        let rho = atmosphere::density(alt_ft * 0.3048).unwrap();
+        let mut p = Params {
+            rho,
+            v_s: (2.0 * 2000.0 / rho).sqrt(),
+            m1: 16.0,
+            m2: 1e6,
+            k: 15_791.0,
+            cds: 10.0,
+            t_f: 0.2,
+            n: 2.0,
+            t_end: 0.0,
+            gamma: None,
+            slack: false,
+            rtol: 1e-10,
+            samples: 0,
+        };
+        p.t_end = p.t_f + 8.0 * p.period();
+        p
+    }
+
+    /// Linearised about the post-inflation equilibrium, the decrement agrees
+    /// with the measured one within 0.5 % where damping is light (≥ 50,000 ft
+    /// on the Fig. 3-like system, ζ ≤ 0.27). The residual is the quadratic
+    /// drag term `½ρC_DS_o ξ̇²/m₁`, symmetric in ξ̇ and so second order in
+    /// ξ̇/V (≲ 0.1 % at 50,000 ft), and the slow velocity decay within the
+    /// window (D/(m₁+m₂) ≈ 0.02 m/s², negligible). Linearising about the
+    /// parachute's momentary velocity at t_f instead misses by 2–8 %, so the
+    /// bound tells the two states apart.
+    #[test]
+    fn decrement_linearised_about_equilibrium_within_half_percent() {
+        for alt_ft in [50_000.0, 60_000.0, 80_000.0, 100_000.0, 120_000.0] {
+            let p = fig3_like(alt_ft);
+            let s = solve(&p).unwrap();
+            let (m, l) = (s.log_decrement.unwrap(), s.damping.log_decrement.unwrap());
+            assert!(
+                (l / m - 1.0).abs() <= 0.005,
+                "{alt_ft} ft: measured {m}, linearised {l}"
+            );
+        }
+    }
+
+    /// ζ → C_DS_o √(qρ/2)/(m₁ω) = ρ V C_DS_o/(2m₁ω) for m₂ ≫ m₁ (V the
+    /// payload's speed): the small-b expansion of the cubic, relative
+    /// correction O(b/ω)² + m₁/m₂; at 100,000 ft b/ω ≈ 0.17 gives ≲ 1.5 %;
+    /// at 150,000 ft (b/ω ≈ 0.04) ≲ 0.1 %.
+    #[test]
+    fn zeta_tends_to_infinite_mass_limit() {
+        for (alt_ft, tol) in [(100_000.0, 0.015), (150_000.0, 1e-3)] {
+            let p = fig3_like(alt_ft);
+            let s = solve(&p).unwrap();
+            let limit = p.cds * (2000.0 * p.rho / 2.0).sqrt() / (p.m1 * p.omega());
+            assert!(
+                (s.damping.zeta / limit - 1.0).abs() <= tol,
+                "{alt_ft} ft: ζ {} vs {limit}",
+                s.damping.zeta
+            );
+        }
+    }
+
+    /// The negative case of the check above: linearised about the
+    /// parachute's momentary velocity at t_f, the decrement falls short of
+    /// the measured one by more than 2 % at 50,000 and 100,000 ft (7.6 % and
+    /// 2.4 %), far outside the 0.5 % bound.
+    #[test]
+    fn momentary_velocity_linearisation_misses() {
+        for alt_ft in [50_000.0, 100_000.0] {
+            let p = fig3_like(alt_ft);
+            let measured = solve(&p).unwrap().log_decrement.unwrap();
+            let mut at_tf = p;
+            at_tf.t_end = p.t_f * (1.0 + 1e-9);
+            let v1 = solve(&at_tf).unwrap().v1_end;
+            let momentary = linear_damping(p.rho, p.cds, v1, p.m1, p.m2, p.k)
+                .log_decrement
+                .unwrap();
+            assert!(
+                momentary / measured < 0.98,
+                "{alt_ft} ft: {momentary} vs {measured}"
+            );
+        }
     }
 
     /// The cubic's damping ratio against the small-b expansion
