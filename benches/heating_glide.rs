@@ -42,6 +42,7 @@ fn bench(c: &mut Criterion) {
         v_min: DEFAULT_V_MIN,
         v_max: DEFAULT_V_MAX,
         scan: SCAN_POINTS,
+        x_station: None,
     };
     c.bench_function(
         "heating.glide one case (30 deg, spalding_chi, equilibrium)",

@@ -316,14 +316,20 @@ fn run_command(args: RunArgs) -> u8 {
             .iter()
             .filter(|c| c.status == casebook::claims::Status::Pass)
             .count();
+        let differ = result
+            .claims
+            .iter()
+            .filter(|c| c.status == casebook::claims::Status::Differs)
+            .count();
         eprintln!(
-            "wrote {}: {} cases, {} ok, {} failed; claims: {} pass, {} fail ({:.2} s)",
+            "wrote {}: {} cases, {} ok, {} failed; claims: {} pass, {} fail, {} differ ({:.2} s)",
             args.report.output.join("index.html").display(),
             result.case_count(),
             result.case_count() - result.error_count(),
             result.error_count(),
             pass,
             result.failed_claims(),
+            differ,
             start.elapsed().as_secs_f64()
         );
         for c in result

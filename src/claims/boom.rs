@@ -128,6 +128,7 @@ fn claim(
         statement,
         check,
         status: Status::passed_if(ok),
+        reason: None,
         detail,
     }
 }
@@ -163,6 +164,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             statement: "T_av of the example (not printed in the erratum; ≈ 607.5 °R in the project notes).",
             check: "reported for information: T_av in °R per σ option",
             status: Status::Info,
+            reason: None,
             detail: ex
                 .iter()
                 .map(|x| format!("{}/{} (sigma = {}): {} °R", x.matrix, x.case, x.sigma, fmt_num(x.t_r)))

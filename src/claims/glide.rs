@@ -1,7 +1,9 @@
 //! Claims of the heating Note about its Fig. 2 (the `heating.glide` cases):
 //! Spalding–Chi nearly lowest, a spread above 200 °F, peak turbulent heating
-//! at about 17,500 ft/s, altitude of peak heating rising with α, and the 3-D
-//! correction below 13 % at 50°.
+//! at about 17,500 ft/s (read from the band of speeds near the flat peak),
+//! altitude of peak heating rising with α (at the argmax V_peak and at the
+//! reference speed V_ref), and the 3-D correction below 13 % at 50° (an
+//! input: information only).
 //!
 //! Values are read in SI from the outcomes (independent of display units).
 //! A claim is evaluated over the α values at which every method in the
@@ -24,6 +26,12 @@ struct Pt<'a> {
     v_peak: f64,
     z_peak: f64,
     corr3d: f64,
+    band_lo: f64,
+    band_hi: f64,
+    /// Altitude at V_ref (`None`: no turbulent heating there).
+    z_ref: Option<f64>,
+    /// T_peak − T_at_V_ref [K].
+    dt_ref: Option<f64>,
 }
 
 fn points(results: &[MatrixResults]) -> Vec<Pt<'_>> {
@@ -60,11 +68,13 @@ fn points(results: &[MatrixResults]) -> Vec<Pt<'_>> {
             let Some((Value::Number(alpha), _)) = param("alpha") else {
                 continue;
             };
-            let (Some(t), Some(v), Some(z), Some(c)) = (
+            let (Some(t), Some(v), Some(z), Some(c), Some(lo), Some(hi)) = (
                 out_v("T_peak"),
                 out_v("V_peak"),
                 out_v("altitude_peak"),
                 out_v("corr3d"),
+                out_v("V_band_lo"),
+                out_v("V_band_hi"),
             ) else {
                 continue;
             };
@@ -77,6 +87,10 @@ fn points(results: &[MatrixResults]) -> Vec<Pt<'_>> {
                 v_peak: v,
                 z_peak: z,
                 corr3d: c,
+                band_lo: lo,
+                band_hi: hi,
+                z_ref: out_v("altitude_at_V_ref"),
+                dt_ref: out_v("dT_peak_ref"),
             });
         }
     }
@@ -113,6 +127,72 @@ fn by_alpha<'p, 'a>(pts: &'p [Pt<'a>]) -> Vec<Vec<&'p Pt<'a>>> {
 
 fn deg_f(dk: f64) -> f64 {
     dk * 1.8
+}
+
+/// Why the altitude at the argmax falls over a sub-range.
+const TWO_HUMPS: &str = "T_w(V) is flat near its maximum with two humps that nearly tie at these angles; the argmax V_peak jumps between them, and the altitude with it. At a fixed speed (V_ref) the glide altitude rises with α, since C_L = 2 sin²α cos α does up to 54.7°.";
+
+/// "The altitude of peak heating increases with α", on the altitude `z`.
+fn altitude_claim(
+    pts: &[Pt],
+    id: &'static str,
+    check: &'static str,
+    z: impl Fn(&Pt) -> Option<f64>,
+) -> Claim {
+    let st = "The altitude of peak heating increases with increasing angle of attack.";
+    type Key<'k> = (&'k str, &'k str, &'k str);
+    let mut series: Vec<(Key, Vec<(f64, f64)>)> = Vec::new();
+    for p in pts {
+        let Some(zp) = z(p) else { continue };
+        let key = (p.matrix, p.method, p.gas);
+        match series.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push((p.alpha_deg, zp)),
+            None => series.push((key, vec![(p.alpha_deg, zp)])),
+        }
+    }
+    series.retain(|(_, v)| v.len() >= 3);
+    if series.is_empty() {
+        return not_evaluated(id, st, check);
+    }
+    let mut ok = true;
+    let mut overall = true;
+    let mut parts = Vec::new();
+    for ((_, method, gas), v) in &mut series {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let steps = v.len() - 1;
+        let downs: Vec<f64> = v
+            .windows(2)
+            .filter(|w| w[1].1 < w[0].1)
+            .map(|w| w[1].0)
+            .collect();
+        let down = downs.len();
+        let rises = v.last().unwrap().1 > v[0].1;
+        overall &= rises;
+        ok &= rises && (steps - down) as f64 >= 0.9 * steps as f64;
+        let range = match (downs.first(), downs.last()) {
+            (Some(a), Some(b)) => format!(" (falls at α between {a:.0}° and {b:.0}°)"),
+            _ => String::new(),
+        };
+        parts.push(format!(
+            "{method} ({gas}): {:.0} → {:.0} ft, {down}/{steps} steps down{range}",
+            v[0].1 / FT,
+            v.last().unwrap().1 / FT
+        ));
+    }
+    let claim = Claim {
+        id,
+        source: SOURCE,
+        statement: st,
+        check,
+        status: Status::passed_if(ok),
+        reason: None,
+        detail: parts.join("; "),
+    };
+    if !ok && overall {
+        claim.differs(TWO_HUMPS)
+    } else {
+        claim
+    }
 }
 
 pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
@@ -155,6 +235,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 statement: st,
                 check: ck,
                 status: Status::passed_if(bad.is_empty()),
+                reason: None,
                 detail: format!(
                     "{} angles: lowest at {lowest}, second lowest at {}, lower than second at {} ({})",
                     with_sc.len(),
@@ -193,6 +274,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 statement: st,
                 check: ck,
                 status: Status::passed_if(max.1 > 200.0),
+                reason: None,
                 detail: format!(
                     "largest spread {:.0} °F at α = {:.1}°, smallest {:.0} °F at α = {:.1}°; > 200 °F at {above} of {} angles",
                     max.1, max.0, min.1, min.0, spreads.len()
@@ -201,108 +283,85 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         }
     }
 
-    // 3. V at peak about 17,500 ft/s.
+    // 3. V at peak about 17,500 ft/s, read from the flat peak's band.
     {
         let (id, st, ck) = (
             "heating.v_peak_near_17500fps",
             "The flight velocity for peak heating in fully turbulent flow is essentially constant at about 17,500 fps.",
-            "every heating.glide case has V_peak within ±10 % of 17,500 ft/s (15,750–19,250 ft/s); outside: reported as info (does not fail the run)",
+            "every heating.glide case in equilibrium air (the Note's gas; perfect-gas rows are a model comparison) has a band of speeds within band_dT (default 10 °F) of its peak temperature, [V_band_lo, V_band_hi], that overlaps 17,500 ft/s ± 10 % (15,750–19,250 ft/s); the argmax V_peak alone wanders where two humps of T_w(V) nearly tie",
         );
+        let perfect = pts.iter().filter(|p| p.gas != "equilibrium").count();
+        let pts: Vec<&Pt> = pts.iter().filter(|p| p.gas == "equilibrium").collect();
         if pts.is_empty() {
             claims.push(not_evaluated(id, st, ck));
         } else {
-            let v: Vec<f64> = pts.iter().map(|p| p.v_peak / FT).collect();
-            let lo = v.iter().copied().fold(f64::MAX, f64::min);
-            let hi = v.iter().copied().fold(f64::MIN, f64::max);
-            let mean = v.iter().sum::<f64>() / v.len() as f64;
-            let outside = v
+            let (lo_v, hi_v) = (15_750.0 * FT, 19_250.0 * FT);
+            let ft = |f: &dyn Fn(&Pt) -> f64, max: bool| {
+                pts.iter().map(|p| f(p) / FT).fold(
+                    if max { f64::MIN } else { f64::MAX },
+                    if max { f64::max } else { f64::min },
+                )
+            };
+            let misses: Vec<String> = pts
                 .iter()
-                .filter(|x| (**x / 17_500.0 - 1.0).abs() > 0.10)
+                .filter(|p| p.band_hi < lo_v || p.band_lo > hi_v)
+                .map(|p| format!("{} at {:.1}°", p.method, p.alpha_deg))
+                .collect();
+            let holds_ref = pts
+                .iter()
+                .filter(|p| p.band_lo <= 17_500.0 * FT && 17_500.0 * FT <= p.band_hi)
                 .count();
+            let dt_max = pts.iter().filter_map(|p| p.dt_ref).fold(f64::NAN, f64::max);
             claims.push(Claim {
                 id,
                 source: SOURCE,
                 statement: st,
                 check: ck,
-                status: if outside == 0 { Status::Pass } else { Status::Info },
+                status: Status::passed_if(misses.is_empty()),
+                reason: None,
                 detail: format!(
-                    "{} cases: V_peak {lo:.0} to {hi:.0} ft/s (mean {mean:.0}, {:+.1} % to {:+.1} % of 17,500); {outside} outside ±10 %",
-                    v.len(),
-                    100.0 * (lo / 17_500.0 - 1.0),
-                    100.0 * (hi / 17_500.0 - 1.0)
+                    "{} cases ({perfect} perfect-gas cases not counted): band from {:.0}–{:.0} to {:.0}–{:.0} ft/s (lowest and highest V_band_lo, then V_band_hi); 17,500 ft/s inside the band in {holds_ref}; T_peak − T(17,500 ft/s) at most {:.1} °F; argmax V_peak {:.0} to {:.0} ft/s; {} miss ±10 %{}",
+                    pts.len(),
+                    ft(&|p| p.band_lo, false),
+                    ft(&|p| p.band_lo, true),
+                    ft(&|p| p.band_hi, false),
+                    ft(&|p| p.band_hi, true),
+                    deg_f(dt_max),
+                    ft(&|p| p.v_peak, false),
+                    ft(&|p| p.v_peak, true),
+                    misses.len(),
+                    if misses.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", misses.join(", "))
+                    }
                 ),
             });
         }
     }
 
-    // 4. Altitude of peak heating increases with alpha.
-    {
-        let (id, st, ck) = (
-            "heating.altitude_increases_with_alpha",
-            "The altitude of peak heating increases with increasing angle of attack.",
-            "per matrix, method and gas: pass if altitude_peak rises at ≥ 90 % of consecutive α steps and from the lowest to the highest α; info (shown, not failed) if it rises overall but falls over a sub-range, listed in the detail; fail if it does not rise overall",
-        );
-        type Key<'k> = (&'k str, &'k str, &'k str);
-        let mut series: Vec<(Key, Vec<(f64, f64)>)> = Vec::new();
-        for p in &pts {
-            let key = (p.matrix, p.method, p.gas);
-            match series.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, v)) => v.push((p.alpha_deg, p.z_peak)),
-                None => series.push((key, vec![(p.alpha_deg, p.z_peak)])),
-            }
-        }
-        series.retain(|(_, v)| v.len() >= 3);
-        if series.is_empty() {
-            claims.push(not_evaluated(id, st, ck));
-        } else {
-            let mut ok = true;
-            let mut overall = true;
-            let mut parts = Vec::new();
-            for ((_, method, gas), v) in &mut series {
-                v.sort_by(|a, b| a.0.total_cmp(&b.0));
-                let steps = v.len() - 1;
-                let downs: Vec<f64> = v
-                    .windows(2)
-                    .filter(|w| w[1].1 < w[0].1)
-                    .map(|w| w[1].0)
-                    .collect();
-                let down = downs.len();
-                let rises = v.last().unwrap().1 > v[0].1;
-                overall &= rises;
-                ok &= rises && (steps - down) as f64 >= 0.9 * steps as f64;
-                let range = match (downs.first(), downs.last()) {
-                    (Some(a), Some(b)) => format!(" (falls at α between {a:.0}° and {b:.0}°)"),
-                    _ => String::new(),
-                };
-                parts.push(format!(
-                    "{method} ({gas}): {:.0} → {:.0} ft, {down}/{steps} steps down{range}",
-                    v[0].1 / FT,
-                    v.last().unwrap().1 / FT
-                ));
-            }
-            claims.push(Claim {
-                id,
-                source: SOURCE,
-                statement: st,
-                check: ck,
-                status: if ok {
-                    Status::Pass
-                } else if overall {
-                    Status::Info
-                } else {
-                    Status::Fail
-                },
-                detail: parts.join("; "),
-            });
-        }
-    }
+    // 4. Altitude of peak heating increases with alpha: at the argmax and
+    // at V_ref.
+    claims.push(altitude_claim(
+        &pts,
+        "heating.altitude_increases_with_alpha",
+        "per matrix, method and gas, altitude_peak (at the argmax V_peak): pass if it rises at ≥ 90 % of consecutive α steps and from the lowest to the highest α; differs if it rises overall but falls over a sub-range (listed); fail if it does not rise overall",
+        |p| Some(p.z_peak),
+    ));
+    claims.push(altitude_claim(
+        &pts,
+        "heating.altitude_increases_with_alpha_at_V_ref",
+        "the same test on altitude_at_V_ref (the glide altitude at the reference speed, default 17,500 ft/s, where the Note places peak heating)",
+        |p| p.z_ref,
+    ));
 
-    // 5. 3-D correction < 13 % at 50 deg.
+    // 5. 3-D correction < 13 % at 50 deg: an input of the model, so shown
+    // for information (no check that cannot fail).
     {
         let (id, st, ck) = (
             "heating.corr3d_below_13pct_at_50",
             "The 3-D correction increases nearly linearly with angle of attack and amounts to an increase in heating of less than 13 % at 50°.",
-            "corr3d ≤ 0.13 for every case at α = 50°; note: corr3d is an input (corr3d_at_50 · α/50°, default 0.13 = the Note's bound), so this checks the applied value, not a prediction",
+            "information only: the correction is an input (corr3d_at_50 · α/50°, default 0.13, the Note's bound), not a prediction; the detail shows the value applied at 50°",
         );
         let at50: Vec<&Pt> = pts
             .iter()
@@ -317,9 +376,10 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 source: SOURCE,
                 statement: st,
                 check: ck,
-                status: Status::passed_if(max <= 0.13 + 1e-12),
+                status: Status::Info,
+                reason: None,
                 detail: format!(
-                    "{} cases at 50°: largest correction {:.1} %",
+                    "{} cases at 50°: correction applied {:.1} %",
                     at50.len(),
                     100.0 * max
                 ),

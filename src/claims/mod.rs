@@ -18,6 +18,10 @@ pub enum Status {
     /// makes that we found does not hold in a sub-range, shown honestly).
     Info,
     NotEvaluated,
+    /// The model does not reproduce the statement; the claim's `detail`
+    /// says by how much and its `reason` why. Never shown as a pass, never
+    /// fails a run (not even with `--strict`): it is a finding, not a bug.
+    Differs,
 }
 
 impl Status {
@@ -32,6 +36,7 @@ impl Status {
             Status::Fail => "fail",
             Status::Info => "info",
             Status::NotEvaluated => "not evaluated",
+            Status::Differs => "differs",
         }
     }
 }
@@ -50,9 +55,19 @@ pub struct Claim {
     pub status: Status,
     /// What was measured, e.g. the worst error found and where.
     pub detail: String,
+    /// Why the model does not reproduce the statement (set with status
+    /// [`Status::Differs`]).
+    pub reason: Option<&'static str>,
 }
 
 impl Claim {
+    /// This claim with status [`Status::Differs`] and the reason.
+    pub fn differs(mut self, reason: &'static str) -> Claim {
+        self.status = Status::Differs;
+        self.reason = Some(reason);
+        self
+    }
+
     /// A claim with no case in its scope (`why` says what was looked for).
     pub fn not_evaluated(
         id: &'static str,
@@ -67,6 +82,7 @@ impl Claim {
             statement,
             check,
             status: Status::NotEvaluated,
+            reason: None,
             detail: why.to_string(),
         }
     }

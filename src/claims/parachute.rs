@@ -100,6 +100,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 statement: st,
                 check: ck,
                 status: Status::passed_if(ok),
+                reason: None,
                 detail: format!(
                     "{} cases: min M = {} ({}/{}), max M = {} ({}/{})",
                     pts.len(),
@@ -153,6 +154,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 statement: st,
                 check: ck,
                 status: Status::passed_if(worst >= 0.5),
+                reason: None,
                 detail: parts.join("; "),
             });
         }
@@ -180,6 +182,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 statement: st,
                 check: ck,
                 status: Status::passed_if(dev <= 0.05),
+                reason: None,
                 detail: format!(
                     "{} cases; worst (t_max − t_f)/T = {} at {}/{} (n = {}, t_f/T = {})",
                     scope.len(),
@@ -205,6 +208,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 statement: "(the same statement, for n = 1)",
                 check: "informational: for n = 1 the post-inflation response is (sin ω(t−t_f) − sin ωt)/(ω t_f), whose peak phase depends on t_f/T",
                 status: Status::Info,
+                reason: None,
                 detail: format!(
                     "{} cases with t_f/T > 2: (t_max − t_f)/T ranges from {:.3} to {:.3}",
                     n1.len(),
@@ -236,6 +240,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 statement: st,
                 check: ck,
                 status: Status::passed_if(w.approx_err.abs() <= 0.01),
+                reason: None,
                 detail: format!(
                     "{} cases; worst relative error {:.3e} at {}/{} (n = {}, t_f/T = {:.4})",
                     scope.len(),

@@ -294,6 +294,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             statement: "This altitude or density effect can be noteworthy above about 80,000 ft.",
             check: "informational: how slowly the oscillation decays at and above 80,000 ft (cycles to halve its amplitude, ln 2/decrement); 'noteworthy' has no threshold in the Note",
             status: Status::Info,
+            reason: None,
             detail,
         });
     }

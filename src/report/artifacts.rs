@@ -60,9 +60,10 @@ pub fn manifest(run: &Run, generated: Option<&str>) -> String {
     let count = |st: Status| run.claims.iter().filter(|c| c.status == st).count();
     let _ = write!(
         s,
-        "\n  ],\n  \"claims\": {{\"pass\": {}, \"fail\": {}, \"info\": {}, \"not_evaluated\": {}}}\n}}\n",
+        "\n  ],\n  \"claims\": {{\"pass\": {}, \"fail\": {}, \"differs\": {}, \"info\": {}, \"not_evaluated\": {}}}\n}}\n",
         count(Status::Pass),
         count(Status::Fail),
+        count(Status::Differs),
         count(Status::Info),
         count(Status::NotEvaluated)
     );
@@ -76,7 +77,9 @@ pub const MAX_JUNIT_CASES: usize = 10_000;
 
 /// `junit.xml` in the common (Ant/Jenkins) JUnit schema: a `<testsuites>` root;
 /// a `claims` suite with one testcase per claim (failed claims as `<failure>`,
-/// informational and not-evaluated ones as `<skipped>`); one suite per matrix
+/// claims whose statement the model does not reproduce (`differs`),
+/// informational and not-evaluated ones as `<skipped>` with the measured
+/// numbers and, for `differs`, the reason: neither a failure nor a pass); one suite per matrix
 /// with one testcase per case (`status=error` cases as `<error>`). No times
 /// unless SOURCE_DATE_EPOCH is set (then each suite carries it as `timestamp`).
 pub fn junit(run: &Run, generated: Option<&str>) -> String {
@@ -89,7 +92,12 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
     let claim_skip = run
         .claims
         .iter()
-        .filter(|c| matches!(c.status, Status::Info | Status::NotEvaluated))
+        .filter(|c| {
+            matches!(
+                c.status,
+                Status::Differs | Status::Info | Status::NotEvaluated
+            )
+        })
         .count();
     let _ = writeln!(
         suites,
@@ -116,12 +124,14 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
                     xml(&c.detail)
                 );
             }
-            Status::Info | Status::NotEvaluated => {
+            Status::Differs | Status::Info | Status::NotEvaluated => {
+                let why = c.reason.map_or(String::new(), |r| format!(" (why: {r})"));
                 let _ = write!(
                     suites,
-                    "<skipped message=\"{}: {}\"/>",
+                    "<skipped message=\"{}: {}{}\"/>",
                     c.status.as_str(),
-                    xml(&c.detail)
+                    xml(&c.detail),
+                    xml(&why)
                 );
             }
         }
@@ -207,7 +217,7 @@ pub fn summary(run: &Run) -> String {
     let mut s = String::from("# casebook report\n\n");
     let _ = writeln!(
         s,
-        "{} cases in {} matrices: {} ok, {} failed. Claims: {} pass, {} fail.\n",
+        "{} cases in {} matrices: {} ok, {} failed. Claims: {} pass, {} fail, {} differ from the Note.\n",
         run.case_count(),
         run.matrices.len(),
         run.case_count() - run.error_count(),
@@ -216,7 +226,11 @@ pub fn summary(run: &Run) -> String {
             .iter()
             .filter(|c| c.status == Status::Pass)
             .count(),
-        run.failed_claims()
+        run.failed_claims(),
+        run.claims
+            .iter()
+            .filter(|c| c.status == Status::Differs)
+            .count()
     );
     s.push_str("| matrix | cases | ok | failed |\n|---|---:|---:|---:|\n");
     for m in &run.matrices {
@@ -236,7 +250,10 @@ pub fn summary(run: &Run) -> String {
             "| {} | {} | {} |",
             c.status.as_str(),
             markdown_cell(c.statement),
-            markdown_cell(&c.detail)
+            markdown_cell(&match c.reason {
+                Some(r) => format!("{} — why: {r}", c.detail),
+                None => c.detail.clone(),
+            })
         );
     }
     let failed: Vec<(&str, &str, &str)> = run

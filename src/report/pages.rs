@@ -135,6 +135,7 @@ fn status_class(s: Status) -> &'static str {
         Status::Fail => "fail",
         Status::Info => "info",
         Status::NotEvaluated => "not-evaluated",
+        Status::Differs => "differs",
     }
 }
 
@@ -162,6 +163,7 @@ pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Resul
             context! {
                 id => c.id, source => c.source, statement => c.statement, check => c.check,
                 status => c.status.as_str(), status_class => status_class(c.status), detail => c.detail.clone(),
+                reason => c.reason,
             }
         })
         .collect();
@@ -184,6 +186,7 @@ pub fn index(env: &Environment<'_>, run: &Run, generated: Option<&str>) -> Resul
                 claims => claims,
                 claims_pass => count(Status::Pass),
                 claims_fail => count(Status::Fail),
+                claims_differ => count(Status::Differs),
                 claims_other => count(Status::Info) + count(Status::NotEvaluated),
                 total_cases => run.case_count(),
                 total_ok => run.case_count() - run.error_count(),

@@ -36,6 +36,10 @@ pub const DEFAULT_LENGTH: f64 = 60.96;
 /// Searched speeds: 10,000 to 24,000 ft/s in m/s.
 pub const DEFAULT_V_MIN: f64 = 3048.0;
 pub const DEFAULT_V_MAX: f64 = 7315.2;
+/// The Note's speed of peak turbulent heating, 17,500 ft/s in m/s.
+pub const DEFAULT_V_REF: f64 = 5334.0;
+/// Default band half-width: 10 °F as a temperature difference (10 °R), in K.
+pub const DEFAULT_BAND_DT: f64 = 50.0 / 9.0;
 /// Points of the bracketing scan (and of the chart curve, before refinement).
 pub const SCAN_POINTS: usize = 15;
 
@@ -156,6 +160,30 @@ static PARAMS: &[ParamSpec] = &[
         range: Range::POSITIVE,
         doc: "Highest flight speed searched (default 24,000 ft/s; below circular velocity 25,904 ft/s).",
     },
+    ParamSpec {
+        name: "V_ref",
+        kind: ParamKind::Number(&dims::VELOCITY),
+        presence: Presence::Default(Value::Number(DEFAULT_V_REF)),
+        range: Range {
+            min: Bound::Exclusive(0.0),
+            max: Bound::Inclusive(7620.0),
+        },
+        doc: "Reference speed at which T_w is also reported (default 17,500 ft/s, the Note's speed of peak heating; at most 25,000 ft/s).",
+    },
+    ParamSpec {
+        name: "band_dT",
+        kind: ParamKind::Number(&dims::TEMPERATURE_DIFFERENCE),
+        presence: Presence::Default(Value::Number(DEFAULT_BAND_DT)),
+        range: Range::POSITIVE,
+        doc: "Temperature difference below the peak that defines the speed band V_band_lo..V_band_hi (default 10 degF, an interval: 5.56 K).",
+    },
+    ParamSpec {
+        name: "x_station",
+        kind: ParamKind::Number(&dims::LENGTH),
+        presence: Presence::Optional,
+        range: Range::POSITIVE,
+        doc: "Fixed centreline station (distance from the apex, at most `length`); speeds at which it is not fully turbulent have no turbulent heating. Empty: the start of fully turbulent flow at each speed.",
+    },
 ];
 
 static OUTPUTS: &[OutputSpec] = &[
@@ -259,6 +287,37 @@ static OUTPUTS: &[OutputSpec] = &[
         unit: "-",
         doc: "Stanton number (2-D, edge based) at the peak.",
     },
+    // The flat peak (glide_model, "Flat peak").
+    OutputSpec {
+        name: "T_at_V_ref",
+        unit: "K",
+        doc: "Centreline radiation-equilibrium temperature at V_ref (empty when the station is not fully turbulent there).",
+    },
+    OutputSpec {
+        name: "altitude_at_V_ref",
+        unit: "m",
+        doc: "Glide altitude at V_ref.",
+    },
+    OutputSpec {
+        name: "dT_peak_ref",
+        unit: "K",
+        doc: "T_peak - T_at_V_ref, a temperature difference (K interval; x 1.8 for degF).",
+    },
+    OutputSpec {
+        name: "V_band_lo",
+        unit: "m/s",
+        doc: "Lowest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
+    },
+    OutputSpec {
+        name: "V_band_hi",
+        unit: "m/s",
+        doc: "Highest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
+    },
+    OutputSpec {
+        name: "peak_limited",
+        unit: "-",
+        doc: "1 when the peak is pinned where the station first becomes fully turbulent (a speed 1 m/s beyond it has none), else 0.",
+    },
 ];
 
 /// Series of T_w,max(V): one point per evaluated speed with turbulent flow.
@@ -317,8 +376,25 @@ impl Solver for GlideSolver {
             v_min: num("V_min", DEFAULT_V_MIN)?,
             v_max: num("V_max", DEFAULT_V_MAX)?,
             scan: SCAN_POINTS,
+            x_station: inputs.finite("x_station")?,
         };
+        if let Some(x) = case.x_station
+            && x > case.length
+        {
+            return Err(CaseError::new(format!(
+                "`x_station` ({x} m) lies behind the trailing edge (length {} m)",
+                case.length
+            )));
+        }
         let peak = case.peak().map_err(CaseError::of)?;
+        let flat = case
+            .flat_peak(
+                &peak,
+                num("V_ref", DEFAULT_V_REF)?,
+                num("band_dT", DEFAULT_BAND_DT)?,
+            )
+            .map_err(CaseError::of)?;
+        let at_ref = flat.at_ref.as_ref();
         let s = &peak.station;
         let t = s.point.wall.t;
         let values = vec![
@@ -342,6 +418,12 @@ impl Solver for GlideSolver {
             Some(newtonian_cl(alpha)),
             Some(s.point.corr.cf),
             Some(s.point.corr.st),
+            at_ref.map(|r| r.point.wall.t),
+            at_ref.map(|r| r.glide.atm.z),
+            at_ref.map(|r| t - r.point.wall.t),
+            Some(flat.band_lo),
+            Some(flat.band_hi),
+            Some(if flat.limited { 1.0 } else { 0.0 }),
         ];
         debug_assert_eq!(values.len(), OUTPUTS.len());
         if let Some(bad) = values.iter().flatten().find(|v| !v.is_finite()) {

@@ -32,6 +32,19 @@
 //! chart's curve, the maximum itself is converged to 1e-4 m/s in V. Speeds where the wing has no fully turbulent flow or the glide leaves
 //! the 0–86 km atmosphere count as "no turbulent heating" there.
 //!
+//! **Flat peak.** T_w,max(V) is flat near its maximum: at high α two humps
+//! nearly tie and the argmax `V_peak` jumps between them, while T_w at a
+//! fixed reference speed stays close to the peak. [`GlideCase::flat_peak`]
+//! reports T_w at `V_ref` (the Note's "essentially constant at about
+//! 17,500 fps") and the band of speeds whose T_w lies within `band_dT` of
+//! the peak: the lowest and highest evaluated speeds inside it (scan and
+//! refinement points, and the peak), each widened by bisection to 0.01 m/s
+//! towards the next evaluated speed outside it. A dip below the band between
+//! two humps is inside [V_band_lo, V_band_hi]; the band is its hull. With a
+//! fixed station `x_station`, speeds at which the flow there is not yet fully
+//! turbulent have no turbulent heating, and the peak may be pinned where the
+//! station first becomes fully turbulent (`peak_limited`).
+//!
 //! **3-D correction.** c₃D = corr3d_at_50 · α/50° (linear in α through zero;
 //! the Note says only that the correction "increases nearly linearly with
 //! angle of attack and amounts to an increase in heating of less than 13 % at
@@ -81,6 +94,23 @@ pub struct GlideCase<'g> {
     pub v_max: f64,
     /// Scan points locating the bracket (≥ 3).
     pub scan: usize,
+    /// A fixed station [m from the apex]; `None`: the start of fully
+    /// turbulent flow at each speed.
+    pub x_station: Option<f64>,
+}
+
+/// The flatness of the peak over speed (module docs, "Flat peak").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlatPeak {
+    /// The station at the reference speed (`None`: no turbulent heating
+    /// there, or outside the atmosphere model).
+    pub at_ref: Option<Station>,
+    /// Lowest and highest speed with T_w ≥ T_peak − band_dT [m/s].
+    pub band_lo: f64,
+    pub band_hi: f64,
+    /// The peak sits where the station first becomes fully turbulent (a
+    /// speed just beyond it has no turbulent heating at the station).
+    pub limited: bool,
 }
 
 /// Why a glide case failed.
@@ -115,7 +145,8 @@ pub struct Station {
     pub beta: f64,
     pub edge: GasState,
     pub u_e: f64,
-    /// Start of fully turbulent flow, from the leading edge [m].
+    /// The station, from the leading edge [m]: the start of fully turbulent
+    /// flow, or the fixed `x_station` (then downstream of that start).
     pub x_ft: f64,
     /// Virtual origin (transition onset) [m].
     pub x_tr: f64,
@@ -175,10 +206,11 @@ impl GlideCase<'_> {
         let per_m = edge.rho * u_e / edge.mu;
         let x_tr = self.re_onset / per_m;
         let x_ft = self.re_turb / per_m;
-        if x_ft > self.length {
+        let x = self.x_station.unwrap_or(x_ft);
+        if x_ft > x || x > self.length {
             return Ok(None);
         }
-        self.solve_at(v, g, beta, edge, u_e, x_tr, x_ft).map(Some)
+        self.solve_at(v, g, beta, edge, u_e, x_tr, x).map(Some)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -245,6 +277,101 @@ impl GlideCase<'_> {
         }
         let st = self.solve_at(v, s.glide, s.beta, s.edge, s.u_e, s.x_tr, x)?;
         Ok(Some(st.point.wall.t))
+    }
+
+    /// The flat peak's measures (module docs): the station at `v_ref`, the
+    /// band of speeds within `band_dt` [K, a temperature difference] of the
+    /// peak, and whether the peak is pinned at the start of turbulent flow.
+    pub fn flat_peak(
+        &self,
+        peak: &Peak,
+        v_ref: f64,
+        band_dt: f64,
+    ) -> Result<FlatPeak, GlideCaseError> {
+        let at_ref = self.station(v_ref)?;
+        let t_peak = peak.station.point.wall.t;
+        let threshold = t_peak - band_dt;
+        let inside = |v: f64| -> Result<bool, GlideCaseError> {
+            Ok(self
+                .station(v)?
+                .is_some_and(|s| s.point.wall.t >= threshold))
+        };
+        // The evaluated curve (scan and refinements, sorted by V) with the
+        // peak itself: its first and last points inside the band, each
+        // widened by bisection towards the neighbouring evaluated speed
+        // outside it (or the end of the searched range).
+        let dv = (self.v_max - self.v_min) / (self.scan.max(3) - 1) as f64;
+        let v_peak = peak.station.v;
+        let in_band: Vec<f64> = peak
+            .curve
+            .iter()
+            .filter(|p| p.1 >= threshold)
+            .map(|p| p.0)
+            .chain([v_peak])
+            .collect();
+        let lo_in = in_band.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi_in = in_band.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let below = peak
+            .curve
+            .iter()
+            .map(|p| p.0)
+            .filter(|&v| v < lo_in)
+            .fold(f64::NEG_INFINITY, f64::max)
+            .max(lo_in - dv)
+            .max(self.v_min);
+        let above = peak
+            .curve
+            .iter()
+            .map(|p| p.0)
+            .filter(|&v| v > hi_in)
+            .fold(f64::INFINITY, f64::min)
+            .min(hi_in + dv)
+            .min(self.v_max);
+        let band_lo = self.band_edge(lo_in, below, &inside)?;
+        let band_hi = self.band_edge(hi_in, above, &inside)?;
+        // Pinned: a speed 1 m/s (≈ 3 ft/s, far above the 1e-4 m/s search
+        // tolerance) to either side, within the searched range, has no
+        // turbulent heating at the station.
+        let step = 1.0;
+        let mut limited = false;
+        for v in [v_peak - step, v_peak + step] {
+            if (self.v_min..=self.v_max).contains(&v) && self.station(v)?.is_none() {
+                limited = true;
+            }
+        }
+        Ok(FlatPeak {
+            at_ref,
+            band_lo,
+            band_hi,
+            limited,
+        })
+    }
+
+    /// The band's edge between `inner` (inside it) and `outer`: `outer` if
+    /// that is inside too (the end of the searched range), else bisection to
+    /// 0.01 m/s (at most 60 halvings).
+    fn band_edge(
+        &self,
+        inner: f64,
+        outer: f64,
+        inside: &dyn Fn(f64) -> Result<bool, GlideCaseError>,
+    ) -> Result<f64, GlideCaseError> {
+        if outer == inner || inside(outer)? {
+            return Ok(outer);
+        }
+        let (mut a, mut b) = (inner, outer);
+        for _ in 0..60 {
+            if (a - b).abs() <= 0.01 {
+                break;
+            }
+            let m = 0.5 * (a + b);
+            if inside(m)? {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        Ok(a)
     }
 
     /// The peak over x and over the trajectory (see the module docs).

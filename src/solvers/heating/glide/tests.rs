@@ -22,6 +22,7 @@ fn case<'g>(gas: &'g dyn GasModel, kind: GasKind, method: Method, alpha_deg: f64
         v_min: DEFAULT_V_MIN,
         v_max: DEFAULT_V_MAX,
         scan: SCAN_POINTS,
+        x_station: None,
     }
 }
 
@@ -126,4 +127,72 @@ fn errors_are_case_errors() {
     let c = case(&pg, GasKind::Perfect, Method::Eckert, 50.0);
     let e = c.peak().unwrap_err().to_string();
     assert!(e.contains("detached") && e.contains("maximum"), "{e}");
+}
+
+/// The flat peak's band: it holds V_peak; its edges are where T_w crosses
+/// T_peak − band_dT (just inside ≥ the threshold, 1 m/s outside below it,
+/// unless the edge is the end of the searched range or of turbulent flow);
+/// T_at_V_ref is the station at V_ref and never above the peak.
+#[test]
+fn flat_peak_band_edges_cross_the_threshold() {
+    let eq = EquilibriumAir;
+    let band = DEFAULT_BAND_DT;
+    for (m, a) in [
+        (Method::SpaldingChi, 20.0),
+        (Method::VanDriestII, 28.0),
+        (Method::Eckert, 45.0),
+        (Method::WhiteChristoph, 50.0),
+    ] {
+        let c = case(&eq, GasKind::Equilibrium, m, a);
+        let p = c.peak().unwrap();
+        let f = c.flat_peak(&p, DEFAULT_V_REF, band).unwrap();
+        let t_peak = p.station.point.wall.t;
+        let thr = t_peak - band;
+        assert!(
+            f.band_lo <= p.station.v && p.station.v <= f.band_hi,
+            "{m:?} {a}"
+        );
+        let tw = |v: f64| c.station(v).unwrap().map(|s| s.point.wall.t);
+        for (edge, out) in [(f.band_lo, f.band_lo - 1.0), (f.band_hi, f.band_hi + 1.0)] {
+            assert!(tw(edge).unwrap() >= thr, "{m:?} {a}: edge {edge}");
+            if (c.v_min..=c.v_max).contains(&out) {
+                assert!(tw(out).is_none_or(|t| t < thr), "{m:?} {a}: {out} inside");
+            }
+        }
+        let r = f.at_ref.unwrap();
+        assert_eq!(Some(r.point.wall.t), tw(DEFAULT_V_REF));
+        assert!(r.point.wall.t <= t_peak + 1e-6);
+    }
+}
+
+/// `peak_limited`: at α = 50° the wing first becomes fully turbulent at the
+/// trailing edge near 18,900 ft/s, and the peak sits there; at 20° it is an
+/// interior maximum. A fixed station at 10 m pins the 20° peak where that
+/// station first becomes fully turbulent, and no speed at which it is not
+/// has a station.
+#[test]
+fn peak_limited_at_the_start_of_turbulent_flow() {
+    let eq = EquilibriumAir;
+    let limited = |a: f64, x: Option<f64>| {
+        let mut c = case(&eq, GasKind::Equilibrium, Method::VanDriestII, a);
+        c.x_station = x;
+        let p = c.peak().unwrap();
+        (
+            c.flat_peak(&p, DEFAULT_V_REF, DEFAULT_BAND_DT).unwrap(),
+            p,
+            c,
+        )
+    };
+    assert!(limited(50.0, None).0.limited);
+    assert!(!limited(20.0, None).0.limited);
+    let (f, p, c) = limited(20.0, Some(10.0));
+    assert!(f.limited);
+    assert_eq!(p.station.x_ft, 10.0);
+    let free = case(&eq, GasKind::Equilibrium, Method::VanDriestII, 20.0);
+    for i in 0..=40 {
+        let v = c.v_min + (c.v_max - c.v_min) * i as f64 / 40.0;
+        let fixed = c.station(v).unwrap();
+        let start = free.station(v).unwrap().map(|s| s.x_ft);
+        assert_eq!(fixed.is_some(), start.is_some_and(|x| x <= 10.0), "V {v}");
+    }
 }
