@@ -174,3 +174,74 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     }
     claims
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::testing::{find, results};
+
+    /// The erratum's example (S = 440 Btu/(hr ft²), α_s/ε_o = 5/3) with
+    /// both σ options, reporting σT_av⁴ = `s4` and σT_av³ = `s3` in US units.
+    fn run(s4: [f64; 2], s3: [f64; 2], s: f64) -> Vec<Claim> {
+        let mut csv = String::from(
+            "case,solver,D [in],t_wall [in],L [m],k_wall [W/(m K)],cte [1/K],alpha_s [-],eps_o [-],eps_i [-],S [Btu/(hr ft^2)],sigma,equations\n",
+        );
+        for sigma in SIGMAS {
+            csv.push_str(&format!(
+                "{sigma},boom.solar,0.5,0.002,10,107,17.8e-6,0.5,0.3,0.3,{s},{sigma},corrected\n"
+            ));
+        }
+        let flux = conversion("Btu/(hr ft^2)", &dims::HEAT_FLUX).unwrap();
+        let htc = conversion("Btu/(hr ft^2 degR)", &dims::HEAT_TRANSFER_COEFFICIENT).unwrap();
+        let r = results("erratum", &csv, |i, name| match name {
+            "sigma_Tav4" => Some(flux.to_si(s4[i])),
+            "sigma_Tav3" => Some(htc.to_si(s3[i])),
+            "T_av" => Some(337.5),
+            _ => None,
+        });
+        evaluate(&[r])
+    }
+
+    const SIGMAS: [&str; 2] = ["codata", "handbook_1960s"];
+
+    #[test]
+    fn sigma_tav4_fails_beyond_the_last_printed_digit() {
+        let id = "boom.erratum_sigma_Tav4";
+        let ok3 = [0.384, 0.384];
+        assert_eq!(
+            find(&run([233.4349, 233.4251], ok3, 440.0), id).status,
+            Status::Pass
+        );
+        assert_eq!(
+            find(&run([233.4351, 233.43], ok3, 440.0), id).status,
+            Status::Fail
+        );
+        assert_eq!(
+            find(&run([233.43, 233.4249], ok3, 440.0), id).status,
+            Status::Fail
+        );
+        // Another solar flux is not the example.
+        assert_eq!(
+            find(&run([233.43, 233.43], ok3, 441.0), id).status,
+            Status::NotEvaluated
+        );
+    }
+
+    #[test]
+    fn sigma_tav3_fails_beyond_the_last_printed_digit() {
+        let id = "boom.erratum_sigma_Tav3";
+        let ok4 = [233.43, 233.43];
+        assert_eq!(
+            find(&run(ok4, [0.38449, 0.38351], 440.0), id).status,
+            Status::Pass
+        );
+        assert_eq!(
+            find(&run(ok4, [0.38451, 0.384], 440.0), id).status,
+            Status::Fail
+        );
+        assert_eq!(
+            find(&run(ok4, [0.384, 0.38349], 440.0), id).status,
+            Status::Fail
+        );
+    }
+}

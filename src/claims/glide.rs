@@ -388,3 +388,165 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     }
     claims
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::testing::{find, results};
+
+    /// One synthetic heating.glide case: its outputs in SI.
+    #[derive(Clone, Copy)]
+    struct Case {
+        method: &'static str,
+        alpha: f64,
+        t_peak_f: f64,
+        band_fps: (f64, f64),
+        z_peak_ft: f64,
+        z_ref_ft: f64,
+    }
+
+    fn case(method: &'static str, alpha: f64, t_peak_f: f64) -> Case {
+        Case {
+            method,
+            alpha,
+            t_peak_f,
+            band_fps: (17_000.0, 18_000.0),
+            z_peak_ft: 150_000.0 + 1000.0 * alpha,
+            z_ref_ft: 150_000.0 + 1000.0 * alpha,
+        }
+    }
+
+    fn run(cases: &[Case]) -> Vec<Claim> {
+        let mut csv = String::from("case,solver,method,alpha\n");
+        for (i, c) in cases.iter().enumerate() {
+            csv.push_str(&format!("c{i},heating.glide,{},{}\n", c.method, c.alpha));
+        }
+        let r = results("fig2", &csv, |i, name| {
+            let c = cases[i];
+            let k = (c.t_peak_f + 459.67) / 1.8;
+            match name {
+                "T_peak" => Some(k),
+                "V_peak" => Some(0.5 * (c.band_fps.0 + c.band_fps.1) * FT),
+                "altitude_peak" => Some(c.z_peak_ft * FT),
+                "altitude_at_V_ref" => Some(c.z_ref_ft * FT),
+                "corr3d" => Some(0.13 * c.alpha / 50.0),
+                "V_band_lo" => Some(c.band_fps.0 * FT),
+                "V_band_hi" => Some(c.band_fps.1 * FT),
+                "dT_peak_ref" => Some(5.0),
+                _ => None,
+            }
+        });
+        evaluate(&[r])
+    }
+
+    /// Three methods at each of `alphas`, with T_peak (°F) from `t`.
+    fn grid(alphas: &[f64], t: impl Fn(&str, f64) -> f64) -> Vec<Case> {
+        let mut v = Vec::new();
+        for &a in alphas {
+            for m in ["spalding_chi", "eckert", "van_driest_ii"] {
+                v.push(case(m, a, t(m, a)));
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn spalding_chi_fails_when_third_lowest() {
+        let id = "heating.spalding_chi_nearly_lowest";
+        let second = grid(&[10.0, 20.0], |m, _| match m {
+            "spalding_chi" => 2000.0,
+            "eckert" => 1999.99,
+            _ => 2300.0,
+        });
+        assert_eq!(find(&run(&second), id).status, Status::Pass);
+        let third = grid(&[10.0, 20.0], |m, a| match (m, a == 20.0) {
+            ("spalding_chi", _) => 2000.0,
+            ("eckert", _) => 1999.99,
+            (_, true) => 1999.98,
+            _ => 2300.0,
+        });
+        assert_eq!(find(&run(&third), id).status, Status::Fail);
+        // Fewer than three methods at an angle: not evaluated.
+        let two = [case("spalding_chi", 10.0, 1.0), case("eckert", 10.0, 2.0)];
+        assert_eq!(find(&run(&two), id).status, Status::NotEvaluated);
+    }
+
+    #[test]
+    fn spread_fails_at_200f() {
+        let id = "heating.spread_exceeds_200F";
+        let spread = |s: f64| {
+            grid(&[10.0, 20.0], move |m, a| match (m, a == 20.0) {
+                ("spalding_chi", _) => 2000.0,
+                ("eckert", true) => 2000.0 + s,
+                _ => 2100.0,
+            })
+        };
+        assert_eq!(find(&run(&spread(200.01)), id).status, Status::Pass);
+        assert_eq!(find(&run(&spread(199.99)), id).status, Status::Fail);
+    }
+
+    #[test]
+    fn v_peak_band_fails_when_it_misses_17500_by_10_percent() {
+        let id = "heating.v_peak_near_17500fps";
+        let with = |band| {
+            let mut c = grid(&[10.0, 20.0], |_, _| 2000.0);
+            c[4].band_fps = band;
+            run(&c)
+        };
+        assert_eq!(find(&with((19_249.0, 21_000.0)), id).status, Status::Pass);
+        assert_eq!(find(&with((14_000.0, 15_751.0)), id).status, Status::Pass);
+        assert_eq!(find(&with((19_251.0, 21_000.0)), id).status, Status::Fail);
+        assert_eq!(find(&with((14_000.0, 15_749.0)), id).status, Status::Fail);
+    }
+
+    /// Altitudes over 11 angles (10 steps) that fall at `downs` steps, and
+    /// end `overall` higher (or lower) than they start.
+    fn altitudes(downs: usize, rises_overall: bool, at_ref: bool) -> Vec<Claim> {
+        let alphas: Vec<f64> = (0..11).map(|i| 10.0 + 4.0 * i as f64).collect();
+        let mut c = grid(&alphas, |_, _| 2000.0);
+        for x in &mut c {
+            let i = ((x.alpha - 10.0) / 4.0).round() as usize;
+            let mut z = 150_000.0 + 1000.0 * i as f64;
+            // Dips at steps 2, 4, …: the altitude at α_i falls below α_(i−1).
+            if i % 2 == 0 && i > 0 && i / 2 <= downs {
+                z -= 1500.0;
+            }
+            if !rises_overall && i == 10 {
+                z = 140_000.0;
+            }
+            if at_ref {
+                x.z_ref_ft = z;
+            } else {
+                x.z_peak_ft = z;
+            }
+        }
+        run(&c)
+    }
+
+    #[test]
+    fn altitude_with_alpha_pass_differs_fail() {
+        for (id, at_ref) in [
+            ("heating.altitude_increases_with_alpha", false),
+            ("heating.altitude_increases_with_alpha_at_V_ref", true),
+        ] {
+            // 1 of 10 steps down: ≥ 90 % rise.
+            let c = altitudes(1, true, at_ref);
+            assert_eq!(find(&c, id).status, Status::Pass, "{id}");
+            let c = altitudes(2, true, at_ref);
+            let claim = find(&c, id);
+            assert_eq!(claim.status, Status::Differs, "{id}");
+            assert!(claim.reason.is_some());
+            let c = altitudes(0, false, at_ref);
+            assert_eq!(find(&c, id).status, Status::Fail, "{id}");
+        }
+    }
+
+    #[test]
+    fn corr3d_is_information_only() {
+        let id = "heating.corr3d_below_13pct_at_50";
+        let c = run(&grid(&[50.0], |_, _| 2000.0));
+        assert_eq!(find(&c, id).status, Status::Info);
+        let c = run(&grid(&[40.0], |_, _| 2000.0));
+        assert_eq!(find(&c, id).status, Status::NotEvaluated);
+    }
+}

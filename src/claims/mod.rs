@@ -96,3 +96,50 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     claims.extend(glide::evaluate(results));
     claims
 }
+
+/// Synthetic results for the claims' tests: a matrix parsed from CSV text
+/// whose cases "ran" with outputs set by hand.
+#[cfg(test)]
+pub(crate) mod testing {
+    use crate::batch::{self, MatrixResults};
+    use crate::matrix::{self, Limits};
+    use crate::solver::Outcome;
+    use std::path::Path;
+
+    /// `csv` parsed as `name.csv`; case `i`'s output `name` is
+    /// `output(i, name)` (SI; `None`: not given).
+    pub fn results(
+        name: &str,
+        csv: &str,
+        output: impl Fn(usize, &str) -> Option<f64>,
+    ) -> MatrixResults {
+        let m = matrix::parse(
+            Path::new(&format!("{name}.csv")),
+            csv.as_bytes(),
+            &Limits::default(),
+        )
+        .expect("test matrix parses");
+        let outcomes = (0..m.cases.len())
+            .map(|i| {
+                let solver = m.solvers[m.cases[i].solver];
+                Ok(Outcome {
+                    values: solver.outputs().iter().map(|o| output(i, o.name)).collect(),
+                    series: vec![],
+                })
+            })
+            .collect();
+        MatrixResults {
+            outputs: batch::output_columns(&m.solvers),
+            matrix: m,
+            outcomes,
+        }
+    }
+
+    /// The claim `id` among `claims`.
+    pub fn find<'c>(claims: &'c [super::Claim], id: &str) -> &'c super::Claim {
+        claims
+            .iter()
+            .find(|c| c.id == id)
+            .unwrap_or_else(|| panic!("no claim {id}"))
+    }
+}

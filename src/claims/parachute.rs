@@ -266,5 +266,123 @@ mod tests {
         assert_eq!(kendall_tau(&up), 1.0);
         let down: Vec<(f64, f64)> = (0..10).map(|i| (i as f64, -(i as f64))).collect();
         assert_eq!(kendall_tau(&down), -1.0);
+        // One concordant pair of 45 (an adjacent swap): τ = −(44 − 1)/45.
+        let mut ys: Vec<(f64, f64)> = (0..10).map(|i| (i as f64, -(i as f64))).collect();
+        ys.swap(0, 1);
+        let ys: Vec<(f64, f64)> = (0..10).map(|i| (i as f64, ys[i].1)).collect();
+        assert!((kendall_tau(&ys) - (-43.0 / 45.0)).abs() < 1e-15);
+    }
+
+    use crate::claims::testing::{find, results};
+
+    /// Cases `(n, tf_T)` of `parachute.linear` with the outputs `out(i)`
+    /// = (M, dt_T, approx_err); M_approx follows from n and tf_T (the claims
+    /// recover tf_T from it).
+    fn run(cases: &[(f64, f64)], out: impl Fn(usize) -> (f64, f64, f64)) -> Vec<Claim> {
+        let mut csv = String::from("case,solver,n,tf_T\n");
+        for (i, (n, r)) in cases.iter().enumerate() {
+            csv.push_str(&format!("c{i},parachute.linear,{n},{r}\n"));
+        }
+        let r = results("synthetic", &csv, |i, name| {
+            let (m, dt, err) = out(i);
+            let (n, tf_t) = cases[i];
+            match name {
+                "M" => Some(m),
+                "dt_T" => Some(dt),
+                "approx_err" => Some(err),
+                "M_approx" => Some(1.0 + n / (std::f64::consts::TAU * tf_t)),
+                _ => None,
+            }
+        });
+        evaluate(&[r])
+    }
+
+    fn status(claims: &[Claim], id: &str) -> Status {
+        find(claims, id).status
+    }
+
+    #[test]
+    fn m_between_1_and_2_fails_outside() {
+        let cases = [(2.0, 0.5), (2.0, 3.0)];
+        let id = "parachute.M_between_1_and_2";
+        assert_eq!(
+            status(&run(&cases, |i| ([1.0, 2.0][i], 0.25, 0.0)), id),
+            Status::Pass
+        );
+        assert_eq!(
+            status(&run(&cases, |i| ([1.0, 2.0 + 1e-9][i], 0.25, 0.0)), id),
+            Status::Fail
+        );
+        assert_eq!(
+            status(&run(&cases, |i| ([1.0 - 1e-9, 2.0][i], 0.25, 0.0)), id),
+            Status::Fail
+        );
+        assert_eq!(status(&evaluate(&[]), id), Status::NotEvaluated);
+    }
+
+    /// Ten cases of one n whose M falls with t_f/T except for `concordant`
+    /// adjacent swaps: τ = (45 − 2c)/45 · (−1). c = 11 gives τ = −0.511
+    /// (just inside −0.5), c = 12 gives −0.467 (just outside).
+    fn trend(concordant: usize) -> Vec<Claim> {
+        let cases: Vec<(f64, f64)> = (0..10).map(|i| (2.0, 0.5 + 0.25 * i as f64)).collect();
+        let mut m: Vec<f64> = (0..10).map(|i| 1.9 - 0.05 * i as f64).collect();
+        let mut done = 0;
+        'outer: for pass in 0..10 {
+            for j in 0..9 - pass {
+                if done == concordant {
+                    break 'outer;
+                }
+                if m[j] > m[j + 1] {
+                    m.swap(j, j + 1);
+                    done += 1;
+                }
+            }
+        }
+        assert_eq!(done, concordant);
+        run(&cases, |i| (m[i], 0.25, 0.0))
+    }
+
+    #[test]
+    fn m_decreasing_trend_fails_below_tau_half() {
+        let id = "parachute.M_decreases_with_tf_T";
+        assert_eq!(status(&trend(11), id), Status::Pass);
+        assert_eq!(status(&trend(12), id), Status::Fail);
+        // Fewer than 10 cases of one n: not evaluated.
+        let nine: Vec<(f64, f64)> = (0..9).map(|i| (2.0, 0.5 + i as f64)).collect();
+        assert_eq!(
+            status(&run(&nine, |i| (1.9 - 0.01 * i as f64, 0.25, 0.0)), id),
+            Status::NotEvaluated
+        );
+    }
+
+    #[test]
+    fn t_max_near_quarter_period_fails_beyond_t_over_20() {
+        let id = "parachute.t_max_near_tf_plus_T_over_4";
+        let cases = [(2.0, 2.5), (3.0, 4.0), (2.0, 1.5), (1.0, 3.0)];
+        // Out of scope (t_f/T ≤ 2 or n = 1) cases may be far off.
+        let c = run(&cases, |i| (1.1, [0.299, 0.201, 0.9, 0.9][i], 0.0));
+        assert_eq!(status(&c, id), Status::Pass);
+        let c = run(&cases, |i| (1.1, [0.3001, 0.25, 0.25, 0.25][i], 0.0));
+        assert_eq!(status(&c, id), Status::Fail);
+        let c = run(&cases, |i| (1.1, [0.25, 0.1999, 0.25, 0.25][i], 0.0));
+        assert_eq!(status(&c, id), Status::Fail);
+        // n = 1 beyond t_f/T = 2: the informational companion.
+        assert_eq!(status(&c, "parachute.t_max_n1"), Status::Info);
+        let c = run(&cases[..3], |_| (1.1, 0.25, 0.0));
+        assert!(c.iter().all(|c| c.id != "parachute.t_max_n1"));
+        let c = run(&cases[2..3], |_| (1.1, 0.25, 0.0));
+        assert_eq!(status(&c, id), Status::NotEvaluated);
+    }
+
+    #[test]
+    fn m_approx_fails_beyond_one_percent() {
+        let id = "parachute.M_approx_large_tf_T";
+        let cases = [(2.0, 2.5), (4.0, 3.0), (2.0, 1.0)];
+        let c = run(&cases, |i| (1.1, 0.25, [0.0099, -0.0099, 0.5][i]));
+        assert_eq!(status(&c, id), Status::Pass);
+        let c = run(&cases, |i| (1.1, 0.25, [0.0, -0.0101, 0.0][i]));
+        assert_eq!(status(&c, id), Status::Fail);
+        let c = run(&cases, |i| (1.1, 0.25, [0.0101, 0.0, 0.0][i]));
+        assert_eq!(status(&c, id), Status::Fail);
     }
 }

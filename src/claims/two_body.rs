@@ -312,4 +312,102 @@ mod tests {
         assert!(s.starts_with("5 group(s), 1 failing: g3; g0; g1"), "{s}");
         assert!(s.ends_with("… and 2 more"), "{s}");
     }
+
+    use crate::claims::testing::{find, results};
+
+    /// One Fig. 3 group: the same system at `alt_ft` (q_s = 2000 Pa), with
+    /// E_max, log_decrement per case, and V_end = `v_end_ratio` V_s.
+    fn run(alt_ft: &[f64], e_max: &[f64], decrement: &[f64], v_end_ratio: f64) -> Vec<Claim> {
+        let mut csv = String::from(
+            "case,solver,altitude [ft],q [Pa],m1 [kg],m2 [kg],k [N/m],CdS [m^2],t_f [s],n\n",
+        );
+        for (i, a) in alt_ft.iter().enumerate() {
+            csv.push_str(&format!(
+                "c{i},parachute.two_body,{a},2000,16,1e6,15791,10,0.2,2\n"
+            ));
+        }
+        let rho: Vec<f64> = alt_ft
+            .iter()
+            .map(|a| crate::physics::atmosphere::density(a * 0.3048).unwrap())
+            .collect();
+        let r = results("fig3", &csv, |i, name| {
+            let v_s = (2.0 * 2000.0 / rho[i]).sqrt();
+            match name {
+                "E_max" => Some(e_max[i]),
+                "rho_s" => Some(rho[i]),
+                "V_snatch" => Some(v_s),
+                "log_decrement" => Some(decrement[i]),
+                "extrema_after_tf" => Some(10.0),
+                "V_end" => Some(v_end_ratio * v_s),
+                _ => None,
+            }
+        });
+        evaluate(&[r])
+    }
+
+    const ALT: [f64; 3] = [0.0, 50_000.0, 100_000.0];
+
+    #[test]
+    fn opening_load_amplified_fails_at_one() {
+        let id = "parachute.two_body.opening_load_amplified";
+        let d = [2.0, 1.0, 0.5];
+        assert_eq!(
+            find(&run(&ALT, &[1.5, 1.2, 1.0 + 1e-9], &d, 0.99), id).status,
+            Status::Pass
+        );
+        assert_eq!(
+            find(&run(&ALT, &[1.5, 1.0, 1.2], &d, 0.99), id).status,
+            Status::Fail
+        );
+        // Not nearly infinite mass (V_end < 0.9 V_s): no group.
+        assert_eq!(
+            find(&run(&ALT, &[1.5, 1.2, 1.1], &d, 0.89), id).status,
+            Status::NotEvaluated
+        );
+    }
+
+    #[test]
+    fn less_damping_at_altitude_fails_unless_strictly_decreasing() {
+        let id = "parachute.two_body.less_damping_at_altitude";
+        let e = [1.5, 1.5, 1.5];
+        assert_eq!(
+            find(&run(&ALT, &e, &[2.0, 1.0, 0.999], 0.99), id).status,
+            Status::Pass
+        );
+        // Equal decrements, or a rise with altitude, fail.
+        assert_eq!(
+            find(&run(&ALT, &e, &[2.0, 1.0, 1.0], 0.99), id).status,
+            Status::Fail
+        );
+        assert_eq!(
+            find(&run(&ALT, &e, &[1.0, 2.0, 0.5], 0.99), id).status,
+            Status::Fail
+        );
+    }
+
+    #[test]
+    fn low_altitude_dies_out_needs_decrement_ln20_over_3() {
+        let id = "parachute.two_body.low_altitude_dies_out";
+        let need = 20f64.ln() / 3.0;
+        let e = [1.5, 1.5, 1.5];
+        let alts = [10_000.0, 50_000.0, 100_000.0];
+        let c = run(&alts, &e, &[need + 1e-6, 0.5, 0.2], 0.99);
+        assert_eq!(find(&c, id).status, Status::Pass);
+        let c = run(&alts, &e, &[need - 1e-6, 0.5, 0.2], 0.99);
+        assert_eq!(find(&c, id).status, Status::Fail);
+        // Nothing at or below 10,000 ft: not evaluated.
+        let c = run(&[20_000.0, 50_000.0], &e, &[3.0, 0.5], 0.99);
+        assert_eq!(find(&c, id).status, Status::NotEvaluated);
+    }
+
+    #[test]
+    fn noteworthy_above_80kft_is_information() {
+        let id = "parachute.two_body.noteworthy_above_80kft";
+        let c = run(&[0.0, 80_000.0], &[1.5, 1.5], &[2.0, 0.7], 0.99);
+        let claim = find(&c, id);
+        assert_eq!(claim.status, Status::Info);
+        assert!(claim.detail.contains("0.700"), "{}", claim.detail);
+        let c = run(&[0.0, 79_000.0], &[1.5, 1.5], &[2.0, 0.7], 0.99);
+        assert!(c.iter().all(|c| c.id != id));
+    }
 }
