@@ -18,24 +18,39 @@ fn default_job_runs_bundled_inputs_and_writes_the_report() {
     ] {
         assert!(r.join(f).is_file(), "missing {f}");
     }
-    for m in [
-        "parachute_fig2",
-        "parachute_table1",
-        "parachute_opening_load",
-        "boom_erratum",
-        "boom_length",
-        "boom_sun_angle",
-        "boom_linearisation",
-    ] {
+    // Every bundled matrix (read from the folder, not a list kept by hand)
+    // has its page, its table, and a chart per `# chart:` directive.
+    let mut matrices = 0;
+    for e in std::fs::read_dir(bundled_inputs()).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "csv") {
+            continue;
+        }
+        matrices += 1;
+        let m = p.file_stem().unwrap().to_str().unwrap().to_string();
         for f in ["index.html", "results.csv", "results.json"] {
-            assert!(r.join(m).join(f).is_file(), "missing {m}/{f}");
+            assert!(r.join(&m).join(f).is_file(), "missing {m}/{f}");
+        }
+        let charts = std::fs::read_to_string(&p)
+            .unwrap()
+            .lines()
+            .take_while(|l| l.starts_with('#'))
+            .filter(|l| l.starts_with("# chart:"))
+            .count();
+        for k in 1..=charts {
+            assert!(
+                r.join(&m).join(format!("chart-{k}.svg")).is_file(),
+                "missing {m}/chart-{k}.svg"
+            );
         }
     }
-    assert!(r.join("parachute_fig2/chart-1.svg").is_file());
+    assert!(matrices >= 15, "{matrices} bundled matrices");
     assert!(stderr(&o).contains("wrote reports"), "{}", stderr(&o));
-    // The claims are all evaluated and pass on the bundled matrices.
+    // No claim fails on the bundled matrices; one differs from the Note
+    // (shown, counted, but not a failure even with --strict).
     let o = casebook(t.path(), &["run", "--strict", "-o", "strict"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stderr(&o).contains(" 0 fail, 1 differ"), "{}", stderr(&o));
 }
 
 #[test]
@@ -55,6 +70,46 @@ fn two_runs_give_byte_identical_reports() {
         assert_eq!(pa, pb);
         assert!(ba == bb, "{} differs between runs", pa.display());
     }
+}
+
+/// --strict fails on a failed claim only: n = 1.5 at t_f/T = 2.1 breaks
+/// "M ≈ 1 + nT/(2π t_f)" (2.5 % > 1 %) while every case is ok.
+#[test]
+fn strict_fails_on_a_failed_claim() {
+    let t = tempfile::tempdir().unwrap();
+    write(
+        t.path(),
+        "m.csv",
+        "case,solver,n,tf_T\nloose,parachute.linear,1.5,2.1\n",
+    );
+    let o = casebook(t.path(), &["m.csv", "-o", "a"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = casebook(t.path(), &["m.csv", "-o", "b", "--strict"]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(stderr(&o).contains("claim failed"), "{}", stderr(&o));
+}
+
+/// `diff --format md` of the same two reports prints the same bytes in two
+/// processes (the Markdown truncation is deterministic).
+#[test]
+fn diff_markdown_is_identical_across_processes() {
+    let t = tempfile::tempdir().unwrap();
+    write(
+        t.path(),
+        "m.csv",
+        "case,solver,n,tf_T\na,parachute.linear,2,lin:1:3:201\n",
+    );
+    assert_eq!(code(&casebook(t.path(), &["m.csv", "-o", "a"])), 0);
+    write(
+        t.path(),
+        "m.csv",
+        "case,solver,n,tf_T\na,parachute.linear,2.1,lin:1:3:201\n",
+    );
+    assert_eq!(code(&casebook(t.path(), &["m.csv", "-o", "b"])), 0);
+    let md = || stdout(&casebook(t.path(), &["diff", "a", "b", "--format", "md"]));
+    let (x, y) = (md(), md());
+    assert!(x.contains("differences beyond tolerance"), "{x}");
+    assert_eq!(x, y);
 }
 
 #[test]

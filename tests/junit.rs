@@ -116,8 +116,42 @@ fn junit_of_the_default_job_follows_the_schema() {
     assert_eq!(code(&casebook(t.path(), &[])), 0);
     let text = std::fs::read_to_string(t.path().join("reports/junit.xml")).unwrap();
     let (tests, failures, errors) = check_junit(&text);
-    // One testcase per claim plus one per case (1005 cases in the bundled inputs).
-    assert!(tests > 1005, "{tests}");
+    // One testcase per claim plus one per case: every matrix suite holds
+    // exactly the cases manifest.json counts for it (all below the
+    // 10,000-case listing limit), and the claims suite every claim, those
+    // that differ from the Note as skipped (never failures).
+    let manifest: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(t.path().join("reports/manifest.json")).unwrap(),
+    )
+    .unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let suite = |name: &str| {
+        doc.root_element()
+            .children()
+            .find(|n| n.has_tag_name("testsuite") && n.attribute("name") == Some(name))
+            .unwrap_or_else(|| panic!("no suite {name}"))
+    };
+    let mut cases = 0;
+    for m in manifest["matrices"].as_array().unwrap() {
+        let n = m["cases"].as_u64().unwrap() as usize;
+        assert!(n < 10_000);
+        assert_eq!(count(suite(m["name"].as_str().unwrap()), "tests"), n, "{m}");
+        cases += n;
+    }
+    let claims: usize = manifest["claims"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|v| v.as_u64().unwrap() as usize)
+        .sum();
+    assert_eq!(tests, cases + claims);
+    assert_eq!(count(suite("claims"), "tests"), claims);
+    let differs = manifest["claims"]["differs"].as_u64().unwrap() as usize;
+    assert!(differs >= 1, "the bundled job has a claim that differs");
+    assert_eq!(
+        text.matches("<skipped message=\"differs: ").count(),
+        differs
+    );
     assert_eq!((failures, errors), (0, 0));
     assert!(
         !text.contains("time="),

@@ -6,9 +6,9 @@ const ATM: f64 = 101_325.0;
 /// Published check values (11-species NASA-9 equilibrium, enthalpy zero =
 /// air at 298.15 K; `shared/reference/heating.md`). The 5-species model
 /// omits ions, which the reference says matter only above ≈ 8,000 K at
-/// 1 atm, so the 1 % tolerance applies to h and Z.
+/// 1 atm. The bounds are the ones the README states: 0.6 % in h, 0.2 % in Z.
 #[test]
-fn published_check_values_within_one_percent() {
+fn published_check_values_within_stated_tolerance() {
     let g = EquilibriumAir;
     let h0 = g.equilibrium_pt(ATM, 298.15).unwrap().h;
     let table = [
@@ -29,8 +29,8 @@ fn published_check_values_within_one_percent() {
             s.z,
             100.0 * dz
         );
-        assert!(dh.abs() < 0.01, "h at {p_atm} atm, {t} K: {dh:+e}");
-        assert!(dz.abs() < 0.01, "Z at {p_atm} atm, {t} K: {dz:+e}");
+        assert!(dh.abs() < 0.006, "h at {p_atm} atm, {t} K: {dh:+e}");
+        assert!(dz.abs() < 0.002, "Z at {p_atm} atm, {t} K: {dz:+e}");
     }
 }
 

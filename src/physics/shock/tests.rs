@@ -140,7 +140,7 @@ fn equilibrium_air_attaches_beyond_perfect_gas() {
     let up_pg = upstream(&pg, 60_000.0);
     let up_eq = upstream(&eq, 60_000.0);
     let (_, t_pg) = max_deflection(&pg, &up_pg, v).unwrap();
-    let (_, t_eq) = max_deflection(&eq, &up_eq, v).unwrap();
+    let (b_eq, t_eq) = max_deflection(&eq, &up_eq, v).unwrap();
     eprintln!(
         "theta_max perfect {:.3}, equilibrium {:.3}",
         t_pg.to_degrees(),
@@ -149,7 +149,16 @@ fn equilibrium_air_attaches_beyond_perfect_gas() {
     assert!((44.0..46.5).contains(&t_pg.to_degrees()));
     assert!((55.0..63.0).contains(&t_eq.to_degrees()));
     let s = oblique(&eq, &up_eq, v, deg(50.0)).unwrap();
-    assert!(s.beta > deg(50.0) && s.m2 < 1.0 + 1e-9 || s.m2 > 0.0);
+    // Attached, on the weak branch: the deflection lies below the shock
+    // angle, which lies below that of maximum deflection; the flow behind
+    // it moves on (M2 > 0, finite).
+    assert!(
+        s.beta > deg(50.0) && s.beta < b_eq,
+        "beta {} (max-deflection beta {})",
+        s.beta.to_degrees(),
+        b_eq.to_degrees()
+    );
+    assert!(s.m2 > 0.0 && s.m2.is_finite(), "M2 {}", s.m2);
     assert!(matches!(
         oblique(&pg, &up_pg, v, deg(50.0)),
         Err(ShockError::Detached { .. })

@@ -486,7 +486,10 @@ mod tests {
 
     /// Gravity straight down adds g0 to the deceleration balance: with a
     /// steady drag the payload velocity at the end is higher than without.
-    /// The slack option never makes the line push (E ≥ 0 throughout).
+    /// The slack option never makes the line push: on a system whose linear
+    /// spring does go into compression (equal masses, fast inflation: E
+    /// dips to −0.028 after full inflation), with `slack` E ≥ 0 throughout
+    /// and no decrement is reported (the line went slack).
     #[test]
     fn options_behave() {
         let mut p = BASE.to_vec();
@@ -499,11 +502,30 @@ mod tests {
         let dv = out(&down, "V_end").unwrap() - out(&plain, "V_end").unwrap();
         // Drag grows with the extra speed, so the gain is a little under g0 t_end.
         assert!(dv > 0.9 * 9.80665 * t_end && dv < 9.80665 * t_end, "{dv}");
-        let mut s = p.clone();
+        let compressed: Vec<(&str, f64)> = vec![
+            ("m1", 2.0),
+            ("m2", 2.0),
+            ("k", 7000.0),
+            ("CdS", 1.0),
+            ("t_f", 0.05),
+            ("n", 1.0),
+            ("q", 2000.0),
+            ("rho", 1.225),
+        ];
+        let min_e = |o: &Outcome| {
+            o.series[0]
+                .points
+                .iter()
+                .map(|(_, e)| *e)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let taut = run(&compressed).unwrap();
+        assert!(min_e(&taut) < -0.02, "{}", min_e(&taut));
+        let mut s = compressed.clone();
         s.push(("slack", 1.0));
-        s.push(("m1", 0.0)); // placeholder replaced below
-        s.pop();
         let slack = run(&s).unwrap();
-        assert!(slack.series[0].points.iter().all(|(_, e)| *e >= 0.0));
+        assert!(min_e(&slack) >= 0.0, "{}", min_e(&slack));
+        assert!(out(&slack, "log_decrement").is_none());
+        assert!(out(&slack, "E_end").unwrap() != out(&taut, "E_end").unwrap());
     }
 }

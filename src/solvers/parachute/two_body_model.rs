@@ -411,6 +411,7 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
     let mut steps = 0;
     let mut damping = None;
     let t_tol = 1e-12 * p.t_end;
+    let mut last_restart = f64::NEG_INFINITY;
     for (t0, t1) in [(0.0, p.t_f), (p.t_f, p.t_end)] {
         let mut s = Dopri5::new(rhs, t0, y, t1, opts)?;
         if t0 == 0.0 {
@@ -421,8 +422,16 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
             // With a slack line, stop at the first root of ξ in this step.
             let mut t_hi = s.t();
             let mut restart = None;
+            // A root within a few t_tol of the last restart is that same
+            // root again (ξ restarts at ≈ 0 with either sign): skip it, or
+            // the integration would restart there forever.
             if p.slack
-                && let Some(ev) = s.locate(|_, y| y[0], t_tol)?
+                && let Some(ev) = s.locate_in(
+                    |_, y| y[0],
+                    s.t_prev().max(last_restart + 4.0 * t_tol),
+                    s.t(),
+                    t_tol,
+                )?
                 && ev.t < s.t()
             {
                 t_hi = ev.t;
@@ -447,6 +456,7 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
             tr.sample_until(t_hi, |t| e_of(&s.dense(t)));
             if let Some(ev) = restart {
                 s.restart(ev.t, ev.y)?;
+                last_restart = ev.t;
             }
         }
         steps += s.stats().accepted;
