@@ -1,5 +1,5 @@
 //! One radiation-equilibrium flat-plate point per method (perfect gas, each
-//! method's default incompressible law, Colburn analogy): the target is
+//! method's default incompressible law, Colburn analogy): the target is
 //! ≤ 5 µs per point.
 
 use casebook::physics::gas::PerfectGas;

@@ -73,6 +73,22 @@ pub fn markdown_all() -> String {
         .join("\n")
 }
 
+/// The README's claims table: every claim a run evaluates (listed by
+/// evaluating them over no results, where each is "not evaluated").
+pub fn claims_markdown() -> String {
+    let mut out = String::from("| claim | statement | check |\n|---|---|---|\n");
+    for c in crate::claims::evaluate(&[]) {
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} |",
+            c.id,
+            c.statement.replace('|', "\\|"),
+            c.check.replace('|', "\\|")
+        );
+    }
+    out
+}
+
 /// Plain text for the terminal.
 pub fn text(s: &dyn Solver) -> String {
     let mut out = String::new();

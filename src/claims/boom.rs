@@ -157,17 +157,38 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     ];
     // For information: which σ gives which T_av (the example does not print
     // T_av; the project notes quote ≈ 607.5 °R).
-    if !ex.is_empty() {
+    let (id, statement, check) = (
+        "boom.erratum_T_av",
+        "T_av of the example (not printed in the erratum; ≈ 607.5 °R in the project notes).",
+        "reported for information: T_av in °R per σ option",
+    );
+    if ex.is_empty() {
+        claims.push(Claim::not_evaluated(
+            id,
+            SOURCE,
+            statement,
+            check,
+            "no boom.solar case with the example's inputs",
+        ));
+    } else {
         claims.push(Claim {
-            id: "boom.erratum_T_av",
+            id,
             source: SOURCE,
-            statement: "T_av of the example (not printed in the erratum; ≈ 607.5 °R in the project notes).",
-            check: "reported for information: T_av in °R per σ option",
+            statement,
+            check,
             status: Status::Info,
             reason: None,
             detail: ex
                 .iter()
-                .map(|x| format!("{}/{} (sigma = {}): {} °R", x.matrix, x.case, x.sigma, fmt_num(x.t_r)))
+                .map(|x| {
+                    format!(
+                        "{}/{} (sigma = {}): {} °R",
+                        x.matrix,
+                        x.case,
+                        x.sigma,
+                        fmt_num(x.t_r)
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join("; "),
         });

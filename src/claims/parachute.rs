@@ -196,17 +196,30 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         }
         // The Note states it for every case of Table 1; for n = 1 it does not hold.
         let n1: Vec<&Point> = pts.iter().filter(|p| p.tf_t > 2.0 && p.n == 1.0).collect();
-        if !n1.is_empty() {
+        let (n1_id, n1_st, n1_ck) = (
+            "parachute.t_max_n1",
+            "(the same statement, for n = 1)",
+            "informational: for n = 1 the post-inflation response is (sin ω(t−t_f) − sin ωt)/(ω t_f), whose peak phase depends on t_f/T",
+        );
+        if n1.is_empty() {
+            claims.push(Claim::not_evaluated(
+                n1_id,
+                SOURCE,
+                n1_st,
+                n1_ck,
+                "no parachute.linear case with n = 1 and t_f/T > 2",
+            ));
+        } else {
             let (lo, hi) = n1
                 .iter()
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
                     (lo.min(p.dt_t), hi.max(p.dt_t))
                 });
             claims.push(Claim {
-                id: "parachute.t_max_n1",
+                id: n1_id,
                 source: SOURCE,
-                statement: "(the same statement, for n = 1)",
-                check: "informational: for n = 1 the post-inflation response is (sin ω(t−t_f) − sin ωt)/(ω t_f), whose peak phase depends on t_f/T",
+                statement: n1_st,
+                check: n1_ck,
                 status: Status::Info,
                 reason: None,
                 detail: format!(
@@ -369,7 +382,7 @@ mod tests {
         // n = 1 beyond t_f/T = 2: the informational companion.
         assert_eq!(status(&c, "parachute.t_max_n1"), Status::Info);
         let c = run(&cases[..3], |_| (1.1, 0.25, 0.0));
-        assert!(c.iter().all(|c| c.id != "parachute.t_max_n1"));
+        assert_eq!(status(&c, "parachute.t_max_n1"), Status::NotEvaluated);
         let c = run(&cases[2..3], |_| (1.1, 0.25, 0.0));
         assert_eq!(status(&c, id), Status::NotEvaluated);
     }

@@ -270,7 +270,18 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         .flat_map(|g| g.points.iter().map(move |p| (g, p)))
         .filter(|(_, p)| p.altitude.is_some_and(|a| a >= ALT_80KFT_M - 1e-6))
         .collect();
-    if !high.is_empty() {
+    let (hi_id, hi_st, hi_ck) = (
+        "parachute.two_body.noteworthy_above_80kft",
+        "This altitude or density effect can be noteworthy above about 80,000 ft.",
+        "informational: how slowly the oscillation decays at and above 80,000 ft (cycles to halve its amplitude, ln 2/decrement); 'noteworthy' has no threshold in the Note",
+    );
+    if high.is_empty() {
+        let mut c = claim(hi_id, hi_st, hi_ck);
+        if !gs.is_empty() {
+            c.detail = "no case of a Fig. 3 group at or above 80,000 ft".into();
+        }
+        claims.push(c);
+    } else {
         let lowest = high
             .iter()
             .filter_map(|(g, p)| Some((g, p, p.decrement?)))
@@ -289,10 +300,10 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             ),
         };
         claims.push(Claim {
-            id: "parachute.two_body.noteworthy_above_80kft",
+            id: hi_id,
             source: SOURCE,
-            statement: "This altitude or density effect can be noteworthy above about 80,000 ft.",
-            check: "informational: how slowly the oscillation decays at and above 80,000 ft (cycles to halve its amplitude, ln 2/decrement); 'noteworthy' has no threshold in the Note",
+            statement: hi_st,
+            check: hi_ck,
             status: Status::Info,
             reason: None,
             detail,
@@ -408,6 +419,6 @@ mod tests {
         assert_eq!(claim.status, Status::Info);
         assert!(claim.detail.contains("0.700"), "{}", claim.detail);
         let c = run(&[0.0, 79_000.0], &[1.5, 1.5], &[2.0, 0.7], 0.99);
-        assert!(c.iter().all(|c| c.id != id));
+        assert_eq!(find(&c, id).status, Status::NotEvaluated);
     }
 }

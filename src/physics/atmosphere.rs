@@ -206,7 +206,7 @@ mod tests {
     }
 
     /// The standard's published check values (shared/reference/atmosphere.md),
-    /// given to 5 significant figures: 1e-4 relative is the bound and
+    /// given to 5 significant figures: 1e-4 relative is the bound and
     /// leaves room for the rounding of the printed figures (≤ 6e-5 here).
     #[test]
     fn published_check_values() {

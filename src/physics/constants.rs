@@ -211,7 +211,7 @@ mod tests {
         assert!(sigma_copies(&code_only("fn f<'a>(s: &'a str) { let t = 0.1712e-8; }")).len() == 1);
     }
 
-    /// Issue 5, part 4: σ in one place. Every `.rs` file under `src/` other
+    /// σ in one place. Every `.rs` file under `src/` other
     /// than this one must be free of σ's digits in code (doc comments and
     /// strings may quote the value); radiation terms use the constants above.
     #[test]

@@ -1,8 +1,8 @@
 //! Gas models for boundary-layer methods: thermodynamic and transport state
 //! from (p, h) or (p, T).
 //!
-//! The interface is enthalpy-based, so that a real gas (the equilibrium-air
-//! model of the next issue) plugs in behind the same [`GasModel`] trait and the
+//! The interface is enthalpy-based, so that a real gas
+//! ([`crate::physics::equilibrium_air`]) plugs in behind the same [`GasModel`] trait and the
 //! heating methods need no second code path: a method asks for the state at a
 //! reference *enthalpy* (Eckert's h*), or for the wall state at a wall
 //! *temperature*, and reads T, h, ρ, μ, k, Pr, c_p and a from [`GasState`].

@@ -598,14 +598,14 @@ mod tests {
         assert!(cavity_row(16, 0.0).iter().all(|x| *x == 0.0));
     }
 
-    /// Issue 5 (a): the closed form against the full nonlinear balance.
+    /// The closed form against the full nonlinear balance.
     #[test]
     fn closed_form_matches_finite_volume_for_a_conductive_tube() {
         for eps_i in [0.0, 0.3, 1.0] {
             let b = Boom { eps_i, ..becu() };
             let cf = closed_form(&b, Radiation::corrected(SIGMA));
             let fv = finite_volume(&b, SIGMA, 256).unwrap();
-            // Tolerance 0.1 % (the issue's): the FV grid error at N = 256 is
+            // Tolerance 0.1 %: the FV grid error at N = 256 is
             // ~Δ²/12 ≈ 5e-5 and the neglected nonlinearity ~(T1/T_av)² ≈ 3e-4
             // here (T1 ≈ 6 K, T_av ≈ 336 K).
             let e1 = rel(cf.t1, fv.t1);
@@ -633,7 +633,7 @@ mod tests {
         }
     }
 
-    /// Issue 5 (a): where the linearisation degrades — lowering k from beryllium
+    /// Where the linearisation degrades — lowering k from beryllium
     /// copper through stainless steel to poor (polymer-like) conductors, the
     /// closed-form T1 departs from the nonlinear solution monotonically.
     #[test]
@@ -660,7 +660,7 @@ mod tests {
             );
         }
         // Beryllium copper: 2e-5. Stainless steel (16.2 W/(m K), T1/T_av ≈
-        // 4 %) is where it starts to show, at about the issue's 0.1 %; a
+        // 4 %) is where it starts to show, at about 0.1 %; a
         // 0.2 W/(m K) wall is off by more than 1 % (the closed form
         // overestimates T1, so the deflection, conservatively).
         assert!(table[0].3.abs() < 1e-4, "{:?}", table[0]);
@@ -686,7 +686,7 @@ mod tests {
         ));
     }
 
-    /// Issue 5 (b): the erratum's example, σT_av⁴ = 233.43 Btu/(hr ft²) and
+    /// The erratum's example, σT_av⁴ = 233.43 Btu/(hr ft²) and
     /// σT_av³ = 0.384 Btu/(hr ft² °R), from S = 440 Btu/(hr ft²) and
     /// α_s/ε_o = 5/3, with the CODATA σ and with the 1960s handbook σ.
     #[test]
@@ -699,6 +699,7 @@ mod tests {
             ..becu()
         };
         let mut t_av = Vec::new();
+        let mut s3s = Vec::new();
         for sigma in [SIGMA, STEFAN_BOLTZMANN_HANDBOOK_1960S] {
             let cf = closed_form(&b, Radiation::corrected(sigma));
             let s4 = flux.from_si(cf.x_tav4);
@@ -706,16 +707,25 @@ mod tests {
             // As printed: 233.43 and 0.384 (rounded to the digits printed).
             assert!((s4 - 233.43).abs() < 0.005, "{s4}");
             assert!((s3 - 0.384).abs() < 0.0005, "{s3}");
-            // Independently: σT⁴ = (5/3)(440)/π whatever σ is.
-            assert!((s4 - 5.0 / 3.0 * 440.0 / PI).abs() < 1e-10);
+            // Independently: σT⁴ = (5/3)(440)/π whatever σ is, so
+            // σT³ = σ^¼ (σT⁴)^¾ tells the two σ apart (by 2.5e-4 relative,
+            // below the printed digit): each option must give its own value
+            // to 1e-9.
+            let x = 5.0 / 3.0 * 440.0 / PI;
+            assert!((s4 - x).abs() < 1e-10);
+            let sigma_us = flux.from_si(sigma * crate::units::RANKINE.powi(4));
+            let expected = sigma_us.powf(0.25) * x.powf(0.75);
+            assert!((s3 / expected - 1.0).abs() < 1e-9, "{s3} vs {expected}");
+            s3s.push(s3);
             t_av.push(rankine.from_si(cf.t_av));
         }
+        assert!((s3s[1] / s3s[0] - 1.0) > 2e-4, "{s3s:?}");
         // T_av: CODATA 607.64 °R, handbook 607.48 °R (the "≈ 607.5 °R").
         assert!((t_av[0] - 607.64).abs() < 0.01, "{}", t_av[0]);
         assert!((t_av[1] - 607.48).abs() < 0.01, "{}", t_av[1]);
     }
 
-    /// Issue 5 (c): the limits.
+    /// The limits.
     #[test]
     fn limits() {
         let b = becu();

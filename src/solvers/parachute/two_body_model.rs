@@ -527,7 +527,7 @@ mod tests {
     /// and the payload's deceleration is negligible, so Eq. (1) reduces to
     /// Eq. (2) with the error of the reduction ≲ 1e-8. E·(m₁+m₂)/m₂ must then
     /// match `parachute.linear`'s closed form (and its general real-n path) at
-    /// every history sample to ≤ 1e-6 (the bound; integration at
+    /// every history sample to ≤ 1e-6 (the required bound; integration at
     /// rtol 1e-12 contributes ~1e-10).
     #[test]
     fn a_infinite_mass_limit_matches_linear_closed_form() {

@@ -87,7 +87,7 @@ fn m_to_zero_limit_is_the_incompressible_law() {
 
 /// Van Driest II Fc at an adiabatic wall, γ = 1.4 — the published values
 /// quoted in the issue (4 significant digits: tolerance half a unit in the
-/// last digit). They hold for r = Pr^(1/3) = 0.72^(1/3) = 0.89628 (the issue's
+/// last digit). They hold for r = Pr^(1/3) = 0.72^(1/3) = 0.89628 (the
 /// "0.896" is that value rounded): with r = 0.896 exactly, M = 5, 7, 10 give
 /// 3.512, 5.662, 9.998 — off in the 4th digit. These are Fc values; F_Rx = (μ_e/μ_w)/Fc depends on the
 /// viscosity law and T_e, for which no published values were given, so F_Rx

@@ -9,7 +9,7 @@
 //! As a generic transformation this is c_f Fc = c_f,inc(F_Rx Re_x) with White's
 //! law c_f,inc = 0.455/ln²(0.06 Re) and F_Rx = (μ_e/μ_w) √(T_e/T_w) / S
 //! (so F_Rθ = F_Rx Fc). Default law: `white`, which reproduces the published
-//! formula exactly — the default "Kármán–Schoenherr for the others"
+//! formula exactly — the default "Kármán–Schoenherr for the others"
 //! would replace the law inside White & Christoph's own formula, so it is
 //! offered as `incomp_law = karman_schoenherr` instead of being the default.
 //! Real gas: √(T_e/T_w) → √(h_e/h_w) (temperature ratios → enthalpy ratios).
