@@ -65,3 +65,57 @@ fn readme_shows_the_two_setup_commands() {
     assert!(first_screen.contains("cargo run --release"));
     assert!(first_screen.contains("cargo test"));
 }
+
+/// The README's file-error example is what the binary prints for it.
+#[test]
+fn readme_error_example_is_what_the_binary_prints() {
+    let readme = std::fs::read_to_string(readme_path()).unwrap();
+    let start = readme
+        .find("  ```text\n  error: column `k`")
+        .expect("README has the error example");
+    let block = &readme[start + "  ```text\n".len()..];
+    let block = &block[..block.find("  ```").unwrap()];
+    let shown: String = block
+        .lines()
+        .map(|l| l.strip_prefix("  ").unwrap_or(l))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let header = shown
+        .lines()
+        .find_map(|l| l.strip_prefix(" 1 | "))
+        .expect("the example shows the header line");
+    let t = tempfile::tempdir().unwrap();
+    std::fs::create_dir(t.path().join("inputs")).unwrap();
+    std::fs::write(
+        t.path().join("inputs/bad.csv"),
+        format!("{header}\nx,parachute.linear,2,0.1,1,1,1\n"),
+    )
+    .unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_casebook"))
+        .args(["inputs/bad.csv"])
+        .current_dir(t.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let printed = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(printed.trim_end(), shown.trim_end());
+}
+
+/// No links to files outside the repository or to package-registry pages.
+#[test]
+fn readme_links_stay_inside_the_repository() {
+    let readme = std::fs::read_to_string(readme_path()).unwrap();
+    for bad in [
+        "](http",
+        "crates.io",
+        "pypi.org",
+        "npmjs.com",
+        "](/",
+        "](../",
+    ] {
+        assert!(
+            !readme.contains(bad),
+            "README links outside the repository: `{bad}`"
+        );
+    }
+}

@@ -725,7 +725,51 @@ mod tests {
         assert!((t_av[1] - 607.48).abs() < 0.01, "{}", t_av[1]);
     }
 
-    /// The limits.
+    /// Tip deflection of the erratum's example on the bundled beryllium-copper
+    /// boom (D = 0.5 in, t = 0.002 in, L = 10 m, k = 107 W/(m K), a_T =
+    /// 17.8e-6 /K, α_s = 0.5, ε_o = ε_i = 0.3, S = 440 Btu/(hr ft²), sun
+    /// broadside), worked by hand in the paper's units from the erratum's
+    /// printed σT_av³ = 0.384 Btu/(hr ft² °R):
+    /// T1 = (α_s S/2)/(k t/R² + 4ε_o·0.384 + [4ε_i/(4 − ε_i)]·4·0.384)
+    ///    = 110/(23.742 + 0.4608 + 0.4982) = 4.4533 °R,
+    /// κ = a_T T1/R = 2.1139e-3 /ft, w = κL²/2 = 1.1377 ft = 0.34676 m.
+    /// The printed 0.384 is rounded (±0.0005, 5e-5 of the denominator), so
+    /// the bound is 1e-4 relative. The finite-volume path (N = 256) gives the
+    /// same tip deflection within 1e-3 (its grid error, as above).
+    #[test]
+    fn tip_deflection_by_hand_and_finite_volume() {
+        let c = |u: &str, d| conversion(u, d).unwrap();
+        let b = Boom {
+            s: c("Btu/(hr ft^2)", &dims::HEAT_FLUX).to_si(440.0),
+            eps_i: 0.3,
+            ..becu()
+        };
+        let ft = c("ft", &dims::LENGTH);
+        let k_us = c("Btu/(hr ft degR)", &dims::CONDUCTIVITY).from_si(b.k_wall);
+        let r_ft = ft.from_si(0.5 * b.d);
+        let t_ft = ft.from_si(b.t_wall);
+        let s3 = 0.384;
+        let cavity = 4.0 * 0.3 / (4.0 - 0.3) * 4.0 * s3;
+        let t1_r = (0.5 * 440.0 / 2.0) / (k_us * t_ft / (r_ft * r_ft) + 4.0 * 0.3 * s3 + cavity);
+        let cte_per_r = b.cte * crate::units::RANKINE;
+        let kappa_ft = cte_per_r * t1_r / r_ft;
+        let l_ft = ft.from_si(b.length);
+        let w_hand = ft.to_si(0.5 * kappa_ft * l_ft * l_ft);
+        assert!((w_hand - 0.34676).abs() < 1e-4, "hand {w_hand}");
+        let cf = closed_form(&b, Radiation::corrected(SIGMA));
+        assert!(
+            rel(cf.bending.tip_deflection, w_hand) < 1e-4,
+            "{} vs {w_hand}",
+            cf.bending.tip_deflection
+        );
+        let fv = finite_volume(&b, SIGMA, 256).unwrap();
+        let w_fv = bending(&b, fv.t1).tip_deflection;
+        assert!(rel(w_fv, w_hand) < 1e-3, "{w_fv} vs {w_hand}");
+        // Dropping the cavity term (2 % of the denominator) is caught.
+        let no_cavity = closed_form(&Boom { eps_i: 0.0, ..b }, Radiation::corrected(SIGMA));
+        assert!(rel(no_cavity.bending.tip_deflection, w_hand) > 1e-2);
+    }
+
     #[test]
     fn limits() {
         let b = becu();
