@@ -508,7 +508,7 @@ mod tests {
             let i = ((x.alpha - 10.0) / 4.0).round() as usize;
             let mut z = 150_000.0 + 1000.0 * i as f64;
             // Dips at steps 2, 4, …: the altitude at α_i falls below α_(i−1).
-            if i % 2 == 0 && i > 0 && i / 2 <= downs {
+            if i.is_multiple_of(2) && i > 0 && i / 2 <= downs {
                 z -= 1500.0;
             }
             if !rises_overall && i == 10 {
