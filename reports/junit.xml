@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<testsuites name="casebook" tests="1961" failures="0" errors="0" skipped="5">
-  <testsuite name="claims" tests="17" failures="0" errors="0" skipped="5">
+<testsuites name="casebook" tests="1962" failures="0" errors="0" skipped="5">
+  <testsuite name="claims" tests="18" failures="0" errors="0" skipped="5">
     <testcase classname="claims" name="parachute.M_between_1_and_2"></testcase>
     <testcase classname="claims" name="parachute.M_decreases_with_tf_T"></testcase>
     <testcase classname="claims" name="parachute.t_max_near_tf_plus_T_over_4"></testcase>
@@ -15,9 +15,10 @@
     <testcase classname="claims" name="parachute.two_body.noteworthy_above_80kft"><skipped message="info: 16 cases at or above 80,000 ft; the most damped, parachute_damping_altitude/sweep.17 (80000 ft), has decrement 0.328: the oscillation takes 2.1 cycles to halve"/></testcase>
     <testcase classname="claims" name="heating.spalding_chi_nearly_lowest"></testcase>
     <testcase classname="claims" name="heating.spread_exceeds_200F"></testcase>
-    <testcase classname="claims" name="heating.v_peak_near_17500fps"><skipped message="info: 214 cases: V_peak 15142 to 19387 ft/s (mean 18094, -13.5 % to +10.8 % of 17,500); 11 outside ±10 %"/></testcase>
-    <testcase classname="claims" name="heating.altitude_increases_with_alpha"><skipped message="info: eckert (equilibrium): 160258 → 224654 ft, 3/40 steps down (falls at α between 39° and 41°); sommer_short (equilibrium): 159942 → 218135 ft, 5/40 steps down (falls at α between 42° and 46°); van_driest_ii (equilibrium): 153304 → 227760 ft, 12/40 steps down (falls at α between 36° and 50°); spalding_chi (equilibrium): 148929 → 227759 ft, 12/40 steps down (falls at α between 37° and 48°); white_christoph (equilibrium): 151455 → 227760 ft, 12/40 steps down (falls at α between 36° and 50°); spalding_chi (equilibrium): 148929 → 227759 ft, 0/2 steps down; eckert (equilibrium): 160258 → 224654 ft, 0/2 steps down; spalding_chi (perfect): 147057 → 204167 ft, 0/2 steps down"/></testcase>
-    <testcase classname="claims" name="heating.corr3d_below_13pct_at_50"></testcase>
+    <testcase classname="claims" name="heating.v_peak_near_17500fps"></testcase>
+    <testcase classname="claims" name="heating.altitude_increases_with_alpha"><skipped message="differs: eckert (equilibrium): 160258 → 224654 ft, 3/40 steps down (falls at α between 39° and 41°); sommer_short (equilibrium): 159942 → 218135 ft, 5/40 steps down (falls at α between 42° and 46°); van_driest_ii (equilibrium): 153304 → 227760 ft, 12/40 steps down (falls at α between 36° and 50°); spalding_chi (equilibrium): 148929 → 227759 ft, 12/40 steps down (falls at α between 37° and 48°); white_christoph (equilibrium): 151455 → 227760 ft, 12/40 steps down (falls at α between 36° and 50°); spalding_chi (equilibrium): 148929 → 227759 ft, 0/2 steps down; eckert (equilibrium): 160258 → 224654 ft, 0/2 steps down; spalding_chi (perfect): 147057 → 204167 ft, 0/2 steps down (why: T_w(V) is flat near its maximum with two humps that nearly tie at these angles; the argmax V_peak jumps between them, and the altitude with it. At a fixed speed (V_ref) the glide altitude rises with α, since C_L = 2 sin²α cos α does up to 54.7°.)"/></testcase>
+    <testcase classname="claims" name="heating.altitude_increases_with_alpha_at_V_ref"></testcase>
+    <testcase classname="claims" name="heating.corr3d_below_13pct_at_50"><skipped message="info: 7 cases at 50°: correction applied 13.0 %"/></testcase>
   </testsuite>
   <testsuite name="atmosphere_us1976" tests="44" failures="0" errors="0" skipped="0">
     <testcase classname="atmosphere_us1976" name="us76.01" file="inputs/atmosphere_us1976.csv" line="6"/>
