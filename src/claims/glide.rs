@@ -1,7 +1,9 @@
 //! Claims of the heating Note about its Fig. 2 (the `heating.glide` cases):
 //! Spalding–Chi nearly lowest, a spread above 200 °F, peak turbulent heating
-//! at about 17,500 ft/s, altitude of peak heating rising with α, and the 3-D
-//! correction below 13 % at 50°.
+//! at about 17,500 ft/s (read from the band of speeds near the flat peak),
+//! altitude of peak heating rising with α (at the argmax V_peak and at the
+//! reference speed V_ref), and the 3-D correction below 13 % at 50° (an
+//! input: information only).
 //!
 //! Values are read in SI from the outcomes (independent of display units).
 //! A claim is evaluated over the α values at which every method in the
@@ -24,6 +26,12 @@ struct Pt<'a> {
     v_peak: f64,
     z_peak: f64,
     corr3d: f64,
+    band_lo: f64,
+    band_hi: f64,
+    /// Altitude at V_ref (`None`: no turbulent heating there).
+    z_ref: Option<f64>,
+    /// T_peak − T_at_V_ref [K].
+    dt_ref: Option<f64>,
 }
 
 fn points(results: &[MatrixResults]) -> Vec<Pt<'_>> {
@@ -60,11 +68,13 @@ fn points(results: &[MatrixResults]) -> Vec<Pt<'_>> {
             let Some((Value::Number(alpha), _)) = param("alpha") else {
                 continue;
             };
-            let (Some(t), Some(v), Some(z), Some(c)) = (
+            let (Some(t), Some(v), Some(z), Some(c), Some(lo), Some(hi)) = (
                 out_v("T_peak"),
                 out_v("V_peak"),
                 out_v("altitude_peak"),
                 out_v("corr3d"),
+                out_v("V_band_lo"),
+                out_v("V_band_hi"),
             ) else {
                 continue;
             };
@@ -77,6 +87,10 @@ fn points(results: &[MatrixResults]) -> Vec<Pt<'_>> {
                 v_peak: v,
                 z_peak: z,
                 corr3d: c,
+                band_lo: lo,
+                band_hi: hi,
+                z_ref: out_v("altitude_at_V_ref"),
+                dt_ref: out_v("dT_peak_ref"),
             });
         }
     }
@@ -113,6 +127,72 @@ fn by_alpha<'p, 'a>(pts: &'p [Pt<'a>]) -> Vec<Vec<&'p Pt<'a>>> {
 
 fn deg_f(dk: f64) -> f64 {
     dk * 1.8
+}
+
+/// Why the altitude at the argmax falls over a sub-range.
+const TWO_HUMPS: &str = "T_w(V) is flat near its maximum with two humps that nearly tie at these angles; the argmax V_peak jumps between them, and the altitude with it. At a fixed speed (V_ref) the glide altitude rises with α, since C_L = 2 sin²α cos α does up to 54.7°.";
+
+/// "The altitude of peak heating increases with α", on the altitude `z`.
+fn altitude_claim(
+    pts: &[Pt],
+    id: &'static str,
+    check: &'static str,
+    z: impl Fn(&Pt) -> Option<f64>,
+) -> Claim {
+    let st = "The altitude of peak heating increases with increasing angle of attack.";
+    type Key<'k> = (&'k str, &'k str, &'k str);
+    let mut series: Vec<(Key, Vec<(f64, f64)>)> = Vec::new();
+    for p in pts {
+        let Some(zp) = z(p) else { continue };
+        let key = (p.matrix, p.method, p.gas);
+        match series.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push((p.alpha_deg, zp)),
+            None => series.push((key, vec![(p.alpha_deg, zp)])),
+        }
+    }
+    series.retain(|(_, v)| v.len() >= 3);
+    if series.is_empty() {
+        return not_evaluated(id, st, check);
+    }
+    let mut ok = true;
+    let mut overall = true;
+    let mut parts = Vec::new();
+    for ((_, method, gas), v) in &mut series {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let steps = v.len() - 1;
+        let downs: Vec<f64> = v
+            .windows(2)
+            .filter(|w| w[1].1 < w[0].1)
+            .map(|w| w[1].0)
+            .collect();
+        let down = downs.len();
+        let rises = v.last().unwrap().1 > v[0].1;
+        overall &= rises;
+        ok &= rises && (steps - down) as f64 >= 0.9 * steps as f64;
+        let range = match (downs.first(), downs.last()) {
+            (Some(a), Some(b)) => format!(" (falls at α between {a:.0}° and {b:.0}°)"),
+            _ => String::new(),
+        };
+        parts.push(format!(
+            "{method} ({gas}): {:.0} → {:.0} ft, {down}/{steps} steps down{range}",
+            v[0].1 / FT,
+            v.last().unwrap().1 / FT
+        ));
+    }
+    let claim = Claim {
+        id,
+        source: SOURCE,
+        statement: st,
+        check,
+        status: Status::passed_if(ok),
+        reason: None,
+        detail: parts.join("; "),
+    };
+    if !ok && overall {
+        claim.differs(TWO_HUMPS)
+    } else {
+        claim
+    }
 }
 
 pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
@@ -155,6 +235,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 statement: st,
                 check: ck,
                 status: Status::passed_if(bad.is_empty()),
+                reason: None,
                 detail: format!(
                     "{} angles: lowest at {lowest}, second lowest at {}, lower than second at {} ({})",
                     with_sc.len(),
@@ -193,6 +274,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 statement: st,
                 check: ck,
                 status: Status::passed_if(max.1 > 200.0),
+                reason: None,
                 detail: format!(
                     "largest spread {:.0} °F at α = {:.1}°, smallest {:.0} °F at α = {:.1}°; > 200 °F at {above} of {} angles",
                     max.1, max.0, min.1, min.0, spreads.len()
@@ -201,108 +283,85 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         }
     }
 
-    // 3. V at peak about 17,500 ft/s.
+    // 3. V at peak about 17,500 ft/s, read from the flat peak's band.
     {
         let (id, st, ck) = (
             "heating.v_peak_near_17500fps",
             "The flight velocity for peak heating in fully turbulent flow is essentially constant at about 17,500 fps.",
-            "every heating.glide case has V_peak within ±10 % of 17,500 ft/s (15,750–19,250 ft/s); outside: reported as info (does not fail the run)",
+            "every heating.glide case in equilibrium air (the Note's gas; perfect-gas rows are a model comparison) has a band of speeds within band_dT (default 10 °F) of its peak temperature, [V_band_lo, V_band_hi], that overlaps 17,500 ft/s ± 10 % (15,750–19,250 ft/s); the argmax V_peak alone wanders where two humps of T_w(V) nearly tie",
         );
+        let perfect = pts.iter().filter(|p| p.gas != "equilibrium").count();
+        let pts: Vec<&Pt> = pts.iter().filter(|p| p.gas == "equilibrium").collect();
         if pts.is_empty() {
             claims.push(not_evaluated(id, st, ck));
         } else {
-            let v: Vec<f64> = pts.iter().map(|p| p.v_peak / FT).collect();
-            let lo = v.iter().copied().fold(f64::MAX, f64::min);
-            let hi = v.iter().copied().fold(f64::MIN, f64::max);
-            let mean = v.iter().sum::<f64>() / v.len() as f64;
-            let outside = v
+            let (lo_v, hi_v) = (15_750.0 * FT, 19_250.0 * FT);
+            let ft = |f: &dyn Fn(&Pt) -> f64, max: bool| {
+                pts.iter().map(|p| f(p) / FT).fold(
+                    if max { f64::MIN } else { f64::MAX },
+                    if max { f64::max } else { f64::min },
+                )
+            };
+            let misses: Vec<String> = pts
                 .iter()
-                .filter(|x| (**x / 17_500.0 - 1.0).abs() > 0.10)
+                .filter(|p| p.band_hi < lo_v || p.band_lo > hi_v)
+                .map(|p| format!("{} at {:.1}°", p.method, p.alpha_deg))
+                .collect();
+            let holds_ref = pts
+                .iter()
+                .filter(|p| p.band_lo <= 17_500.0 * FT && 17_500.0 * FT <= p.band_hi)
                 .count();
+            let dt_max = pts.iter().filter_map(|p| p.dt_ref).fold(f64::NAN, f64::max);
             claims.push(Claim {
                 id,
                 source: SOURCE,
                 statement: st,
                 check: ck,
-                status: if outside == 0 { Status::Pass } else { Status::Info },
+                status: Status::passed_if(misses.is_empty()),
+                reason: None,
                 detail: format!(
-                    "{} cases: V_peak {lo:.0} to {hi:.0} ft/s (mean {mean:.0}, {:+.1} % to {:+.1} % of 17,500); {outside} outside ±10 %",
-                    v.len(),
-                    100.0 * (lo / 17_500.0 - 1.0),
-                    100.0 * (hi / 17_500.0 - 1.0)
+                    "{} cases ({perfect} perfect-gas cases not counted): band from {:.0}–{:.0} to {:.0}–{:.0} ft/s (lowest and highest V_band_lo, then V_band_hi); 17,500 ft/s inside the band in {holds_ref}; T_peak − T(17,500 ft/s) at most {:.1} °F; argmax V_peak {:.0} to {:.0} ft/s; {} miss ±10 %{}",
+                    pts.len(),
+                    ft(&|p| p.band_lo, false),
+                    ft(&|p| p.band_lo, true),
+                    ft(&|p| p.band_hi, false),
+                    ft(&|p| p.band_hi, true),
+                    deg_f(dt_max),
+                    ft(&|p| p.v_peak, false),
+                    ft(&|p| p.v_peak, true),
+                    misses.len(),
+                    if misses.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", misses.join(", "))
+                    }
                 ),
             });
         }
     }
 
-    // 4. Altitude of peak heating increases with alpha.
-    {
-        let (id, st, ck) = (
-            "heating.altitude_increases_with_alpha",
-            "The altitude of peak heating increases with increasing angle of attack.",
-            "per matrix, method and gas: pass if altitude_peak rises at ≥ 90 % of consecutive α steps and from the lowest to the highest α; info (shown, not failed) if it rises overall but falls over a sub-range, listed in the detail; fail if it does not rise overall",
-        );
-        type Key<'k> = (&'k str, &'k str, &'k str);
-        let mut series: Vec<(Key, Vec<(f64, f64)>)> = Vec::new();
-        for p in &pts {
-            let key = (p.matrix, p.method, p.gas);
-            match series.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, v)) => v.push((p.alpha_deg, p.z_peak)),
-                None => series.push((key, vec![(p.alpha_deg, p.z_peak)])),
-            }
-        }
-        series.retain(|(_, v)| v.len() >= 3);
-        if series.is_empty() {
-            claims.push(not_evaluated(id, st, ck));
-        } else {
-            let mut ok = true;
-            let mut overall = true;
-            let mut parts = Vec::new();
-            for ((_, method, gas), v) in &mut series {
-                v.sort_by(|a, b| a.0.total_cmp(&b.0));
-                let steps = v.len() - 1;
-                let downs: Vec<f64> = v
-                    .windows(2)
-                    .filter(|w| w[1].1 < w[0].1)
-                    .map(|w| w[1].0)
-                    .collect();
-                let down = downs.len();
-                let rises = v.last().unwrap().1 > v[0].1;
-                overall &= rises;
-                ok &= rises && (steps - down) as f64 >= 0.9 * steps as f64;
-                let range = match (downs.first(), downs.last()) {
-                    (Some(a), Some(b)) => format!(" (falls at α between {a:.0}° and {b:.0}°)"),
-                    _ => String::new(),
-                };
-                parts.push(format!(
-                    "{method} ({gas}): {:.0} → {:.0} ft, {down}/{steps} steps down{range}",
-                    v[0].1 / FT,
-                    v.last().unwrap().1 / FT
-                ));
-            }
-            claims.push(Claim {
-                id,
-                source: SOURCE,
-                statement: st,
-                check: ck,
-                status: if ok {
-                    Status::Pass
-                } else if overall {
-                    Status::Info
-                } else {
-                    Status::Fail
-                },
-                detail: parts.join("; "),
-            });
-        }
-    }
+    // 4. Altitude of peak heating increases with alpha: at the argmax and
+    // at V_ref.
+    claims.push(altitude_claim(
+        &pts,
+        "heating.altitude_increases_with_alpha",
+        "per matrix, method and gas, altitude_peak (at the argmax V_peak): pass if it rises at ≥ 90 % of consecutive α steps and from the lowest to the highest α; differs if it rises overall but falls over a sub-range (listed); fail if it does not rise overall",
+        |p| Some(p.z_peak),
+    ));
+    claims.push(altitude_claim(
+        &pts,
+        "heating.altitude_increases_with_alpha_at_V_ref",
+        "the same test on altitude_at_V_ref (the glide altitude at the reference speed, default 17,500 ft/s, where the Note places peak heating)",
+        |p| p.z_ref,
+    ));
 
-    // 5. 3-D correction < 13 % at 50 deg.
+    // 5. 3-D correction < 13 % at 50 deg: an input of the model, so shown
+    // for information (no check that cannot fail).
     {
         let (id, st, ck) = (
             "heating.corr3d_below_13pct_at_50",
             "The 3-D correction increases nearly linearly with angle of attack and amounts to an increase in heating of less than 13 % at 50°.",
-            "corr3d ≤ 0.13 for every case at α = 50°; note: corr3d is an input (corr3d_at_50 · α/50°, default 0.13 = the Note's bound), so this checks the applied value, not a prediction",
+            "information only: the correction is an input (corr3d_at_50 · α/50°, default 0.13, the Note's bound), not a prediction; the detail shows the value applied at 50°",
         );
         let at50: Vec<&Pt> = pts
             .iter()
@@ -317,9 +376,10 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 source: SOURCE,
                 statement: st,
                 check: ck,
-                status: Status::passed_if(max <= 0.13 + 1e-12),
+                status: Status::Info,
+                reason: None,
                 detail: format!(
-                    "{} cases at 50°: largest correction {:.1} %",
+                    "{} cases at 50°: correction applied {:.1} %",
                     at50.len(),
                     100.0 * max
                 ),
@@ -327,4 +387,166 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         }
     }
     claims
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::claims::testing::{find, results};
+
+    /// One synthetic heating.glide case: its outputs in SI.
+    #[derive(Clone, Copy)]
+    struct Case {
+        method: &'static str,
+        alpha: f64,
+        t_peak_f: f64,
+        band_fps: (f64, f64),
+        z_peak_ft: f64,
+        z_ref_ft: f64,
+    }
+
+    fn case(method: &'static str, alpha: f64, t_peak_f: f64) -> Case {
+        Case {
+            method,
+            alpha,
+            t_peak_f,
+            band_fps: (17_000.0, 18_000.0),
+            z_peak_ft: 150_000.0 + 1000.0 * alpha,
+            z_ref_ft: 150_000.0 + 1000.0 * alpha,
+        }
+    }
+
+    fn run(cases: &[Case]) -> Vec<Claim> {
+        let mut csv = String::from("case,solver,method,alpha\n");
+        for (i, c) in cases.iter().enumerate() {
+            csv.push_str(&format!("c{i},heating.glide,{},{}\n", c.method, c.alpha));
+        }
+        let r = results("fig2", &csv, |i, name| {
+            let c = cases[i];
+            let k = (c.t_peak_f + 459.67) / 1.8;
+            match name {
+                "T_peak" => Some(k),
+                "V_peak" => Some(0.5 * (c.band_fps.0 + c.band_fps.1) * FT),
+                "altitude_peak" => Some(c.z_peak_ft * FT),
+                "altitude_at_V_ref" => Some(c.z_ref_ft * FT),
+                "corr3d" => Some(0.13 * c.alpha / 50.0),
+                "V_band_lo" => Some(c.band_fps.0 * FT),
+                "V_band_hi" => Some(c.band_fps.1 * FT),
+                "dT_peak_ref" => Some(5.0),
+                _ => None,
+            }
+        });
+        evaluate(&[r])
+    }
+
+    /// Three methods at each of `alphas`, with T_peak (°F) from `t`.
+    fn grid(alphas: &[f64], t: impl Fn(&str, f64) -> f64) -> Vec<Case> {
+        let mut v = Vec::new();
+        for &a in alphas {
+            for m in ["spalding_chi", "eckert", "van_driest_ii"] {
+                v.push(case(m, a, t(m, a)));
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn spalding_chi_fails_when_third_lowest() {
+        let id = "heating.spalding_chi_nearly_lowest";
+        let second = grid(&[10.0, 20.0], |m, _| match m {
+            "spalding_chi" => 2000.0,
+            "eckert" => 1999.99,
+            _ => 2300.0,
+        });
+        assert_eq!(find(&run(&second), id).status, Status::Pass);
+        let third = grid(&[10.0, 20.0], |m, a| match (m, a == 20.0) {
+            ("spalding_chi", _) => 2000.0,
+            ("eckert", _) => 1999.99,
+            (_, true) => 1999.98,
+            _ => 2300.0,
+        });
+        assert_eq!(find(&run(&third), id).status, Status::Fail);
+        // Fewer than three methods at an angle: not evaluated.
+        let two = [case("spalding_chi", 10.0, 1.0), case("eckert", 10.0, 2.0)];
+        assert_eq!(find(&run(&two), id).status, Status::NotEvaluated);
+    }
+
+    #[test]
+    fn spread_fails_at_200f() {
+        let id = "heating.spread_exceeds_200F";
+        let spread = |s: f64| {
+            grid(&[10.0, 20.0], move |m, a| match (m, a == 20.0) {
+                ("spalding_chi", _) => 2000.0,
+                ("eckert", true) => 2000.0 + s,
+                _ => 2100.0,
+            })
+        };
+        assert_eq!(find(&run(&spread(200.01)), id).status, Status::Pass);
+        assert_eq!(find(&run(&spread(199.99)), id).status, Status::Fail);
+    }
+
+    #[test]
+    fn v_peak_band_fails_when_it_misses_17500_by_10_percent() {
+        let id = "heating.v_peak_near_17500fps";
+        let with = |band| {
+            let mut c = grid(&[10.0, 20.0], |_, _| 2000.0);
+            c[4].band_fps = band;
+            run(&c)
+        };
+        assert_eq!(find(&with((19_249.0, 21_000.0)), id).status, Status::Pass);
+        assert_eq!(find(&with((14_000.0, 15_751.0)), id).status, Status::Pass);
+        assert_eq!(find(&with((19_251.0, 21_000.0)), id).status, Status::Fail);
+        assert_eq!(find(&with((14_000.0, 15_749.0)), id).status, Status::Fail);
+    }
+
+    /// Altitudes over 11 angles (10 steps) that fall at `downs` steps, and
+    /// end `overall` higher (or lower) than they start.
+    fn altitudes(downs: usize, rises_overall: bool, at_ref: bool) -> Vec<Claim> {
+        let alphas: Vec<f64> = (0..11).map(|i| 10.0 + 4.0 * i as f64).collect();
+        let mut c = grid(&alphas, |_, _| 2000.0);
+        for x in &mut c {
+            let i = ((x.alpha - 10.0) / 4.0).round() as usize;
+            let mut z = 150_000.0 + 1000.0 * i as f64;
+            // Dips at steps 2, 4, …: the altitude at α_i falls below α_(i−1).
+            if i.is_multiple_of(2) && i > 0 && i / 2 <= downs {
+                z -= 1500.0;
+            }
+            if !rises_overall && i == 10 {
+                z = 140_000.0;
+            }
+            if at_ref {
+                x.z_ref_ft = z;
+            } else {
+                x.z_peak_ft = z;
+            }
+        }
+        run(&c)
+    }
+
+    #[test]
+    fn altitude_with_alpha_pass_differs_fail() {
+        for (id, at_ref) in [
+            ("heating.altitude_increases_with_alpha", false),
+            ("heating.altitude_increases_with_alpha_at_V_ref", true),
+        ] {
+            // 1 of 10 steps down: ≥ 90 % rise.
+            let c = altitudes(1, true, at_ref);
+            assert_eq!(find(&c, id).status, Status::Pass, "{id}");
+            let c = altitudes(2, true, at_ref);
+            let claim = find(&c, id);
+            assert_eq!(claim.status, Status::Differs, "{id}");
+            assert!(claim.reason.is_some());
+            let c = altitudes(0, false, at_ref);
+            assert_eq!(find(&c, id).status, Status::Fail, "{id}");
+        }
+    }
+
+    #[test]
+    fn corr3d_is_information_only() {
+        let id = "heating.corr3d_below_13pct_at_50";
+        let c = run(&grid(&[50.0], |_, _| 2000.0));
+        assert_eq!(find(&c, id).status, Status::Info);
+        let c = run(&grid(&[40.0], |_, _| 2000.0));
+        assert_eq!(find(&c, id).status, Status::NotEvaluated);
+    }
 }

@@ -18,6 +18,10 @@ pub enum Status {
     /// makes that we found does not hold in a sub-range, shown honestly).
     Info,
     NotEvaluated,
+    /// The model does not reproduce the statement; the claim's `detail`
+    /// says by how much and its `reason` why. Never shown as a pass, never
+    /// fails a run (not even with `--strict`): it is a finding, not a bug.
+    Differs,
 }
 
 impl Status {
@@ -32,6 +36,7 @@ impl Status {
             Status::Fail => "fail",
             Status::Info => "info",
             Status::NotEvaluated => "not evaluated",
+            Status::Differs => "differs",
         }
     }
 }
@@ -50,9 +55,19 @@ pub struct Claim {
     pub status: Status,
     /// What was measured, e.g. the worst error found and where.
     pub detail: String,
+    /// Why the model does not reproduce the statement (set with status
+    /// [`Status::Differs`]).
+    pub reason: Option<&'static str>,
 }
 
 impl Claim {
+    /// This claim with status [`Status::Differs`] and the reason.
+    pub fn differs(mut self, reason: &'static str) -> Claim {
+        self.status = Status::Differs;
+        self.reason = Some(reason);
+        self
+    }
+
     /// A claim with no case in its scope (`why` says what was looked for).
     pub fn not_evaluated(
         id: &'static str,
@@ -67,6 +82,7 @@ impl Claim {
             statement,
             check,
             status: Status::NotEvaluated,
+            reason: None,
             detail: why.to_string(),
         }
     }
@@ -116,6 +132,7 @@ pub fn subject(id: &str) -> Option<Subject> {
         }
         "heating.v_peak_near_17500fps" => (GLIDE, &["V_peak"]),
         "heating.altitude_increases_with_alpha" => (GLIDE, &["altitude_peak"]),
+        "heating.altitude_increases_with_alpha_at_V_ref" => (GLIDE, &["altitude_at_V_ref"]),
         "heating.corr3d_below_13pct_at_50" => (GLIDE, &["corr3d"]),
         _ => return None,
     };
@@ -151,5 +168,52 @@ mod subject_tests {
             }
         }
         assert!(subject("no.such_claim").is_none());
+    }
+}
+
+/// Synthetic results for the claims' tests: a matrix parsed from CSV text
+/// whose cases "ran" with outputs set by hand.
+#[cfg(test)]
+pub(crate) mod testing {
+    use crate::batch::{self, MatrixResults};
+    use crate::matrix::{self, Limits};
+    use crate::solver::Outcome;
+    use std::path::Path;
+
+    /// `csv` parsed as `name.csv`; case `i`'s output `name` is
+    /// `output(i, name)` (SI; `None`: not given).
+    pub fn results(
+        name: &str,
+        csv: &str,
+        output: impl Fn(usize, &str) -> Option<f64>,
+    ) -> MatrixResults {
+        let m = matrix::parse(
+            Path::new(&format!("{name}.csv")),
+            csv.as_bytes(),
+            &Limits::default(),
+        )
+        .expect("test matrix parses");
+        let outcomes = (0..m.cases.len())
+            .map(|i| {
+                let solver = m.solvers[m.cases[i].solver];
+                Ok(Outcome {
+                    values: solver.outputs().iter().map(|o| output(i, o.name)).collect(),
+                    series: vec![],
+                })
+            })
+            .collect();
+        MatrixResults {
+            outputs: batch::output_columns(&m.solvers),
+            matrix: m,
+            outcomes,
+        }
+    }
+
+    /// The claim `id` among `claims`.
+    pub fn find<'c>(claims: &'c [super::Claim], id: &str) -> &'c super::Claim {
+        claims
+            .iter()
+            .find(|c| c.id == id)
+            .unwrap_or_else(|| panic!("no claim {id}"))
     }
 }

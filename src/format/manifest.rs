@@ -66,6 +66,10 @@ pub struct Unreadable {
 pub struct ClaimCounts {
     pub pass: u64,
     pub fail: u64,
+    /// Claims the model does not reproduce (shown with the reason; not a
+    /// failure, never green). Absent in reports written before the status.
+    #[serde(default)]
+    pub differs: u64,
     pub info: u64,
     pub not_evaluated: u64,
 }

@@ -145,6 +145,7 @@ fn status_class(s: Status) -> &'static str {
         Status::Fail => "fail",
         Status::Info => "info",
         Status::NotEvaluated => "not-evaluated",
+        Status::Differs => "differs",
     }
 }
 
@@ -231,7 +232,7 @@ fn claim_value(c: &Claim, href: Option<String>) -> Value {
     context! {
         id => c.id, source => c.source, statement => c.statement, check => c.check,
         status => c.status.as_str(), status_class => status_class(c.status), detail => c.detail.clone(),
-        href => href,
+        reason => c.reason, href => href,
     }
 }
 
@@ -282,6 +283,7 @@ pub fn index(
             thumb => thumb,
             claims_pass => count(Status::Pass),
             claims_fail => count(Status::Fail),
+            claims_differ => count(Status::Differs),
             claims_other => count(Status::Info) + count(Status::NotEvaluated),
         };
         let g = group_of(m);
@@ -348,6 +350,7 @@ pub fn index(
                 claims => claims,
                 claims_pass => count(Status::Pass),
                 claims_fail => count(Status::Fail),
+                claims_differ => count(Status::Differs),
                 claims_other => count(Status::Info) + count(Status::NotEvaluated),
                 total_cases => run.case_count(),
                 total_ok => run.case_count() - run.error_count(),
