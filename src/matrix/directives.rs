@@ -16,6 +16,29 @@
 //! `xrange=LOW..HIGH`, `yrange=LOW..HIGH`, `xlabel=…`, `ylabel=…`, `xmark=X[,X…]`, `unit=COL:UNIT[,COL:UNIT…]` (chart
 //! these columns in another unit, e.g. `unit=altitude:ft`)
 //! (dashed vertical reference lines). The first option without `=` is the chart title.
+//!
+//! Sampled matrices (see [`super::distribution`]):
+//!
+//! ```text
+//! # samples: 10000                      ← samples per row with distribution cells
+//! # seed: 42                            ← default DEFAULT_SEED
+//! # sampling: lhs                       ← random (default) or lhs (Latin hypercube)
+//! # design: E_max:p99865                ← show this percentile of an output as the design value
+//! ```
+
+use super::distribution::Sampling;
+
+/// A `# design: OUTPUT:pXX` directive: the percentile of an output a design
+/// is set to (`p99865` = 99.865 %, the one-sided 3σ level).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignSpec {
+    pub output: String,
+    /// The percentile as written, e.g. `p99865`.
+    pub label: String,
+    /// The probability, e.g. 0.99865.
+    pub probability: f64,
+    pub line: u64,
+}
 
 /// A chart requested by a `# chart:` line.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -54,6 +77,12 @@ pub struct Directives {
     pub includes: Vec<String>,
     /// Columns of the HTML results table (`# columns: n, tf_T, M`).
     pub columns: Option<Vec<String>>,
+    /// `# samples: N`.
+    pub samples: Option<usize>,
+    /// `# seed: S`.
+    pub seed: Option<u64>,
+    pub sampling: Sampling,
+    pub design: Vec<DesignSpec>,
 }
 
 /// Built-in page fragments a matrix may `# include:`.
@@ -89,9 +118,55 @@ pub fn parse_line(d: &mut Directives, text: &str, line: u64) -> Result<bool, Str
         }
         "chart" => d.charts.push(parse_chart(value, line)?),
         "columns" => d.columns = Some(list(value)),
+        "samples" => {
+            d.samples = Some(
+                value
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&n| n > 0)
+                    .ok_or_else(|| format!("samples `{value}`: expected a whole number ≥ 1, e.g. `# samples: 1000`"))?,
+            );
+        }
+        "seed" => {
+            d.seed = Some(value.parse::<u64>().map_err(|_| {
+                format!("seed `{value}`: expected a whole number from 0 to 18446744073709551615")
+            })?);
+        }
+        "sampling" => {
+            d.sampling = match value.to_ascii_lowercase().as_str() {
+                "random" => Sampling::Random,
+                "lhs" => Sampling::Lhs,
+                _ => return Err(format!("sampling `{value}`: expected random or lhs")),
+            }
+        }
+        "design" => d.design.push(parse_design(value, line)?),
         _ => return Ok(false),
     }
     Ok(true)
+}
+
+/// `OUTPUT:pXX`, the digits after `p` read as a percentage with the decimal
+/// point after the second digit (`p05` = 5 %, `p99865` = 99.865 %).
+fn parse_design(value: &str, line: u64) -> Result<DesignSpec, String> {
+    let bad = || {
+        format!("design `{value}`: expected OUTPUT:pXX, e.g. `E_max:p99865` (99.865 %) or `q_peak:p99`")
+    };
+    let (output, label) = value.split_once(':').ok_or_else(bad)?;
+    let (output, label) = (output.trim(), label.trim());
+    let digits = label.strip_prefix('p').ok_or_else(bad)?;
+    if output.is_empty() || digits.len() < 2 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(bad());
+    }
+    let probability = format!("0.{digits}").parse::<f64>().map_err(|_| bad())?;
+    if !(probability > 0.0 && probability < 1.0) {
+        return Err(bad());
+    }
+    Ok(DesignSpec {
+        output: output.to_string(),
+        label: label.to_string(),
+        probability,
+        line,
+    })
 }
 
 fn list(v: &str) -> Vec<String> {
@@ -217,5 +292,19 @@ mod tests {
         assert!(parse_line(&mut d, " chart: t | x=a | y=b | xmark=high", 1).is_err());
         assert!(parse_line(&mut d, " chart: t | x=a | y=b | xmark=80000, 1e5", 1).unwrap());
         assert_eq!(d.charts.last().unwrap().x_marks, vec![80000.0, 1e5]);
+    }
+
+    #[test]
+    fn sampling_directives() {
+        let mut d = Directives::default();
+        for line in ["samples: 100", "seed: 7", "sampling: LHS", "design: E_max:p99865", "design: q:p05"] {
+            assert!(parse_line(&mut d, line, 1).unwrap(), "{line}");
+        }
+        assert_eq!((d.samples, d.seed, d.sampling), (Some(100), Some(7), Sampling::Lhs));
+        assert_eq!(d.design[0].probability, 0.99865);
+        assert_eq!(d.design[1].probability, 0.05);
+        for bad in ["samples: 0", "samples: -3", "samples: 1e3", "seed: x", "sampling: sobol", "design: E_max", "design: E_max:99", "design: E_max:p9", "design: :p99", "design: E:p00"] {
+            assert!(parse_line(&mut d, bad, 1).is_err(), "{bad}");
+        }
     }
 }

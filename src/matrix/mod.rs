@@ -16,6 +16,10 @@
 //!   sweeps; the last swept column varies fastest. Expanded case ids are
 //!   `ID.i.j…` with one 1-based, zero-padded index per swept column (in column
 //!   order), e.g. `fig2.1.017`.
+//! * Distribution cells ([`distribution`]) with `# samples: N` expand a row
+//!   to N seeded samples, crossed with its sweeps (sweeps outermost): ids
+//!   `ID[.i.j…].s00001` … The samples are the same at every sweep point of
+//!   the row (common random numbers), so sweep points compare like for like.
 //! * Rows starting with `#` after the header are comments; rows whose cells are
 //!   all empty (spreadsheet leftovers) are skipped.
 //!
@@ -24,6 +28,7 @@
 //! [`Case::error`], the run goes on).
 
 pub mod directives;
+pub mod distribution;
 pub mod error;
 pub mod sweep;
 
@@ -78,6 +83,22 @@ pub struct Case {
     pub error: Option<String>,
 }
 
+/// The samples of one row at one sweep point: consecutive cases
+/// `first..first + count` of the matrix, which the statistics summarise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleGroup {
+    /// The case id without the sample suffix, e.g. `fig3.2`.
+    pub row: String,
+    /// 1-based line of the row.
+    pub line: u64,
+    /// Index into [`Matrix::solvers`].
+    pub solver: usize,
+    pub first: usize,
+    pub count: usize,
+    /// The dispersed parameters (indices into the solver's parameters).
+    pub inputs: Vec<usize>,
+}
+
 /// A parsed matrix file.
 #[derive(Debug)]
 pub struct Matrix {
@@ -93,6 +114,9 @@ pub struct Matrix {
     /// Input columns of the results table (union over `solvers`).
     pub columns: Vec<InputColumn>,
     pub cases: Vec<Case>,
+    /// Rows with distribution cells, one group per sweep point (empty for
+    /// matrices without samples).
+    pub sample_groups: Vec<SampleGroup>,
 }
 
 impl Matrix {
@@ -149,6 +173,7 @@ pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileE
         bindings: Vec::new(),
         header: Vec::new(),
         cases: Vec::new(),
+        sample_groups: Vec::new(),
         ids: HashMap::new(),
         id_collisions: Vec::new(),
         given: Vec::new(),
@@ -161,6 +186,7 @@ pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileE
         || -> Result<Vec<InputColumn>, FileError> {
             parser.directives()?;
             parser.rows()?;
+            parser.check_sampling()?;
             parser.columns()
         },
     );
@@ -174,6 +200,7 @@ pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileE
         solvers: parser.solvers,
         columns,
         cases: parser.cases,
+        sample_groups: parser.sample_groups,
     })
 }
 
@@ -217,6 +244,13 @@ fn decode<'a>(path: &Path, bytes: &'a [u8]) -> Result<&'a str, FileError> {
 /// A swept parameter of a row: its index, its values and each value's case error.
 type SweptColumn = (usize, Vec<Option<Value>>, Vec<Option<String>>);
 
+/// A dispersed parameter of a row: its index, its samples and each sample's case error.
+struct DispersedColumn {
+    index: usize,
+    values: Vec<Option<Value>>,
+    errors: Vec<Option<String>>,
+}
+
 /// How one header column maps onto one solver's parameters.
 #[derive(Debug, Clone, Copy)]
 enum Binding {
@@ -247,6 +281,7 @@ struct Parser<'a> {
     bindings: Vec<Vec<Binding>>,
     header: Vec<HeaderColumn>,
     cases: Vec<Case>,
+    sample_groups: Vec<SampleGroup>,
     /// Duplicate detection without copying ids: FNV-1a hash of an id → the
     /// first case with that hash; cases whose hash collides with a different
     /// id are kept in `id_collisions`.
@@ -410,6 +445,19 @@ impl<'a> Parser<'a> {
             let n = i as u64 + 1;
             if let Err(msg) = directives::parse_line(&mut self.directives, rest, n) {
                 return Err(self.line_error(n, format!("bad directive: {msg}")));
+            }
+            if let Some(samples) = self.directives.samples
+                && samples > self.limits.max_cases
+            {
+                return Err(self
+                    .line_error(
+                        n,
+                        format!(
+                            "bad directive: {samples} samples is over the limit of {} cases",
+                            self.limits.max_cases
+                        ),
+                    )
+                    .help("use fewer samples or split the matrix"));
             }
         }
         Ok(())
@@ -687,6 +735,7 @@ impl<'a> Parser<'a> {
         given.resize(specs.len(), false);
         let mut error: Option<String> = None;
         let mut sweeps: Vec<SweptColumn> = Vec::new();
+        let mut dispersed: Vec<DispersedColumn> = Vec::new();
         for (col, binding) in self.bindings[s].iter().enumerate() {
             let cell = record[col].trim();
             match *binding {
@@ -716,7 +765,9 @@ impl<'a> Parser<'a> {
                     }
                     given[index] = true;
                     let spec = &specs[index];
-                    if sweep::is_sweep(cell) {
+                    if distribution::is_distribution(cell) {
+                        dispersed.push(self.dispersed(cell, id, spec, index, conversion, line, col)?);
+                    } else if sweep::is_sweep(cell) {
                         let items = sweep::expand(cell, self.limits.max_cases).map_err(|e| {
                             self.cell_error(
                                 line,
@@ -765,45 +816,79 @@ impl<'a> Parser<'a> {
             }
         }
         self.given = given;
-        if sweeps.is_empty() {
+        if sweeps.is_empty() && dispersed.is_empty() {
             self.push_case(id.to_string(), line, s, values, error, r)?;
             return Ok(());
         }
+        let samples = if dispersed.is_empty() {
+            1
+        } else {
+            self.directives.samples.unwrap_or(1)
+        };
         let total = sweeps
             .iter()
-            .try_fold(1usize, |acc, (_, v, _)| acc.checked_mul(v.len()))
+            .try_fold(samples, |acc, (_, v, _)| acc.checked_mul(v.len()))
             .filter(|&t| self.cases.len().saturating_add(t) <= self.limits.max_cases);
         let Some(total) = total else {
             return Err(self
                 .line_error(
                     line,
                     format!(
-                        "the sweeps of this row expand to more than {} cases",
+                        "the sweeps and samples of this row expand to more than {} cases",
                         self.limits.max_cases
                     ),
                 )
-                .help("reduce the sweep counts or split the row"));
+                .help("reduce the sweep counts or samples, or split the row"));
         };
+        let points = total / samples;
         let widths: Vec<usize> = sweeps
             .iter()
             .map(|(_, v, _)| v.len().to_string().len())
             .collect();
+        let sample_width = samples.to_string().len().max(5);
         let mut idx = vec![0usize; sweeps.len()];
-        let mut case_id = String::with_capacity(id.len() + 16);
-        for _ in 0..total {
+        let mut point_id = String::with_capacity(id.len() + 16);
+        let mut case_id = String::with_capacity(id.len() + 24);
+        for _ in 0..points {
             let mut vals = values.clone();
             let mut err = error.clone();
-            case_id.clear();
-            case_id.push_str(id);
+            point_id.clear();
+            point_id.push_str(id);
             for (k, (param, options, errs)) in sweeps.iter().enumerate() {
                 vals[*param] = options[idx[k]];
                 if err.is_none() {
                     err.clone_from(&errs[idx[k]]);
                 }
                 use std::fmt::Write;
-                let _ = write!(case_id, ".{:0w$}", idx[k] + 1, w = widths[k]);
+                let _ = write!(point_id, ".{:0w$}", idx[k] + 1, w = widths[k]);
             }
-            self.push_case(case_id.clone(), line, s, vals, err, r)?;
+            if dispersed.is_empty() {
+                self.push_case(point_id.clone(), line, s, vals, err, r)?;
+            } else {
+                self.sample_groups.push(SampleGroup {
+                    row: point_id.clone(),
+                    line,
+                    solver: s,
+                    first: self.cases.len(),
+                    count: samples,
+                    inputs: dispersed.iter().map(|d| d.index).collect(),
+                });
+                for j in 0..samples {
+                    let mut sample = vals.clone();
+                    let mut sample_err = err.clone();
+                    for d in &dispersed {
+                        sample[d.index] = d.values[j];
+                        if sample_err.is_none() {
+                            sample_err.clone_from(&d.errors[j]);
+                        }
+                    }
+                    case_id.clear();
+                    case_id.push_str(&point_id);
+                    use std::fmt::Write;
+                    let _ = write!(case_id, ".s{:0w$}", j + 1, w = sample_width);
+                    self.push_case(case_id.clone(), line, s, sample, sample_err, r)?;
+                }
+            }
             for k in (0..idx.len()).rev() {
                 idx[k] += 1;
                 if idx[k] < sweeps[k].1.len() {
@@ -811,6 +896,92 @@ impl<'a> Parser<'a> {
                 }
                 idx[k] = 0;
             }
+        }
+        Ok(())
+    }
+
+    /// Read a distribution cell and draw its samples (typed and converted to SI;
+    /// a sample outside the parameter's range is that case's error).
+    #[allow(clippy::too_many_arguments)]
+    fn dispersed(
+        &self,
+        cell: &str,
+        row: &str,
+        spec: &ParamSpec,
+        index: usize,
+        conversion: Conversion,
+        line: u64,
+        col: usize,
+    ) -> Result<DispersedColumn, FileError> {
+        if !matches!(spec.kind, ParamKind::Number(_)) {
+            return Err(self
+                .cell_error(
+                    line,
+                    col,
+                    format!("`{}` is not a real-valued parameter and cannot be dispersed", spec.name),
+                )
+                .help("distributions apply to real-valued parameters; list the values as a sweep instead, e.g. `1;2;3`"));
+        }
+        let dist = distribution::parse(cell).map_err(|e| {
+            self.cell_error(
+                line,
+                col,
+                format!("bad distribution {}: {}", error::quote(cell), e.message),
+            )
+            .help(e.help)
+        })?;
+        let Some(n) = self.directives.samples else {
+            return Err(self
+                .cell_error(
+                    line,
+                    col,
+                    format!("distribution {} but no `# samples:` directive", error::quote(cell)),
+                )
+                .help("add a line `# samples: N` (e.g. `# samples: 1000`) above the header; `# seed: S` and `# sampling: random|lhs` are optional"));
+        };
+        let seed = self.directives.seed.unwrap_or(distribution::DEFAULT_SEED);
+        let raw = distribution::samples(&dist, seed, row, spec.name, n, self.directives.sampling);
+        let mut values = Vec::with_capacity(n);
+        let mut errors = Vec::with_capacity(n);
+        for x in raw {
+            let (v, e) = self.typed(&sweep::Item::Number(x), spec, conversion, line, col)?;
+            values.push(v);
+            errors.push(e);
+        }
+        Ok(DispersedColumn {
+            index,
+            values,
+            errors,
+        })
+    }
+
+    /// Checks once all rows are read: `# design:` names an output of a solver
+    /// of this matrix; `# samples:` without distribution cells is a warning.
+    fn check_sampling(&mut self) -> Result<(), FileError> {
+        for d in &self.directives.design {
+            let known = self
+                .solvers
+                .iter()
+                .any(|s| s.outputs().iter().any(|o| o.name == d.output));
+            if !known {
+                let outputs: Vec<&str> = self
+                    .solvers
+                    .iter()
+                    .flat_map(|s| s.outputs().iter().map(|o| o.name))
+                    .collect();
+                return Err(self
+                    .line_error(
+                        d.line,
+                        format!("bad directive: design output `{}` is not an output of this matrix", d.output),
+                    )
+                    .help(format!("outputs: {}", outputs.join(", "))));
+            }
+        }
+        if self.directives.samples.is_some() && self.sample_groups.is_empty() {
+            self.warnings.push(
+                "`# samples:` is given but no cell holds a distribution (e.g. `normal:MEAN:SD`)"
+                    .into(),
+            );
         }
         Ok(())
     }

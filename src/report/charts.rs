@@ -601,6 +601,7 @@ mod tests {
                 solvers: vec![&HistorySolver],
                 columns: vec![],
                 cases: vec![case("low"), case("high"), case("bad")],
+                sample_groups: vec![],
             },
             outputs: vec![],
             outcomes: vec![Ok(outcome(1.0)), Ok(outcome(2.0)), Err("failed".into())],
