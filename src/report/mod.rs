@@ -9,6 +9,7 @@ pub mod charts;
 pub mod escape;
 pub mod pages;
 pub mod results;
+pub mod stats;
 pub mod table;
 pub mod xlsx;
 
