@@ -251,7 +251,14 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 None => series.push((key, vec![(p.alpha_deg, p.z_peak)])),
             }
         }
-        series.retain(|(_, v)| v.len() >= 3);
+        // A trend needs at least three distinct α (a dispersion at one α has
+        // many cases but no α steps).
+        series.retain(|(_, v)| {
+            let mut a: Vec<f64> = v.iter().map(|p| p.0).collect();
+            a.sort_by(f64::total_cmp);
+            a.dedup();
+            a.len() >= 3
+        });
         if series.is_empty() {
             claims.push(not_evaluated(id, st, ck));
         } else {

@@ -6,6 +6,8 @@
 
 pub mod artifacts;
 pub mod charts;
+pub mod dispersion;
+pub mod dispersion_charts;
 pub mod escape;
 pub mod pages;
 pub mod results;
@@ -98,9 +100,11 @@ fn write_page(
     env: &minijinja::Environment<'_>,
     run: &Run,
     r: &crate::batch::MatrixResults,
+    groups: &[dispersion::GroupStats],
     sub: &Path,
     generated: Option<&str>,
 ) -> Result<(), ReportError> {
+    let section = dispersion_charts::write_section(r, groups, sub)?;
     let mut refs = Vec::new();
     let mut chart_errors = Vec::new();
     for (k, spec) in r.matrix.directives.charts.iter().enumerate() {
@@ -123,7 +127,7 @@ fn write_page(
             Err(e) => chart_errors.push(format!("chart on line {}: {e}", spec.line)),
         }
     }
-    let page = pages::matrix_page(env, run, r, &refs, &chart_errors, generated)
+    let page = pages::matrix_page(env, run, r, &refs, &chart_errors, section, generated)
         .map_err(ReportError::Template)?;
     write_file(&sub.join("index.html"), page.as_bytes())
 }
@@ -282,6 +286,7 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
         fs::create_dir(&sub).map_err(io_err(&sub))?;
         // The data files and the page are independent: write them on
         // separate cores (formatting a million rows of floats dominates).
+        let groups = dispersion::analyse(r);
         let ((csv, json), page) = rayon::join(
             || {
                 rayon::join(
@@ -289,11 +294,19 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
                     || write_with(&sub.join("results.json"), |w| results::write_json(r, w)),
                 )
             },
-            || write_page(&env, run, r, &sub, generated),
+            || write_page(&env, run, r, &groups, &sub, generated),
         );
         csv?;
         json?;
         page?;
+        if !groups.is_empty() {
+            write_with(&sub.join("stats.csv"), |w| {
+                dispersion::write_stats_csv(&groups, w)
+            })?;
+            write_with(&sub.join("sensitivity.csv"), |w| {
+                dispersion::write_sensitivity_csv(&groups, w)
+            })?;
+        }
     }
     let index = pages::index(&env, run, generated).map_err(ReportError::Template)?;
     write_file(&dir.join("index.html"), index.as_bytes())?;

@@ -48,6 +48,10 @@ const BUILTIN: &[(&str, &str)] = &[
         "includes/heating-fig2.html",
         include_str!("../../templates/includes/heating-fig2.html"),
     ),
+    (
+        "includes/dispersion.html",
+        include_str!("../../templates/includes/dispersion.html"),
+    ),
 ];
 
 /// The template environment: built-ins, each replaced by `DIR/NAME` when a
@@ -290,6 +294,7 @@ pub fn matrix_page(
     r: &MatrixResults,
     charts: &[ChartRef],
     chart_errors: &[String],
+    dispersion: Option<Value>,
     generated: Option<&str>,
 ) -> Result<String, String> {
     let cols = table::columns(r);
@@ -361,6 +366,7 @@ pub fn matrix_page(
                 solvers => solvers,
                 charts => charts,
                 chart_errors => chart_errors.to_vec(),
+                dispersion => dispersion,
                 inputs_summary => inputs_summary,
                 errors => errors,
                 errors_truncated => failed.len().saturating_sub(MAX_ERROR_ROWS),

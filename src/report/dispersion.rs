@@ -1,0 +1,276 @@
+//! The statistics of a sampled matrix: per sampled row (at each sweep point)
+//! and output, the moments, percentiles and their confidence intervals
+//! (`stats.csv`), and the rank sensitivity of each output to each dispersed
+//! input (`sensitivity.csv`). Computed from the results alone, so a merged
+//! sharded run gives the same files as one run.
+
+use super::stats;
+use crate::batch::MatrixResults;
+use crate::solver::Value;
+use std::io::{self, Write};
+
+/// The percentiles of `stats.csv`, as (column, probability).
+pub const PERCENTILES: [(&str, f64); 6] = [
+    ("p01", 0.01),
+    ("p05", 0.05),
+    ("p50", 0.50),
+    ("p95", 0.95),
+    ("p99", 0.99),
+    ("p99865", 0.99865),
+];
+
+/// The percentiles given a confidence interval in `stats.csv`.
+pub const CI_PERCENTILES: [(&str, f64); 2] = [("p99", 0.99), ("p99865", 0.99865)];
+
+/// One output of one sampled row.
+#[derive(Debug, Clone)]
+pub struct OutputStats {
+    pub output: &'static str,
+    /// The output's reporting unit (SI, or the unit a solver declares for an
+    /// output in a Note's own unit), as in results.csv.
+    pub unit: &'static str,
+    /// Successful samples with a value.
+    pub n: usize,
+    /// Samples whose case failed.
+    pub n_failed: usize,
+    pub mean: f64,
+    pub sd: f64,
+    pub min: f64,
+    pub max: f64,
+    /// Aligned with [`PERCENTILES`].
+    pub percentiles: [f64; 6],
+    /// Aligned with [`CI_PERCENTILES`]: (lower, upper) bounds.
+    pub ci: [(Option<f64>, Option<f64>); 2],
+    /// The values, ascending (for charts and design percentiles).
+    pub sorted: Vec<f64>,
+}
+
+/// The rank sensitivity of one output to one dispersed input.
+#[derive(Debug, Clone)]
+pub struct Sensitivity {
+    pub output: &'static str,
+    pub input: &'static str,
+    pub spearman: Option<f64>,
+    pub prcc: Option<f64>,
+}
+
+/// The statistics of one sampled row at one sweep point.
+#[derive(Debug, Clone)]
+pub struct GroupStats {
+    pub row: String,
+    pub line: u64,
+    pub outputs: Vec<OutputStats>,
+    /// Output-major, inputs in column order.
+    pub sensitivity: Vec<Sensitivity>,
+}
+
+/// The statistics of every sampled row of a matrix (empty when none).
+pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
+    r.matrix
+        .sample_groups
+        .iter()
+        .map(|g| {
+            let solver = r.matrix.solvers[g.solver];
+            let cases = g.first..g.first + g.count;
+            let n_failed = cases.clone().filter(|&i| r.outcomes[i].is_err()).count();
+            let specs = solver.params();
+            let mut outputs = Vec::new();
+            let mut sensitivity = Vec::new();
+            for (k, o) in solver.outputs().iter().enumerate() {
+                // Values in the output's reporting unit, as in results.csv
+                // (converting each value first keeps an affine unit's SD an interval).
+                let unit = r
+                    .outputs
+                    .iter()
+                    .find(|c| c.name == o.name)
+                    .map_or(crate::units::Conversion::IDENTITY, |c| c.conversion);
+                // Inputs and output of the samples that have this output.
+                let mut y = Vec::with_capacity(g.count);
+                let mut x: Vec<Vec<f64>> = vec![Vec::with_capacity(g.count); g.inputs.len()];
+                for i in cases.clone() {
+                    let Ok(out) = &r.outcomes[i] else { continue };
+                    let Some(v) = out.values.get(k).copied().flatten() else {
+                        continue;
+                    };
+                    y.push(unit.from_si(v));
+                    for (col, &p) in x.iter_mut().zip(&g.inputs) {
+                        col.push(match r.matrix.cases[i].values[p] {
+                            Some(Value::Number(v)) => v,
+                            _ => f64::NAN,
+                        });
+                    }
+                }
+                let ins: Vec<&[f64]> = x.iter().map(Vec::as_slice).collect();
+                let partial = stats::prcc(&ins, &y);
+                for ((col, &p), prcc) in x.iter().zip(&g.inputs).zip(partial) {
+                    sensitivity.push(Sensitivity {
+                        output: o.name,
+                        input: specs[p].name,
+                        spearman: stats::spearman(col, &y),
+                        prcc,
+                    });
+                }
+                let mut sorted = y;
+                sorted.sort_by(f64::total_cmp);
+                let (mean, sd) = stats::mean_sd(&sorted);
+                let percentiles = PERCENTILES.map(|(_, p)| stats::percentile(&sorted, p));
+                let ci = CI_PERCENTILES.map(|(_, p)| stats::quantile_ci(&sorted, p));
+                outputs.push(OutputStats {
+                    output: o.name,
+                    unit: o.unit,
+                    n: sorted.len(),
+                    n_failed,
+                    mean,
+                    sd,
+                    min: sorted.first().copied().unwrap_or(f64::NAN),
+                    max: sorted.last().copied().unwrap_or(f64::NAN),
+                    percentiles,
+                    ci,
+                    sorted,
+                });
+            }
+            GroupStats {
+                row: g.row.clone(),
+                line: g.line,
+                outputs,
+                sensitivity,
+            }
+        })
+        .collect()
+}
+
+/// Shortest round-trip text (ryu), as in results.csv; empty for NaN/None.
+fn num(buf: &mut ryu::Buffer, v: Option<f64>) -> String {
+    match v {
+        Some(v) if v.is_finite() => buf.format_finite(if v == 0.0 { 0.0 } else { v }).to_string(),
+        _ => String::new(),
+    }
+}
+
+/// The header of `stats.csv`.
+pub fn stats_header() -> Vec<String> {
+    let mut h: Vec<String> = ["row", "output", "unit", "n", "n_failed", "mean", "sd", "min"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    h.extend(PERCENTILES.iter().map(|(c, _)| c.to_string()));
+    h.push("max".into());
+    for (c, _) in CI_PERCENTILES {
+        h.push(format!("{c}_ci_lo"));
+        h.push(format!("{c}_ci_hi"));
+    }
+    h
+}
+
+/// Write `stats.csv`: one row per (sampled row, output), SI units.
+pub fn write_stats_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
+    let mut csv = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::CRLF)
+        .from_writer(w);
+    csv.write_record(stats_header())?;
+    let mut b = ryu::Buffer::new();
+    for g in groups {
+        for o in &g.outputs {
+            let some = |v: f64| (o.n > 0).then_some(v);
+            let mut rec = vec![
+                g.row.clone(),
+                o.output.to_string(),
+                o.unit.to_string(),
+                o.n.to_string(),
+                o.n_failed.to_string(),
+                num(&mut b, some(o.mean)),
+                num(&mut b, some(o.sd)),
+                num(&mut b, some(o.min)),
+            ];
+            rec.extend(o.percentiles.iter().map(|&p| num(&mut b, some(p))));
+            rec.push(num(&mut b, some(o.max)));
+            for (lo, hi) in o.ci {
+                rec.push(num(&mut b, lo));
+                rec.push(num(&mut b, hi));
+            }
+            csv.write_record(&rec)?;
+        }
+    }
+    csv.flush()
+}
+
+/// Write `sensitivity.csv`: `row, output, input, spearman, prcc`.
+pub fn write_sensitivity_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
+    let mut csv = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::CRLF)
+        .from_writer(w);
+    csv.write_record(["row", "output", "input", "spearman", "prcc"])?;
+    let mut b = ryu::Buffer::new();
+    for g in groups {
+        for s in &g.sensitivity {
+            csv.write_record([
+                g.row.clone(),
+                s.output.to_string(),
+                s.input.to_string(),
+                num(&mut b, s.spearman),
+                num(&mut b, s.prcc),
+            ])?;
+        }
+    }
+    csv.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(body: &str) -> MatrixResults {
+        let m = crate::matrix::parse(
+            std::path::Path::new("d.csv"),
+            body.as_bytes(),
+            &Default::default(),
+        )
+        .unwrap();
+        crate::batch::solve(m, &|_| {})
+    }
+
+    #[test]
+    fn linear_dispersion_statistics_and_sensitivity() {
+        // tf_T drives M monotonically down (Eq. 2; M ≈ 1 + nT/(2π t_f)), so
+        // Spearman(tf_T, M) = −1 exactly at fixed n.
+        let r = run("# samples: 400\n# seed: 5\ncase,solver,n,tf_T\nd,parachute.linear,2;3,uniform:0.2:2\n");
+        let g = analyse(&r);
+        assert_eq!(g.len(), 2);
+        assert_eq!((g[0].row.as_str(), g[1].row.as_str()), ("d.1", "d.2"));
+        let m = g[0].outputs.iter().find(|o| o.output == "M").unwrap();
+        assert_eq!((m.n, m.n_failed), (400, 0));
+        assert!(m.min <= m.percentiles[0] && m.percentiles[5] <= m.max);
+        let s = g[0]
+            .sensitivity
+            .iter()
+            .find(|s| s.output == "M" && s.input == "tf_T")
+            .unwrap();
+        assert!((s.spearman.unwrap() + 1.0).abs() < 1e-12, "{s:?}");
+        let mut out = Vec::new();
+        write_stats_csv(&g, &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let header = text.lines().next().unwrap();
+        assert_eq!(
+            header,
+            "row,output,unit,n,n_failed,mean,sd,min,p01,p05,p50,p95,p99,p99865,max,p99_ci_lo,p99_ci_hi,p99865_ci_lo,p99865_ci_hi"
+        );
+        // n = 400 is too few for an upper bound on p99.865 (needs ≥ 2730).
+        let row = text.lines().find(|l| l.starts_with("d.1,M,")).unwrap();
+        assert!(row.ends_with(','), "{row}");
+        // The same samples at both sweep points (common random numbers).
+        let tf = |i: usize| r.value(i, "tf_T").unwrap();
+        assert_eq!(tf(0), tf(400));
+    }
+
+    #[test]
+    fn out_of_range_samples_are_case_errors() {
+        // n ≤ 10 for parachute.linear? (Its range applies to the sample.)
+        let r = run("# samples: 200\ncase,solver,n,tf_T\nd,parachute.linear,normal:1:1,1\n");
+        let g = analyse(&r);
+        let m = g[0].outputs.iter().find(|o| o.output == "M").unwrap();
+        assert!(m.n_failed > 0 && m.n + m.n_failed == 200, "{} {}", m.n, m.n_failed);
+        let i = r.outcomes.iter().position(|o| o.is_err()).unwrap();
+        assert!(r.outcomes[i].as_ref().unwrap_err().contains("out of range"));
+        assert_eq!(r.matrix.cases[i].id.len(), "d.s00001".len());
+    }
+}
