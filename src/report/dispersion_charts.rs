@@ -15,8 +15,8 @@ use super::{ReportError, stats, write_file};
 use crate::batch::MatrixResults;
 use crate::matrix::distribution::Sampling;
 use minijinja::{Value, context};
-use plotters::coord::ranged1d::SegmentValue;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 const WIDTH: u32 = 820;
@@ -188,44 +188,51 @@ fn tornado(title: &str, bars: &[(&str, Option<f64>, Option<f64>)]) -> Result<Str
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(110)
-            .build_cartesian_2d(-1.0..1.0, (0..k).into_segmented())
+            .build_cartesian_2d(-1.0..1.0, 0.0..k.max(1) as f64)
             .map_err(svg_err)?;
-        let names: Vec<&str> = order.iter().map(|&i| bars[i].0).collect();
         chart
             .configure_mesh()
             .x_desc("rank correlation with the output")
             .x_label_formatter(&|v| fmt_sig(*v))
-            .y_label_formatter(&|v| match v {
-                SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
-                    names.get(*i).map(|s| s.to_string()).unwrap_or_default()
-                }
-                SegmentValue::Last => String::new(),
-            })
-            .y_labels(k.max(1))
+            .y_labels(0)
             .disable_y_mesh()
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(svg_err)?;
-        let segment = |i: usize| (SegmentValue::Exact(i), SegmentValue::Exact(i + 1));
+        let label_font = TextStyle::from(("sans-serif", 13).into_font())
+            .pos(Pos::new(HPos::Right, VPos::Center));
+        // Slot 0 at the bottom: the largest |PRCC| is drawn last, on top.
         for (slot, &i) in order.iter().enumerate() {
-            let (a, b) = segment(slot);
-            let (_, sp, pr) = bars[i];
+            let y = slot as f64;
+            let (name, sp, pr) = bars[i];
             if let Some(v) = pr {
-                let mut r = Rectangle::new([(0.0, a.clone()), (v, b.clone())], BAR.filled());
-                r.set_margin(6, 24, 0, 0);
-                chart.draw_series(std::iter::once(r)).map_err(svg_err)?;
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(0.0, y + 0.52), (v, y + 0.86)],
+                        BAR.filled(),
+                    )))
+                    .map_err(svg_err)?;
             }
             if let Some(v) = sp {
-                let mut r = Rectangle::new([(0.0, a), (v, b)], BAR_2.mix(0.8).filled());
-                r.set_margin(24, 6, 0, 0);
-                chart.draw_series(std::iter::once(r)).map_err(svg_err)?;
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(0.0, y + 0.14), (v, y + 0.48)],
+                        BAR_2.mix(0.8).filled(),
+                    )))
+                    .map_err(svg_err)?;
             }
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((-1.0, y + 0.5))
+                        + Text::new(name.to_string(), (-8, 0), label_font.clone()),
+                ))
+                .map_err(svg_err)?;
         }
         // Legend (drawn by hand: the bars are not line series).
-        let (px, py) = (WIDTH as i32 - 230, 40);
+        let (px, py) = (WIDTH as i32 - 150, 6);
         let font = ("sans-serif", 13).into_font();
         for (j, (label, colour)) in [("PRCC", BAR), ("Spearman", BAR_2)].iter().enumerate() {
-            let y = py + 20 * j as i32;
+            let y = py + 16 * j as i32;
             root.draw(&Rectangle::new([(px, y), (px + 18, y + 12)], colour.filled()))
                 .map_err(svg_err)?;
             root.draw(&Text::new(*label, (px + 24, y), font.clone()))
@@ -291,14 +298,16 @@ pub fn write_section(
         let mut figures = Vec::new();
         for o in &group.outputs {
             let (unit, conv) = shown(o);
-            if o.n > 0 {
+            if !charted(o.output) {
+                // Listed in stats.csv only.
+            } else if o.n > 0 {
                 table.push(context! {
                     row => group.row.clone(), output => o.output, unit => unit.clone(),
                     n => o.n, n_failed => o.n_failed,
                     mean => fmt_sig(conv(o.mean)), sd => fmt_sig(o.sd),
                     min => fmt_sig(conv(o.min)), max => fmt_sig(conv(o.max)),
                     percentiles => o.percentiles.iter().map(|&v| fmt_sig(conv(v))).collect::<Vec<_>>(),
-                    ci => o.ci.iter().map(|&(lo, hi)| format!("{} … {}", opt(lo, conv), opt(hi, conv))).collect::<Vec<_>>(),
+                    ci => o.ci.iter().map(|&(lo, hi)| format!("{}\u{a0}…\u{a0}{}", opt(lo, conv), opt(hi, conv))).collect::<Vec<_>>(),
                 });
             } else {
                 table.push(context! {
@@ -375,5 +384,6 @@ pub fn write_section(
         design => design,
         groups => chart_groups,
         errors => errors,
+        all_outputs => d.design.is_empty(),
     }))
 }
