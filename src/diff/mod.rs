@@ -9,6 +9,7 @@
 
 pub mod read;
 pub mod render;
+pub mod stats;
 
 use read::{MatrixData, ReportData, Value};
 use std::collections::HashMap;
@@ -135,6 +136,8 @@ pub struct MatrixDiff {
     pub status_changes: Vec<StatusChange>,
     pub input_changes: Vec<Change>,
     pub output_changes: Vec<Change>,
+    /// Statistics of sampled rows that differ (`stats.csv`).
+    pub stats_changes: Vec<Change>,
     /// Cases compared (present on both sides).
     pub compared: usize,
     /// Charts whose curves differ: (chart stem, old, new).
@@ -154,6 +157,7 @@ impl MatrixDiff {
             && self.status_changes.is_empty()
             && self.input_changes.is_empty()
             && self.output_changes.is_empty()
+            && self.stats_changes.is_empty()
     }
 
     /// Number of reported differences.
@@ -165,6 +169,7 @@ impl MatrixDiff {
             + self.status_changes.len()
             + self.input_changes.len()
             + self.output_changes.len()
+            + self.stats_changes.len()
     }
 }
 
@@ -311,6 +316,17 @@ pub fn compare_matrix(old: &MatrixData, new: &MatrixData, tol: &Tolerances) -> M
                     d.output_changes.push(change);
                 }
             }
+        }
+    }
+    match (&old.stats, &new.stats) {
+        (None, None) => {}
+        (a, b) => {
+            let empty = stats::StatsTable::default();
+            d.stats_changes = stats::compare(
+                a.as_ref().unwrap_or(&empty),
+                b.as_ref().unwrap_or(&empty),
+                tol,
+            );
         }
     }
     // Charts whose data differ (beyond the global tolerance) are kept for the

@@ -99,6 +99,8 @@ pub struct MatrixData {
     pub results: Results,
     /// `chart-K.json` files in K order: (file stem, data).
     pub charts: Vec<(String, crate::report::charts::ChartData)>,
+    /// `stats.csv`, for sampled matrices.
+    pub stats: Option<super::stats::StatsTable>,
 }
 
 /// A whole report folder.
@@ -210,11 +212,13 @@ pub fn read(root: &Path) -> Result<ReportData, ReadError> {
             }
             charts.push((format!("chart-{k}"), read_json(&cpath, "chart data file")?));
         }
+        let stats = super::stats::read(&dir)?;
         matrices.push(MatrixData {
             name: m.name,
             folder: m.folder,
             results,
             charts,
+            stats,
         });
     }
     Ok(ReportData {

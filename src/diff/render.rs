@@ -127,7 +127,11 @@ pub fn text(d: &Diff, colour: bool, limit: usize) -> String {
             );
         }
         more(&mut s, m.status_changes.len());
-        for (label, list) in [("input", &m.input_changes), ("output", &m.output_changes)] {
+        for (label, list) in [
+            ("input", &m.input_changes),
+            ("output", &m.output_changes),
+            ("statistic", &m.stats_changes),
+        ] {
             if list.is_empty() {
                 continue;
             }
@@ -252,6 +256,7 @@ pub fn markdown_limited(d: &Diff, limit: usize) -> String {
         for (title, list) in [
             ("Inputs changed", &m.input_changes),
             ("Outputs changed", &m.output_changes),
+            ("Statistics changed", &m.stats_changes),
         ] {
             if list.is_empty() {
                 continue;
@@ -318,6 +323,7 @@ pub fn json(d: &Diff) -> String {
                     "case": c.case, "old": c.old, "new": c.new, "message": c.message})).collect::<Vec<_>>(),
                 "input_changes": changes_json(&m.input_changes),
                 "output_changes": changes_json(&m.output_changes),
+                "stats_changes": changes_json(&m.stats_changes),
                 "charts_changed": m.charts.iter().map(|c| c.0.clone()).collect::<Vec<_>>(),
             })
         })
@@ -382,6 +388,7 @@ pub fn html(d: &Diff, dir: &Path) -> Result<(), String> {
             md => m_summary(m),
             inputs => rows(&m.input_changes),
             outputs => rows(&m.output_changes),
+            stats => rows(&m.stats_changes),
             charts => chart_files,
         });
     }
