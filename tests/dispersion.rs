@@ -89,7 +89,7 @@ fn bad_distributions_are_file_errors_with_positions() {
         ),
         (
             "# samples: 10\ncase,solver,method,alpha\na,heating.glide,normal:1:1,30\n".to_string(),
-            "bad.csv:3:15",
+            "bad.csv:3:17",
             "cannot be dispersed",
         ),
     ] {
