@@ -23,7 +23,9 @@ fn parse(text: &str) -> matrix::Matrix {
 fn dispersion(c: &mut Criterion) {
     let mut g = c.benchmark_group("dispersion");
     g.sample_size(10);
-    g.bench_function("two_body_10k_draw", |b| b.iter(|| parse(TWO_BODY).cases.len()));
+    g.bench_function("two_body_10k_draw", |b| {
+        b.iter(|| parse(TWO_BODY).cases.len())
+    });
     g.bench_function("two_body_10k_solve", |b| {
         b.iter_batched(
             || parse(TWO_BODY),

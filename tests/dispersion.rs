@@ -76,7 +76,11 @@ fn bad_distributions_are_file_errors_with_positions() {
             "bad.csv:2:22",
             "no `# samples:` directive",
         ),
-        ("# samples: 0\ncase,solver\n".to_string(), "bad.csv:1", "≥ 1"),
+        (
+            "# samples: 0\ncase,solver\n".to_string(),
+            "bad.csv:1",
+            "≥ 1",
+        ),
         (
             format!("# samples: 30000000\n{head}a,parachute.linear,2,1\n"),
             "bad.csv:1",

@@ -52,9 +52,7 @@ pub fn read(dir: &Path) -> Result<Option<StatsTable>, ReadError> {
                 Err(_) => Value::Text(c.to_string()),
             })
             .collect();
-        table
-            .rows
-            .push((format!("{}/{}", &rec[0], &rec[1]), cells));
+        table.rows.push((format!("{}/{}", &rec[0], &rec[1]), cells));
     }
     Ok(Some(table))
 }
@@ -141,7 +139,10 @@ mod tests {
         let tol = Tolerances::default();
         assert!(compare(&a, &a, &tol).is_empty());
         let c = compare(&a, &b, &tol);
-        let cols: Vec<(&str, &str)> = c.iter().map(|c| (c.case.as_str(), c.column.as_str())).collect();
+        let cols: Vec<(&str, &str)> = c
+            .iter()
+            .map(|c| (c.case.as_str(), c.column.as_str()))
+            .collect();
         // E's mean moved by 1e-13 relative (within 1e-9); F's n and mean changed.
         assert_eq!(cols, vec![("r/F", "stats:n"), ("r/F", "stats:mean")]);
         assert!(read(t.path()).unwrap().is_none());

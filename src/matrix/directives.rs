@@ -124,7 +124,11 @@ pub fn parse_line(d: &mut Directives, text: &str, line: u64) -> Result<bool, Str
                     .parse::<usize>()
                     .ok()
                     .filter(|&n| n > 0)
-                    .ok_or_else(|| format!("samples `{value}`: expected a whole number ≥ 1, e.g. `# samples: 1000`"))?,
+                    .ok_or_else(|| {
+                        format!(
+                            "samples `{value}`: expected a whole number ≥ 1, e.g. `# samples: 1000`"
+                        )
+                    })?,
             );
         }
         "seed" => {
@@ -149,7 +153,9 @@ pub fn parse_line(d: &mut Directives, text: &str, line: u64) -> Result<bool, Str
 /// point after the second digit (`p05` = 5 %, `p99865` = 99.865 %).
 fn parse_design(value: &str, line: u64) -> Result<DesignSpec, String> {
     let bad = || {
-        format!("design `{value}`: expected OUTPUT:pXX, e.g. `E_max:p99865` (99.865 %) or `q_peak:p99`")
+        format!(
+            "design `{value}`: expected OUTPUT:pXX, e.g. `E_max:p99865` (99.865 %) or `q_peak:p99`"
+        )
     };
     let (output, label) = value.split_once(':').ok_or_else(bad)?;
     let (output, label) = (output.trim(), label.trim());
@@ -297,13 +303,33 @@ mod tests {
     #[test]
     fn sampling_directives() {
         let mut d = Directives::default();
-        for line in ["samples: 100", "seed: 7", "sampling: LHS", "design: E_max:p99865", "design: q:p05"] {
+        for line in [
+            "samples: 100",
+            "seed: 7",
+            "sampling: LHS",
+            "design: E_max:p99865",
+            "design: q:p05",
+        ] {
             assert!(parse_line(&mut d, line, 1).unwrap(), "{line}");
         }
-        assert_eq!((d.samples, d.seed, d.sampling), (Some(100), Some(7), Sampling::Lhs));
+        assert_eq!(
+            (d.samples, d.seed, d.sampling),
+            (Some(100), Some(7), Sampling::Lhs)
+        );
         assert_eq!(d.design[0].probability, 0.99865);
         assert_eq!(d.design[1].probability, 0.05);
-        for bad in ["samples: 0", "samples: -3", "samples: 1e3", "seed: x", "sampling: sobol", "design: E_max", "design: E_max:99", "design: E_max:p9", "design: :p99", "design: E:p00"] {
+        for bad in [
+            "samples: 0",
+            "samples: -3",
+            "samples: 1e3",
+            "seed: x",
+            "sampling: sobol",
+            "design: E_max",
+            "design: E_max:99",
+            "design: E_max:p9",
+            "design: :p99",
+            "design: E:p00",
+        ] {
             assert!(parse_line(&mut d, bad, 1).is_err(), "{bad}");
         }
     }

@@ -44,11 +44,29 @@ use sha2::{Digest, Sha256};
 /// A distribution, its parameters in the column's unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Distribution {
-    Normal { mean: f64, sd: f64 },
-    Uniform { lo: f64, hi: f64 },
-    Triangular { lo: f64, mode: f64, hi: f64 },
-    LogNormal { median: f64, sigma_ln: f64 },
-    TruncNormal { mean: f64, sd: f64, lo: f64, hi: f64 },
+    Normal {
+        mean: f64,
+        sd: f64,
+    },
+    Uniform {
+        lo: f64,
+        hi: f64,
+    },
+    Triangular {
+        lo: f64,
+        mode: f64,
+        hi: f64,
+    },
+    LogNormal {
+        median: f64,
+        sigma_ln: f64,
+    },
+    TruncNormal {
+        mean: f64,
+        sd: f64,
+        lo: f64,
+        hi: f64,
+    },
 }
 
 /// How the `N` samples of a row are placed.
@@ -117,9 +135,11 @@ pub fn parse(cell: &str) -> Result<Distribution, DistributionError> {
     }
     let mut p = [0.0; 4];
     for (slot, f) in p.iter_mut().zip(&fields) {
-        *slot = parse_number(f)
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| bad(format!("parameter `{f}` of `{name}` is not a finite number")))?;
+        *slot = parse_number(f).filter(|v| v.is_finite()).ok_or_else(|| {
+            bad(format!(
+                "parameter `{f}` of `{name}` is not a finite number"
+            ))
+        })?;
     }
     let rule = |ok: bool, what: &str| -> Result<(), DistributionError> {
         if ok {
@@ -205,8 +225,7 @@ impl Distribution {
             Distribution::Uniform { lo, hi } => ((lo + hi) / 2.0, (hi - lo) / 12f64.sqrt()),
             Distribution::Triangular { lo, mode, hi } => (
                 (lo + mode + hi) / 3.0,
-                ((lo * lo + mode * mode + hi * hi - lo * mode - lo * hi - mode * hi) / 18.0)
-                    .sqrt(),
+                ((lo * lo + mode * mode + hi * hi - lo * mode - lo * hi - mode * hi) / 18.0).sqrt(),
             ),
             Distribution::LogNormal { median, sigma_ln } => {
                 let s2 = sigma_ln * sigma_ln;
@@ -378,7 +397,9 @@ pub fn uniforms(seed: u64, row: &str, param: &str, n: usize, sampling: Sampling)
             }
             strata
                 .iter()
-                .map(|&s| ((s as f64 + unit(draws.next_u64())) / n as f64).min(1.0 - f64::EPSILON / 2.0))
+                .map(|&s| {
+                    ((s as f64 + unit(draws.next_u64())) / n as f64).min(1.0 - f64::EPSILON / 2.0)
+                })
                 .collect()
         }
     }
@@ -416,7 +437,9 @@ mod tests {
         // estimated from the sample (log-normal's is large).
         let m4 = x.iter().map(|v| (v - m).powi(4)).sum::<f64>() / n as f64;
         let se_sd = ((m4 / s.powi(4) - 1.0) / (4.0 * n as f64)).sqrt() * sd;
-        println!("{cell} {sampling:?}: mean {m} vs {mu} (se {se_mean}), sd {s} vs {sd} (se {se_sd})");
+        println!(
+            "{cell} {sampling:?}: mean {m} vs {mu} (se {se_mean}), sd {s} vs {sd} (se {se_sd})"
+        );
         assert!((m - mu).abs() < 4.0 * se_mean, "{cell}: mean {m} vs {mu}");
         assert!((s - sd).abs() < 4.0 * se_sd, "{cell}: sd {s} vs {sd}");
     }
@@ -439,7 +462,14 @@ mod tests {
     #[test]
     fn moments_fail_for_a_wrong_distribution() {
         // Negative case: samples of normal:10:2 tested against normal:10.2:2.
-        let x = samples(&parse("normal:10:2").unwrap(), 7, "row", "p", 20_000, Sampling::Random);
+        let x = samples(
+            &parse("normal:10:2").unwrap(),
+            7,
+            "row",
+            "p",
+            20_000,
+            Sampling::Random,
+        );
         let m = x.iter().sum::<f64>() / x.len() as f64;
         assert!((m - 10.2).abs() > 4.0 * 2.0 / (20_000f64).sqrt());
     }
@@ -492,11 +522,30 @@ mod tests {
     #[test]
     fn normal_quantile_inverts_erfc() {
         // Two independent implementations: AS 241 against libm's erfc.
-        for &p in &[1e-300, 1e-20, 1e-6, 0.00135, 0.025, 0.3, 0.5, 0.7, 0.975, 0.99865, 1.0 - 1e-12] {
+        for &p in &[
+            1e-300,
+            1e-20,
+            1e-6,
+            0.00135,
+            0.025,
+            0.3,
+            0.5,
+            0.7,
+            0.975,
+            0.99865,
+            1.0 - 1e-12,
+        ] {
             let x = normal_quantile(p);
-            let back = if x < 0.0 { normal_cdf(x) } else { 1.0 - normal_cdf(x) };
+            let back = if x < 0.0 {
+                normal_cdf(x)
+            } else {
+                1.0 - normal_cdf(x)
+            };
             let want = if x < 0.0 { p } else { 1.0 - p };
-            assert!(((back - want) / want).abs() < 1e-12, "p={p}: {back} vs {want}");
+            assert!(
+                ((back - want) / want).abs() < 1e-12,
+                "p={p}: {back} vs {want}"
+            );
         }
         // Published value: Φ⁻¹(0.975) = 1.959963984540054 (e.g. Abramowitz & Stegun 26.2).
         assert!((normal_quantile(0.975) - 1.959963984540054).abs() < 1e-15);
@@ -523,10 +572,19 @@ mod tests {
         ] {
             assert!(parse(bad).is_err(), "{bad} should be rejected");
         }
-        for good in ["normal:1:1", "NORMAL: 1 : 1", "truncnormal:0:1:3.9:9", "triangular:0:0:1"] {
+        for good in [
+            "normal:1:1",
+            "NORMAL: 1 : 1",
+            "truncnormal:0:1:3.9:9",
+            "triangular:0:0:1",
+        ] {
             assert!(parse(good).is_ok(), "{good}");
         }
-        assert!(!is_distribution("lin:0:1:3") && !is_distribution("3") && is_distribution("uniform:1:2"));
+        assert!(
+            !is_distribution("lin:0:1:3")
+                && !is_distribution("3")
+                && is_distribution("uniform:1:2")
+        );
     }
 
     proptest::proptest! {

@@ -766,7 +766,8 @@ impl<'a> Parser<'a> {
                     given[index] = true;
                     let spec = &specs[index];
                     if distribution::is_distribution(cell) {
-                        dispersed.push(self.dispersed(cell, id, spec, index, conversion, line, col)?);
+                        dispersed
+                            .push(self.dispersed(cell, id, spec, index, conversion, line, col)?);
                     } else if sweep::is_sweep(cell) {
                         let items = sweep::expand(cell, self.limits.max_cases).map_err(|e| {
                             self.cell_error(
@@ -972,7 +973,10 @@ impl<'a> Parser<'a> {
                 return Err(self
                     .line_error(
                         d.line,
-                        format!("bad directive: design output `{}` is not an output of this matrix", d.output),
+                        format!(
+                            "bad directive: design output `{}` is not an output of this matrix",
+                            d.output
+                        ),
                     )
                     .help(format!("outputs: {}", outputs.join(", "))));
             }

@@ -142,17 +142,21 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
 /// Shortest round-trip text (ryu), as in results.csv; empty for NaN/None.
 fn num(buf: &mut ryu::Buffer, v: Option<f64>) -> String {
     match v {
-        Some(v) if v.is_finite() => buf.format_finite(if v == 0.0 { 0.0 } else { v }).to_string(),
+        Some(v) if v.is_finite() => buf
+            .format_finite(if v == 0.0 { 0.0 } else { v })
+            .to_string(),
         _ => String::new(),
     }
 }
 
 /// The header of `stats.csv`.
 pub fn stats_header() -> Vec<String> {
-    let mut h: Vec<String> = ["row", "output", "unit", "n", "n_failed", "mean", "sd", "min"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut h: Vec<String> = [
+        "row", "output", "unit", "n", "n_failed", "mean", "sd", "min",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     h.extend(PERCENTILES.iter().map(|(c, _)| c.to_string()));
     h.push("max".into());
     for (c, _) in CI_PERCENTILES {
@@ -233,7 +237,9 @@ mod tests {
     fn linear_dispersion_statistics_and_sensitivity() {
         // tf_T drives M monotonically down (Eq. 2; M ≈ 1 + nT/(2π t_f)), so
         // Spearman(tf_T, M) = −1 exactly at fixed n.
-        let r = run("# samples: 400\n# seed: 5\ncase,solver,n,tf_T\nd,parachute.linear,2;3,uniform:0.2:2\n");
+        let r = run(
+            "# samples: 400\n# seed: 5\ncase,solver,n,tf_T\nd,parachute.linear,2;3,uniform:0.2:2\n",
+        );
         let g = analyse(&r);
         assert_eq!(g.len(), 2);
         assert_eq!((g[0].row.as_str(), g[1].row.as_str()), ("d.1", "d.2"));
@@ -268,7 +274,12 @@ mod tests {
         let r = run("# samples: 200\ncase,solver,n,tf_T\nd,parachute.linear,normal:1:1,1\n");
         let g = analyse(&r);
         let m = g[0].outputs.iter().find(|o| o.output == "M").unwrap();
-        assert!(m.n_failed > 0 && m.n + m.n_failed == 200, "{} {}", m.n, m.n_failed);
+        assert!(
+            m.n_failed > 0 && m.n + m.n_failed == 200,
+            "{} {}",
+            m.n,
+            m.n_failed
+        );
         let i = r.outcomes.iter().position(|o| o.is_err()).unwrap();
         assert!(r.outcomes[i].as_ref().unwrap_err().contains("out of range"));
         assert_eq!(r.matrix.cases[i].id.len(), "d.s00001".len());

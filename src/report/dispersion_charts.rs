@@ -109,10 +109,7 @@ fn histogram(title: &str, x_label: &str, xs: &[f64], marks: &[Mark]) -> Result<S
         chart
             .draw_series(counts.iter().enumerate().map(|(i, &c)| {
                 let x0 = lo + i as f64 * w;
-                Rectangle::new(
-                    [(x0, 0.0), (x0 + w, c as f64 / n)],
-                    BAR.mix(0.75).filled(),
-                )
+                Rectangle::new([(x0, 0.0), (x0 + w, c as f64 / n)], BAR.mix(0.75).filled())
             }))
             .map_err(svg_err)?;
         draw_marks(&mut chart, marks, top)?;
@@ -122,7 +119,11 @@ fn histogram(title: &str, x_label: &str, xs: &[f64], marks: &[Mark]) -> Result<S
 }
 
 fn draw_marks<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
     marks: &[Mark],
     top: f64,
 ) -> Result<(), String> {
@@ -130,7 +131,12 @@ fn draw_marks<DB: DrawingBackend>(
         let colour = if m.design { DESIGN } else { MARK };
         let style = ShapeStyle::from(&colour).stroke_width(if m.design { 2 } else { 1 });
         chart
-            .draw_series(DashedLineSeries::new([(m.x, 0.0), (m.x, top * 0.93)], 5, 4, style))
+            .draw_series(DashedLineSeries::new(
+                [(m.x, 0.0), (m.x, top * 0.93)],
+                5,
+                4,
+                style,
+            ))
             .map_err(|e| e.to_string())?;
         // Labels stagger in height so neighbouring marks stay readable.
         let y = top * (0.985 - 0.05 * (k % 3) as f64);
@@ -233,8 +239,11 @@ fn tornado(title: &str, bars: &[(&str, Option<f64>, Option<f64>)]) -> Result<Str
         let font = ("sans-serif", 13).into_font();
         for (j, (label, colour)) in [("PRCC", BAR), ("Spearman", BAR_2)].iter().enumerate() {
             let y = py + 16 * j as i32;
-            root.draw(&Rectangle::new([(px, y), (px + 18, y + 12)], colour.filled()))
-                .map_err(svg_err)?;
+            root.draw(&Rectangle::new(
+                [(px, y), (px + 18, y + 12)],
+                colour.filled(),
+            ))
+            .map_err(svg_err)?;
             root.draw(&Text::new(*label, (px + 24, y), font.clone()))
                 .map_err(svg_err)?;
         }
@@ -350,7 +359,10 @@ pub fn write_section(
             let rendered = [
                 ("hist", histogram(&title("histogram"), &label, &xs, &m)),
                 ("ecdf", ecdf(&title("empirical CDF"), &label, &xs, &m)),
-                ("tornado", tornado(&format!("{row} — sensitivity of {}", o.output), &bars)),
+                (
+                    "tornado",
+                    tornado(&format!("{row} — sensitivity of {}", o.output), &bars),
+                ),
             ];
             let mut files = Vec::new();
             for (kind, svg) in rendered {

@@ -209,7 +209,11 @@ mod tests {
             (0.95, 48.0),
             (1.0, 50.0),
         ] {
-            assert!((percentile(&s, p) - want).abs() < 1e-12, "p={p}: {}", percentile(&s, p));
+            assert!(
+                (percentile(&s, p) - want).abs() < 1e-12,
+                "p={p}: {}",
+                percentile(&s, p)
+            );
         }
         let mut y = [0.3, -1.2, 7.5, 2.25, 3.0, 3.0, 11.0, -4.0, 0.0, 5.125];
         y.sort_by(f64::total_cmp);
@@ -223,7 +227,10 @@ mod tests {
             (0.99865, 10.957474999999999),
         ] {
             let got = percentile(&y, p);
-            assert!((got - want).abs() < 1e-12 * want.abs().max(1.0), "p={p}: {got} vs {want}");
+            assert!(
+                (got - want).abs() < 1e-12 * want.abs().max(1.0),
+                "p={p}: {got} vs {want}"
+            );
         }
         // Negative case: the "lower" (nearest-below) estimator gives 20 at p=0.30, not 23.
         assert!((percentile(&s, 0.30) - 20.0).abs() > 1.0);
