@@ -284,4 +284,25 @@ mod tests {
         assert!(r.outcomes[i].as_ref().unwrap_err().contains("out of range"));
         assert_eq!(r.matrix.cases[i].id.len(), "d.s00001".len());
     }
+
+    #[test]
+    fn an_affine_output_unit_keeps_the_sd_an_interval() {
+        // T_peak [K] and T_peak_F [degF] of the same samples: mean converts
+        // with the offset, SD with the scale 1.8 alone.
+        let r = run(
+            "# samples: 12\ncase,solver,method,alpha [deg],emissivity\ng,heating.glide,eckert,30,uniform:0.8:0.9\n",
+        );
+        let g = analyse(&r);
+        let k = g[0].outputs.iter().find(|o| o.output == "T_peak").unwrap();
+        let f = g[0]
+            .outputs
+            .iter()
+            .find(|o| o.output == "T_peak_F")
+            .unwrap();
+        assert!(k.n == 12 && k.sd > 1.0, "{k:?}");
+        assert!((f.mean - ((k.mean - 273.15) * 1.8 + 32.0)).abs() < 1e-9 * f.mean);
+        assert!((f.sd - 1.8 * k.sd).abs() < 1e-9 * f.sd, "{} {}", f.sd, k.sd);
+        // Negative case: converting the SD with the offset would be far off.
+        assert!((f.sd - ((k.sd - 273.15) * 1.8 + 32.0)).abs() > 1.0);
+    }
 }
