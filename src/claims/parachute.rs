@@ -123,12 +123,16 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         );
         type Group<'a> = ((&'a str, u64), Vec<(f64, f64)>);
         let mut groups: Vec<Group> = Vec::new();
+        // Indexed by key: a sampled matrix has as many distinct n as cases.
+        let mut index: std::collections::HashMap<(&str, u64), usize> =
+            std::collections::HashMap::new();
         for p in &pts {
             let key = (p.matrix, p.n.to_bits());
-            match groups.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, v)) => v.push((p.tf_t, p.m)),
-                None => groups.push((key, vec![(p.tf_t, p.m)])),
-            }
+            let g = *index.entry(key).or_insert_with(|| {
+                groups.push((key, Vec::new()));
+                groups.len() - 1
+            });
+            groups[g].1.push((p.tf_t, p.m));
         }
         groups.retain(|(_, v)| v.len() >= 10);
         if groups.is_empty() {

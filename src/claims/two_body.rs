@@ -107,11 +107,18 @@ fn groups(results: &[MatrixResults]) -> Vec<Group<'_>> {
             ));
         }
         let mut gs: Vec<(String, Vec<Point>)> = Vec::new();
+        // Indexed by key: a sampled matrix has as many keys as cases.
+        let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         for (k, p) in keyed {
-            match gs.iter_mut().find(|(g, _)| *g == k) {
-                Some((_, v)) => v.push(p),
-                None => gs.push((k, vec![p])),
-            }
+            let g = match index.get(&k) {
+                Some(&g) => g,
+                None => {
+                    index.insert(k.clone(), gs.len());
+                    gs.push((k, Vec::new()));
+                    gs.len() - 1
+                }
+            };
+            gs[g].1.push(p);
         }
         for (_, mut pts) in gs {
             pts.sort_by(|a, b| b.rho.total_cmp(&a.rho));
