@@ -76,6 +76,9 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
             let specs = solver.params();
             let mut outputs = Vec::new();
             let mut sensitivity = Vec::new();
+            // The input ranks of the previous output, reused when the same
+            // samples have this output (the usual case).
+            let mut ranked: Option<(Vec<usize>, Vec<Vec<f64>>)> = None;
             for (k, o) in solver.outputs().iter().enumerate() {
                 // Values in the output's reporting unit, as in results.csv
                 // (converting each value first keeps an affine unit's SD an interval).
@@ -84,29 +87,44 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                     .iter()
                     .find(|c| c.name == o.name)
                     .map_or(crate::units::Conversion::IDENTITY, |c| c.conversion);
-                // Inputs and output of the samples that have this output.
+                // The samples that have this output, and its values.
+                let mut used = Vec::with_capacity(g.count);
                 let mut y = Vec::with_capacity(g.count);
-                let mut x: Vec<Vec<f64>> = vec![Vec::with_capacity(g.count); g.inputs.len()];
                 for i in cases.clone() {
                     let Ok(out) = &r.outcomes[i] else { continue };
                     let Some(v) = out.values.get(k).copied().flatten() else {
                         continue;
                     };
+                    used.push(i);
                     y.push(unit.from_si(v));
-                    for (col, &p) in x.iter_mut().zip(&g.inputs) {
-                        col.push(match r.matrix.cases[i].values[p] {
-                            Some(Value::Number(v)) => v,
-                            _ => f64::NAN,
-                        });
-                    }
                 }
+                if ranked.as_ref().is_none_or(|(u, _)| *u != used) {
+                    let x: Vec<Vec<f64>> = g
+                        .inputs
+                        .iter()
+                        .map(|&p| {
+                            let col: Vec<f64> = used
+                                .iter()
+                                .map(|&i| match r.matrix.cases[i].values[p] {
+                                    Some(Value::Number(v)) => v,
+                                    _ => f64::NAN,
+                                })
+                                .collect();
+                            stats::ranks(&col)
+                        })
+                        .collect();
+                    ranked = Some((used, x));
+                }
+                let x = ranked.as_ref().map(|(_, x)| x.as_slice()).unwrap_or(&[]);
+                let ry = stats::ranks(&y);
                 let ins: Vec<&[f64]> = x.iter().map(Vec::as_slice).collect();
-                let partial = stats::prcc(&ins, &y);
-                for ((col, &p), prcc) in x.iter().zip(&g.inputs).zip(partial) {
+                let partial = stats::prcc_of_ranks(&ins, &ry);
+                for ((rx, &p), prcc) in x.iter().zip(&g.inputs).zip(partial) {
                     sensitivity.push(Sensitivity {
                         output: o.name,
                         input: specs[p].name,
-                        spearman: stats::spearman(col, &y),
+                        // Spearman's ρ: Pearson's r of the ranks.
+                        spearman: stats::pearson(rx, &ry),
                         prcc,
                     });
                 }

@@ -159,18 +159,26 @@ pub fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
 /// §5.7). `None` where the matrix is singular (a constant or duplicated
 /// input) or there are too few samples (n ≤ inputs + 1).
 pub fn prcc(inputs: &[&[f64]], output: &[f64]) -> Vec<Option<f64>> {
+    let ranked: Vec<Vec<f64>> = inputs.iter().map(|x| ranks(x)).collect();
+    let ranked: Vec<&[f64]> = ranked.iter().map(Vec::as_slice).collect();
+    prcc_of_ranks(&ranked, &ranks(output))
+}
+
+/// [`prcc`] of data already rank-transformed (so ranks shared by several
+/// outputs are computed once).
+pub fn prcc_of_ranks(inputs: &[&[f64]], output: &[f64]) -> Vec<Option<f64>> {
     let k = inputs.len();
     let n = output.len();
     if k == 0 || n <= k + 1 {
         return vec![None; k];
     }
-    let mut ranked: Vec<Vec<f64>> = inputs.iter().map(|x| ranks(x)).collect();
-    ranked.push(ranks(output));
+    let mut ranked: Vec<&[f64]> = inputs.to_vec();
+    ranked.push(output);
     let m = k + 1;
     let mut r = nalgebra::DMatrix::<f64>::identity(m, m);
     for i in 0..m {
         for j in 0..i {
-            let Some(c) = pearson(&ranked[i], &ranked[j]) else {
+            let Some(c) = pearson(ranked[i], ranked[j]) else {
                 return vec![None; k];
             };
             r[(i, j)] = c;
