@@ -315,7 +315,10 @@ fn chart_problems(chart: &serde_json::Value) -> Vec<String> {
     let ts = texts(chart);
     let mut out = Vec::new();
     let (x, y) = tick_counts(&ts);
-    if y < MIN_Y_TICKS {
+    // A tornado chart's y axis is categorical: one label per dispersed input
+    // (as many as there are inputs), so only its numeric x axis is counted.
+    let categorical_y = src.contains("-tornado");
+    if y < MIN_Y_TICKS && !categorical_y {
         out.push(format!(
             "{src}: {y} labelled y ticks (want ≥ {MIN_Y_TICKS})"
         ));

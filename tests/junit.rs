@@ -117,9 +117,11 @@ fn junit_of_the_default_job_follows_the_schema() {
     let text = std::fs::read_to_string(t.path().join("reports/junit.xml")).unwrap();
     let (tests, failures, errors) = check_junit(&text);
     // One testcase per claim plus one per case: every matrix suite holds
-    // exactly the cases manifest.json counts for it (all below the
-    // 10,000-case listing limit), and the claims suite every claim, those
-    // that differ from the Note as skipped (never failures).
+    // exactly the cases manifest.json counts for it, up to the listing limit
+    // of 10,000 ok cases (a bigger suite, the bundled 20,000-sample
+    // dispersion, lists 10,000 and one testcase summing up the rest), and
+    // the claims suite every claim, those that differ from the Note as
+    // skipped (never failures).
     let manifest: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(t.path().join("reports/manifest.json")).unwrap(),
     )
@@ -134,9 +136,10 @@ fn junit_of_the_default_job_follows_the_schema() {
     let mut cases = 0;
     for m in manifest["matrices"].as_array().unwrap() {
         let n = m["cases"].as_u64().unwrap() as usize;
-        assert!(n < 10_000);
-        assert_eq!(count(suite(m["name"].as_str().unwrap()), "tests"), n, "{m}");
-        cases += n;
+        assert_eq!(m["error"].as_u64(), Some(0), "{m}");
+        let listed = if n <= 10_000 { n } else { 10_000 + 1 };
+        assert_eq!(count(suite(m["name"].as_str().unwrap()), "tests"), listed, "{m}");
+        cases += listed;
     }
     let claims: usize = manifest["claims"]
         .as_object()

@@ -12,6 +12,7 @@
 
 pub mod read;
 pub mod render;
+pub mod stats;
 pub mod stream;
 
 use crate::format::results::Role;
@@ -140,6 +141,8 @@ pub struct MatrixDiff {
     pub status_changes: Vec<StatusChange>,
     pub input_changes: Vec<Change>,
     pub output_changes: Vec<Change>,
+    /// Statistics of sampled rows that differ (`stats.csv`).
+    pub stats_changes: Vec<Change>,
     /// Cases compared (present on both sides).
     pub compared: usize,
     /// Charts whose curves differ: (chart stem, old, new).
@@ -159,6 +162,7 @@ impl MatrixDiff {
             && self.status_changes.is_empty()
             && self.input_changes.is_empty()
             && self.output_changes.is_empty()
+            && self.stats_changes.is_empty()
     }
 
     /// Number of reported differences.
@@ -170,6 +174,7 @@ impl MatrixDiff {
             + self.status_changes.len()
             + self.input_changes.len()
             + self.output_changes.len()
+            + self.stats_changes.len()
     }
 }
 
@@ -240,6 +245,15 @@ pub fn compare_matrix(
         ..column_changes(&old.schema, &new.schema)
     };
     stream::compare_tables(ot, nt, &old.schema, &new.schema, tol, &mut d)?;
+    // stats.csv is small (one row per matrix row and output): read whole.
+    if old.stats.is_some() || new.stats.is_some() {
+        let empty = stats::StatsTable::default();
+        d.stats_changes = stats::compare(
+            old.stats.as_ref().unwrap_or(&empty),
+            new.stats.as_ref().unwrap_or(&empty),
+            tol,
+        );
+    }
     d.charts = changed_charts(old, new, tol);
     Ok(d)
 }

@@ -83,6 +83,8 @@ pub struct MatrixData {
     pub schema: ResultsSchema,
     /// `chart-K.json` files in K order: (file stem, data).
     pub charts: Vec<(String, crate::report::charts::ChartData)>,
+    /// `stats.csv`, for sampled matrices.
+    pub stats: Option<super::stats::StatsTable>,
 }
 
 /// A whole report folder.
@@ -149,12 +151,14 @@ pub fn read(root: &Path) -> Result<ReportData, ReadError> {
                 format::read_json(&cpath, "chart data file")?,
             ));
         }
+        let stats = super::stats::read(&dir)?;
         matrices.push(MatrixData {
             name: m.name,
             folder: m.folder,
             table: dir.join(format::RESULTS_CSV),
             schema,
             charts,
+            stats,
         });
     }
     Ok(ReportData {

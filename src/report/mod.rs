@@ -6,11 +6,14 @@
 
 pub mod artifacts;
 pub mod charts;
+pub mod dispersion;
+pub mod dispersion_charts;
 pub mod display;
 pub mod escape;
 pub mod page_number;
 pub mod pages;
 pub mod results;
+pub mod stats;
 pub mod table;
 pub mod xlsx;
 
@@ -131,13 +134,15 @@ fn write_page(
     env: &minijinja::Environment<'_>,
     run: &Run,
     mi: usize,
+    groups: &[dispersion::GroupStats],
     sub: &Path,
     generated: Option<&str>,
 ) -> Result<pages::Figures, ReportError> {
     let r = &run.matrices[mi];
     let units = display::DisplayUnits::resolve(r, run.options.units);
     let figures = write_charts(r, sub, &units)?;
-    let page = pages::matrix_page(env, run, mi, &figures, &units, generated)
+    let section = dispersion_charts::write_section(r, groups, &units, sub)?;
+    let page = pages::matrix_page(env, run, mi, &figures, &units, section, generated)
         .map_err(ReportError::Template)?;
     write_file(&sub.join("index.html"), page.as_bytes())?;
     Ok(figures)
@@ -298,6 +303,7 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
         fs::create_dir(&sub).map_err(io_err(&sub))?;
         // The data files and the page are independent: write them on
         // separate cores (formatting a million rows of floats dominates).
+        let groups = dispersion::analyse(r);
         let ((csv, json), page) = rayon::join(
             || {
                 rayon::join(
@@ -312,7 +318,7 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
                     },
                 )
             },
-            || write_page(&env, run, mi, &sub, generated),
+            || write_page(&env, run, mi, &groups, &sub, generated),
         );
         csv?;
         json?;
@@ -320,6 +326,14 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
         write_with(&sub.join(format::RESULTS_SCHEMA), |w| {
             results::write_schema(r, w)
         })?;
+        if !groups.is_empty() {
+            write_with(&sub.join("stats.csv"), |w| {
+                dispersion::write_stats_csv(&groups, w)
+            })?;
+            write_with(&sub.join("sensitivity.csv"), |w| {
+                dispersion::write_sensitivity_csv(&groups, w)
+            })?;
+        }
     }
     let index = pages::index(&env, run, &figures, generated).map_err(ReportError::Template)?;
     write_file(&dir.join("index.html"), index.as_bytes())?;

@@ -49,6 +49,10 @@ const BUILTIN: &[(&str, &str)] = &[
         "includes/heating-fig2.html",
         include_str!("../../templates/includes/heating-fig2.html"),
     ),
+    (
+        "includes/dispersion.html",
+        include_str!("../../templates/includes/dispersion.html"),
+    ),
 ];
 
 /// The template environment: built-ins, each replaced by `DIR/NAME` when a
@@ -769,6 +773,7 @@ pub fn matrix_page(
     mi: usize,
     figures: &Figures,
     units: &DisplayUnits,
+    dispersion: Option<Value>,
     generated: Option<&str>,
 ) -> Result<String, String> {
     let r = &run.matrices[mi];
@@ -854,6 +859,7 @@ pub fn matrix_page(
                 charts => charts,
                 chart_errors => figures.errors.clone(),
                 claims => other_claims,
+                dispersion => dispersion,
                 inputs_summary => inputs_summary,
                 errors => errors,
                 errors_truncated => failed.len().saturating_sub(MAX_ERROR_ROWS),

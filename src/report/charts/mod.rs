@@ -574,6 +574,7 @@ mod tests {
                 columns: vec![],
                 cases: vec![case("low"), case("high"), case("bad")],
                 origin: Default::default(),
+                sample_groups: vec![],
             },
             outputs: vec![],
             outcomes: vec![Ok(outcome(1.0)), Ok(outcome(2.0)), Err("failed".into())],
