@@ -138,7 +138,11 @@ fn junit_of_the_default_job_follows_the_schema() {
         let n = m["cases"].as_u64().unwrap() as usize;
         assert_eq!(m["error"].as_u64(), Some(0), "{m}");
         let listed = if n <= 10_000 { n } else { 10_000 + 1 };
-        assert_eq!(count(suite(m["name"].as_str().unwrap()), "tests"), listed, "{m}");
+        assert_eq!(
+            count(suite(m["name"].as_str().unwrap()), "tests"),
+            listed,
+            "{m}"
+        );
         cases += listed;
     }
     let claims: usize = manifest["claims"]
