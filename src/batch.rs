@@ -185,27 +185,28 @@ pub fn solve_case(matrix: &Matrix, i: usize) -> Result<Outcome, String> {
 pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
     const CHUNK: usize = 256;
     let n = matrix.cases.len();
-    let outcomes: Vec<Result<Outcome, String>> = (0..n.div_ceil(CHUNK))
-        .into_par_iter()
-        .flat_map_iter(|c| {
-            let range = c * CHUNK..((c + 1) * CHUNK).min(n);
-            let len = range.len() as u64;
+    // Filled in place, chunk by chunk: collecting a flattened parallel
+    // iterator would hold every chunk's Vec and then copy them all into the
+    // final table, twice the table's size at the peak. (`Err(String::new())`
+    // does not allocate.)
+    let mut outcomes: Vec<Result<Outcome, String>> = Vec::new();
+    outcomes.resize_with(n, || Err(String::new()));
+    outcomes
+        .par_chunks_mut(CHUNK)
+        .enumerate()
+        .for_each(|(c, chunk)| {
             // After Ctrl-C the remaining chunks are skipped; the run is then
             // abandoned without writing a report.
             let stop = crate::interrupt::requested();
-            let chunk: Vec<_> = range
-                .map(|i| {
-                    if stop {
-                        Err("interrupted".to_string())
-                    } else {
-                        solve_case(&matrix, i)
-                    }
-                })
-                .collect();
-            tick(len);
-            chunk
-        })
-        .collect();
+            for (k, slot) in chunk.iter_mut().enumerate() {
+                *slot = if stop {
+                    Err("interrupted".to_string())
+                } else {
+                    solve_case(&matrix, c * CHUNK + k)
+                };
+            }
+            tick(chunk.len() as u64);
+        });
     let outputs = output_columns(&matrix.solvers);
     MatrixResults {
         matrix,
