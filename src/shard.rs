@@ -300,6 +300,123 @@ fn intern(s: &str) -> &'static str {
     x
 }
 
+/// Read one shard's `outcomes.json` case by case, handing each to `each`: the
+/// file is streamed, so merging holds neither its bytes nor its parsed table
+/// (together larger than the outcomes they become). `cases` must come before
+/// `outcomes`, as [`MatrixOutcomes`] writes them, and equal `total`.
+fn read_outcomes(
+    path: &Path,
+    total: usize,
+    each: impl FnMut(CaseOutcome) -> Result<(), MergeError>,
+) -> Result<(), MergeError> {
+    use serde::de::{self, DeserializeSeed, Deserializer as _, IgnoredAny, MapAccess, SeqAccess};
+    use std::fmt;
+
+    struct File<'a, F> {
+        path: &'a Path,
+        total: usize,
+        each: F,
+        failure: &'a mut Option<MergeError>,
+    }
+    struct Cases<'a, 'b, F>(&'a mut File<'b, F>);
+
+    impl<'de, F: FnMut(CaseOutcome) -> Result<(), MergeError>> de::Visitor<'de> for File<'_, F> {
+        type Value = ();
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("a shard outcomes object")
+        }
+        fn visit_map<A: MapAccess<'de>>(mut self, mut map: A) -> Result<(), A::Error> {
+            let (mut format, mut matrix, mut cases, mut outcomes) = (false, false, false, false);
+            while let Some(key) = map.next_key::<String>()? {
+                match key.as_str() {
+                    "format" => format = map.next_value::<String>().map(|_| true)?,
+                    "matrix" => matrix = map.next_value::<String>().map(|_| true)?,
+                    "cases" => {
+                        let n: usize = map.next_value()?;
+                        if n != self.total {
+                            *self.failure = Some(MergeError::Shard {
+                                path: self.path.to_path_buf(),
+                                message: format!("has {n} cases, the matrix has {}", self.total),
+                            });
+                            return Err(de::Error::custom("stopped"));
+                        }
+                        cases = true;
+                    }
+                    "outcomes" if !cases => {
+                        return Err(de::Error::custom("`outcomes` before `cases`"));
+                    }
+                    "outcomes" => {
+                        map.next_value_seed(Cases(&mut self))?;
+                        outcomes = true;
+                    }
+                    _ => {
+                        map.next_value::<IgnoredAny>()?;
+                    }
+                }
+            }
+            for (present, field) in [
+                (format, "format"),
+                (matrix, "matrix"),
+                (cases, "cases"),
+                (outcomes, "outcomes"),
+            ] {
+                if !present {
+                    return Err(de::Error::missing_field(field));
+                }
+            }
+            Ok(())
+        }
+    }
+
+    impl<'de, F: FnMut(CaseOutcome) -> Result<(), MergeError>> DeserializeSeed<'de>
+        for Cases<'_, '_, F>
+    {
+        type Value = ();
+        fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+            d.deserialize_seq(self)
+        }
+    }
+
+    impl<'de, F: FnMut(CaseOutcome) -> Result<(), MergeError>> de::Visitor<'de> for Cases<'_, '_, F> {
+        type Value = ();
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("an array of case outcomes")
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+            while let Some(c) = seq.next_element::<CaseOutcome>()? {
+                if let Err(e) = (self.0.each)(c) {
+                    *self.0.failure = Some(e);
+                    return Err(de::Error::custom("stopped"));
+                }
+            }
+            Ok(())
+        }
+    }
+
+    let shard_error = |message: String| MergeError::Shard {
+        path: path.to_path_buf(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|e| shard_error(format!("cannot read: {e}")))?;
+    let mut de =
+        serde_json::Deserializer::from_reader(std::io::BufReader::with_capacity(1 << 20, file));
+    let mut failure = None;
+    let read = de
+        .deserialize_map(File {
+            path,
+            total,
+            each,
+            failure: &mut failure,
+        })
+        .and_then(|()| de.end());
+    match (read, failure) {
+        (_, Some(failure)) => Err(failure),
+        (Err(e), None) if e.is_io() => Err(shard_error(format!("cannot read: {e}"))),
+        (Err(e), None) => Err(shard_error(format!("not a casebook shard file: {e}"))),
+        (Ok(()), None) => Ok(()),
+    }
+}
+
 fn read_json<T: for<'de> serde::Deserialize<'de>>(path: &Path) -> Result<T, MergeError> {
     format::read_json(path, "shard file").map_err(|e| MergeError::Shard {
         path: path.to_path_buf(),
@@ -391,18 +508,11 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
             let path = d
                 .join(report_name(&matrix.name))
                 .join(format::SHARD_OUTCOMES);
-            let data: MatrixOutcomes = read_json(&path)?;
             let bad = |message: String| MergeError::Shard {
                 path: path.clone(),
                 message,
             };
-            if data.cases != total {
-                return Err(bad(format!(
-                    "has {} cases, the matrix has {total}",
-                    data.cases
-                )));
-            }
-            for c in data.outcomes {
+            read_outcomes(&path, total, |c| {
                 let case = matrix
                     .cases
                     .get(c.i)
@@ -435,7 +545,8 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
                         )));
                     }
                 });
-            }
+                Ok(())
+            })?;
         }
         let missing = slots.iter().filter(|s| s.is_none()).count();
         if missing > 0 {
@@ -483,6 +594,50 @@ mod tests {
             let hits = (1..=5).filter(|&k| Shard { k, n: 5 }.selects(id)).count();
             assert_eq!(hits, 1);
         }
+    }
+
+    /// Read `json` as an outcomes file of a `total`-case matrix: the case
+    /// indices handed over, or the error text.
+    fn streamed(json: &str, total: usize) -> Result<Vec<usize>, String> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(format::SHARD_OUTCOMES);
+        std::fs::write(&path, json).unwrap();
+        let mut seen = Vec::new();
+        read_outcomes(&path, total, |c| {
+            if c.i == 99 {
+                return Err(MergeError::Inputs("case 99 refused".into()));
+            }
+            seen.push(c.i);
+            Ok(())
+        })
+        .map(|()| seen)
+        .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn outcomes_are_streamed_case_by_case_and_bad_files_are_refused() {
+        let head = r#"{"format":"casebook-shard-outcomes","matrix":"m","cases":3,"#;
+        let good =
+            format!(r#"{head}"outcomes":[{{"i":2,"values":[1.5,null]}},{{"i":0,"error":"e"}}]}}"#);
+        assert_eq!(streamed(&good, 3), Ok(vec![2, 0]));
+        // The same file written by serde's derive reads the same.
+        let typed: MatrixOutcomes = serde_json::from_str(&good).unwrap();
+        assert_eq!(typed.outcomes.len(), 2);
+        let err = |json: &str, total| streamed(json, total).unwrap_err();
+        assert!(err(&good, 4).contains("has 3 cases, the matrix has 4"));
+        assert!(err(&good[..good.len() - 3], 3).contains("not a casebook shard file"));
+        assert!(err(&format!("{good} x"), 3).contains("not a casebook shard file"));
+        let early = r#"{"format":"f","matrix":"m","outcomes":[],"cases":0}"#;
+        assert!(err(early, 0).contains("before `cases`"));
+        let no_format = r#"{"matrix":"m","cases":0,"outcomes":[]}"#;
+        assert!(err(no_format, 0).contains("missing field `format`"));
+        let refused = format!(r#"{head}"outcomes":[{{"i":99,"error":"e"}}]}}"#);
+        assert!(err(&refused, 3).contains("case 99 refused"));
+        assert!(
+            streamed("", 0)
+                .unwrap_err()
+                .contains("not a casebook shard file")
+        );
     }
 
     fn env<'a>(pairs: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {
