@@ -75,6 +75,71 @@ pub fn page_number(v: f64, scale: f64) -> String {
     }
 }
 
+/// Free text (a claim's measured numbers) with every decimal number of more
+/// than [`SIGNIFICANT`] significant digits rounded to the page format, so a
+/// claim shows `233.42725`, not `233.42724986811317`. Shorter numbers, ids
+/// and words are left as written (`fig2.1.001`, `n = 4`, `1e-3`).
+pub fn numbers_in_text(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let starts = bytes[i].is_ascii_digit()
+            && (i == 0
+                || !(bytes[i - 1].is_ascii_alphanumeric() || matches!(bytes[i - 1], b'.' | b'_')));
+        if !starts {
+            let c = text[i..].chars().next().unwrap_or(' ');
+            out.push(c);
+            i += c.len_utf8();
+            continue;
+        }
+        let mut j = i;
+        while j < bytes.len() && bytes[j].is_ascii_digit() {
+            j += 1;
+        }
+        let mut end = j;
+        if j + 1 < bytes.len() && bytes[j] == b'.' && bytes[j + 1].is_ascii_digit() {
+            end = j + 1;
+            while end < bytes.len() && bytes[end].is_ascii_digit() {
+                end += 1;
+            }
+            if end < bytes.len() && matches!(bytes[end], b'e' | b'E') {
+                let mut k = end + 1;
+                if k < bytes.len() && matches!(bytes[k], b'+' | b'-') {
+                    k += 1;
+                }
+                if k < bytes.len() && bytes[k].is_ascii_digit() {
+                    while k < bytes.len() && bytes[k].is_ascii_digit() {
+                        k += 1;
+                    }
+                    end = k;
+                }
+            }
+        }
+        let token = &text[i..end];
+        // A part of an id or version (`1.2.3`) is not a number.
+        let in_id = end < bytes.len()
+            && bytes[end] == b'.'
+            && bytes.get(end + 1).is_some_and(u8::is_ascii_digit);
+        let digits = token
+            .split(['e', 'E'])
+            .next()
+            .unwrap_or("")
+            .bytes()
+            .filter(u8::is_ascii_digit)
+            .skip_while(|&b| b == b'0')
+            .count();
+        match token.parse::<f64>() {
+            Ok(v) if !in_id && digits > SIGNIFICANT && token.contains('.') => {
+                out.push_str(&page_number(v, v.abs()))
+            }
+            _ => out.push_str(token),
+        }
+        i = end;
+    }
+    out
+}
+
 /// Largest finite magnitude among `values` (0 when there is none).
 pub fn scale_of(values: impl IntoIterator<Item = f64>) -> f64 {
     values
@@ -85,6 +150,26 @@ pub fn scale_of(values: impl IntoIterator<Item = f64>) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn long_numbers_in_text_are_rounded_and_the_rest_kept() {
+        use super::numbers_in_text as t;
+        assert_eq!(
+            t("σT⁴ = 233.42724986811317 (fig2.1.001, n = 4)"),
+            "σT⁴ = 233.42725 (fig2.1.001, n = 4)"
+        );
+        assert_eq!(
+            t("0.38416000000000001 and 1.2345678"),
+            "0.38416 and 1.2345678"
+        );
+        assert_eq!(t("607.6348733039957 °R"), "607.63487 °R");
+        assert_eq!(
+            t("x1.23456789012 v1.2.3456789012"),
+            "x1.23456789012 v1.2.3456789012"
+        );
+        // Negative case: a short number is never touched, a long one always.
+        assert_eq!(t("1e-3, 0.5"), "1e-3, 0.5");
+        assert_ne!(t("2.00000000000001"), "2.00000000000001");
+    }
     use super::*;
 
     fn text(v: f64, scale: f64) -> String {

@@ -235,7 +235,8 @@ pub fn claim_homes(run: &Run) -> Vec<Vec<ClaimHome>> {
 fn claim_value(c: &Claim, href: Option<String>) -> Value {
     context! {
         id => c.id, source => c.source, statement => c.statement, check => c.check,
-        status => c.status.as_str(), status_class => status_class(c.status), detail => c.detail.clone(),
+        status => c.status.as_str(), status_class => status_class(c.status),
+        detail => super::page_number::numbers_in_text(&c.detail),
         reason => c.reason, href => href,
     }
 }
