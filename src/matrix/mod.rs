@@ -178,6 +178,13 @@ pub fn load_file(path: &Path, limits: &Limits) -> Result<Vec<Matrix>, FileError>
 
 /// Read and validate one matrix CSV file.
 pub fn load(path: &Path, limits: &Limits) -> Result<Matrix, FileError> {
+    let bytes = read_bounded(path, limits, "split the matrix into several files")?;
+    parse(path, &bytes, limits)
+}
+
+/// The bytes of an input file, refused from its size alone when it is over
+/// `--max-file-bytes` (`help` says how to split it).
+pub(crate) fn read_bounded(path: &Path, limits: &Limits, help: &str) -> Result<Vec<u8>, FileError> {
     let meta = std::fs::metadata(path)
         .map_err(|e| FileError::new(path, format!("cannot read the file: {e}")))?;
     if meta.len() > limits.max_file_bytes {
@@ -189,11 +196,9 @@ pub fn load(path: &Path, limits: &Limits) -> Result<Matrix, FileError> {
                 limits.max_file_bytes
             ),
         )
-        .help("split the matrix into several files"));
+        .help(help));
     }
-    let bytes = std::fs::read(path)
-        .map_err(|e| FileError::new(path, format!("cannot read the file: {e}")))?;
-    parse(path, &bytes, limits)
+    std::fs::read(path).map_err(|e| FileError::new(path, format!("cannot read the file: {e}")))
 }
 
 /// Parse matrix bytes; `path` names the file in messages and gives the matrix name.

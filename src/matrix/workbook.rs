@@ -194,21 +194,7 @@ impl Book {
 
 /// Read every matrix sheet of a workbook.
 pub fn load(path: &Path, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
-    let meta = std::fs::metadata(path)
-        .map_err(|e| FileError::new(path, format!("cannot read the file: {e}")))?;
-    if meta.len() > limits.max_file_bytes {
-        return Err(FileError::new(
-            path,
-            format!(
-                "the file is {} bytes, over the limit of {} bytes",
-                meta.len(),
-                limits.max_file_bytes
-            ),
-        )
-        .help("split the matrices into several workbooks"));
-    }
-    let bytes = std::fs::read(path)
-        .map_err(|e| FileError::new(path, format!("cannot read the file: {e}")))?;
+    let bytes = super::read_bounded(path, limits, "split the matrices into several workbooks")?;
     parse(path, bytes, limits)
 }
 
