@@ -12,7 +12,7 @@ pub struct RunOptions {
     pub keep_going: bool,
     /// The display-unit preset of the pages and charts (`--units`); results
     /// files stay in reporting units whatever it is.
-    pub units: crate::report::display::UnitSystem,
+    pub units: crate::units::UnitSystem,
 }
 
 /// Everything a run produced, ready to be written as a report.
@@ -23,9 +23,32 @@ pub struct Run {
     /// Files that could not be read (only with `--keep-going`).
     pub failed_files: Vec<FileError>,
     pub options: RunOptions,
+    /// Every figure a `# chart:` asks for that cannot be drawn (nothing to
+    /// draw: no ok case has the values): (matrix index, message). Such a
+    /// matrix counts as failed on the index, in summary.md and junit.xml,
+    /// and the run exits 1. Found once, when the run is assembled.
+    pub figure_errors: Vec<(usize, String)>,
 }
 
 impl Run {
+    /// A run from its solved matrices: checks the claims and finds the
+    /// figures that cannot be drawn, once, for every writer to read.
+    pub fn new(
+        matrices: Vec<MatrixResults>,
+        failed_files: Vec<FileError>,
+        options: RunOptions,
+    ) -> Run {
+        let claims = claims::evaluate(&matrices);
+        let figure_errors = figure_errors(&matrices, options.units);
+        Run {
+            matrices,
+            claims,
+            failed_files,
+            options,
+            figure_errors,
+        }
+    }
+
     pub fn case_count(&self) -> usize {
         self.matrices.iter().map(|m| m.matrix.cases.len()).sum()
     }
@@ -38,33 +61,13 @@ impl Run {
             .filter(|c| c.status == claims::Status::Fail)
             .count()
     }
-    /// Every figure a `# chart:` asks for that cannot be drawn (nothing to
-    /// draw: no ok case has the values): (matrix index, message). Such a
-    /// matrix counts as failed on the index, in summary.md and junit.xml,
-    /// and the run exits 1.
-    pub fn figure_errors(&self) -> Vec<(usize, String)> {
-        let mut out = Vec::new();
-        for (k, m) in self.matrices.iter().enumerate() {
-            if m.matrix.directives.charts.is_empty() {
-                continue;
-            }
-            let units = crate::report::display::DisplayUnits::resolve(m, self.options.units);
-            for spec in &m.matrix.directives.charts {
-                if let Err(e) = crate::report::charts::prepare(m, spec, &units) {
-                    out.push((k, e));
-                }
-            }
-        }
-        out
-    }
-
     /// The exit code: 2 unreadable input, 1 a failed case, a figure that
     /// cannot be drawn (or a failed claim with `--strict`), 0 otherwise.
     pub fn exit_code(&self) -> u8 {
         if !self.failed_files.is_empty() {
             crate::exit::USAGE
         } else if self.error_count() > 0
-            || !self.figure_errors().is_empty()
+            || !self.figure_errors.is_empty()
             || (self.options.strict && self.failed_claims() > 0)
         {
             crate::exit::FAILED
@@ -168,13 +171,27 @@ pub fn solve_all(
         .into_iter()
         .map(|m| batch::solve(m, tick))
         .collect();
-    let claims = claims::evaluate(&results);
-    Run {
-        matrices: results,
-        claims,
-        failed_files,
-        options,
+    Run::new(results, failed_files, options)
+}
+
+/// The charts of `matrices` that cannot be drawn (see [`Run::figure_errors`]).
+fn figure_errors(
+    matrices: &[MatrixResults],
+    units: crate::units::UnitSystem,
+) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for (k, m) in matrices.iter().enumerate() {
+        if m.matrix.directives.charts.is_empty() {
+            continue;
+        }
+        let units = crate::report::display::DisplayUnits::resolve(m, units);
+        for spec in &m.matrix.directives.charts {
+            if let Err(e) = crate::report::charts::prepare(m, spec, &units) {
+                out.push((k, e));
+            }
+        }
     }
+    out
 }
 
 /// Convenience for tests and library users: discover, load, solve.

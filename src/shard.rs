@@ -11,7 +11,6 @@
 //! writer as `run`: byte for byte what an unsharded run writes.
 
 use crate::batch::{self, MatrixResults};
-use crate::claims;
 use crate::format::manifest::InputFile;
 use crate::format::shard::{
     CaseOutcome, MatrixOutcomes, OUTCOMES_FORMAT, SHARD_FORMAT, SeriesData, ShardManifest,
@@ -571,17 +570,15 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
                 .collect(),
         });
     }
-    let claims = claims::evaluate(&results);
-    Ok(Run {
-        matrices: results,
-        claims,
-        failed_files: errors,
-        options: RunOptions {
+    Ok(Run::new(
+        results,
+        errors,
+        RunOptions {
             strict: false,
             keep_going: first.keep_going,
             units: first.units,
         },
-    })
+    ))
 }
 
 #[cfg(test)]

@@ -1050,6 +1050,38 @@ impl<'a> Parser<'a> {
     }
 }
 
+/// A preset for `run --units`: which unit system the pages use where no
+/// directive chooses.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UnitSystem {
+    /// Each column's reporting unit (SI; degrees for angles).
+    #[default]
+    Si,
+    /// US customary units for every dimension that has one (see `report::display`).
+    Us,
+}
+
+impl UnitSystem {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            UnitSystem::Si => "si",
+            UnitSystem::Us => "us",
+        }
+    }
+}
+
+impl std::str::FromStr for UnitSystem {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "si" => Ok(UnitSystem::Si),
+            "us" => Ok(UnitSystem::Us),
+            other => Err(format!("unknown unit system `{other}`; accepted: si, us")),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::dims::*;

@@ -28,7 +28,7 @@ pub struct ManifestOptions {
     pub keep_going: bool,
     /// The `--units` preset the pages and charts use (results files stay SI).
     #[serde(default)]
-    pub units: crate::report::display::UnitSystem,
+    pub units: crate::units::UnitSystem,
 }
 
 /// An input matrix file and its SHA-256 (hex).

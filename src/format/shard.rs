@@ -20,7 +20,7 @@ pub struct ShardManifest {
     pub keep_going: bool,
     /// The `--units` preset (shards written without it were SI).
     #[serde(default)]
-    pub units: crate::report::display::UnitSystem,
+    pub units: crate::units::UnitSystem,
     /// Every matrix file of the run, in run order (readable or not).
     pub files: Vec<String>,
     pub inputs: Vec<InputFile>,

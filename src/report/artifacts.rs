@@ -128,7 +128,7 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
         suites.push_str("</testcase>\n");
     }
     suites.push_str("  </testsuite>\n");
-    let figure_errors = run.figure_errors();
+    let figure_errors = &run.figure_errors;
     for (k, m) in run.matrices.iter().enumerate() {
         let name = xml(&m.matrix.name);
         let file = xml(&display_path(&m.matrix.path));
@@ -246,14 +246,14 @@ pub fn summary(run: &Run) -> String {
             m.error_count()
         );
     }
-    let figure_errors = run.figure_errors();
+    let figure_errors = &run.figure_errors;
     if !figure_errors.is_empty() {
         let _ = writeln!(
             s,
             "\n## Figures that could not be drawn\n\n{} figure(s); their matrices count as failed.\n",
             figure_errors.len()
         );
-        for (k, msg) in &figure_errors {
+        for (k, msg) in figure_errors {
             let _ = writeln!(
                 s,
                 "- **{}**: {}",

@@ -32,37 +32,7 @@ use crate::batch::MatrixResults;
 use crate::solver::ParamKind;
 use crate::units::{self, Conversion, dims};
 
-/// A preset for `run --units`: which unit system the pages use where no
-/// directive chooses.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum UnitSystem {
-    /// Each column's reporting unit (SI; degrees for angles).
-    #[default]
-    Si,
-    /// US customary units for every dimension that has one ([`us_customary`]).
-    Us,
-}
-
-impl UnitSystem {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            UnitSystem::Si => "si",
-            UnitSystem::Us => "us",
-        }
-    }
-}
-
-impl std::str::FromStr for UnitSystem {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "si" => Ok(UnitSystem::Si),
-            "us" => Ok(UnitSystem::Us),
-            other => Err(format!("unknown unit system `{other}`; accepted: si, us")),
-        }
-    }
-}
+pub use crate::units::UnitSystem;
 
 /// US customary unit per dimension (exponents of length, mass, time,
 /// temperature, angle), as the Notes write them. Dimensions without a US unit
