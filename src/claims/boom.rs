@@ -241,11 +241,35 @@ mod tests {
             find(&run([233.43, 233.4249], ok3, 440.0), id).status,
             Status::Fail
         );
-        // Another solar flux is not the example.
-        assert_eq!(
-            find(&run([233.43, 233.43], ok3, 441.0), id).status,
-            Status::NotEvaluated
-        );
+        // Another solar flux is not the example, nor is a whole multiple of
+        // it (a remainder in place of the relative difference would take it).
+        for s in [441.0, 880.0] {
+            assert_eq!(
+                find(&run([233.43, 233.43], ok3, s), id).status,
+                Status::NotEvaluated,
+                "S = {s}"
+            );
+        }
+    }
+
+    #[test]
+    fn another_absorptance_ratio_is_not_the_example() {
+        // α_s/ε_o = 0.6/0.3 = 2, not the erratum's 5/3: however well its
+        // outputs match, the case is not the example.
+        let csv = "case,solver,D [in],t_wall [in],L [m],k_wall [W/(m K)],cte [1/K],alpha_s [-],eps_o [-],eps_i [-],S [Btu/(hr ft^2)],sigma,equations\n\
+                   a,boom.solar,0.5,0.002,10,107,17.8e-6,0.6,0.3,0.3,440,codata,corrected\n";
+        let flux = conversion("Btu/(hr ft^2)", &dims::HEAT_FLUX).unwrap();
+        let htc = conversion("Btu/(hr ft^2 degR)", &dims::HEAT_TRANSFER_COEFFICIENT).unwrap();
+        let r = results("ratio", csv, |_, name| match name {
+            "sigma_Tav4" => Some(flux.to_si(233.43)),
+            "sigma_Tav3" => Some(htc.to_si(0.384)),
+            "T_av" => Some(337.5),
+            _ => None,
+        });
+        let claims = evaluate(&[r]);
+        for id in ["boom.erratum_sigma_Tav4", "boom.erratum_sigma_Tav3"] {
+            assert_eq!(find(&claims, id).status, Status::NotEvaluated, "{id}");
+        }
     }
 
     #[test]

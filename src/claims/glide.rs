@@ -410,6 +410,7 @@ mod tests {
         band_fps: (f64, f64),
         z_peak_ft: f64,
         z_ref_ft: f64,
+        gas: &'static str,
     }
 
     fn case(method: &'static str, alpha: f64, t_peak_f: f64) -> Case {
@@ -420,13 +421,17 @@ mod tests {
             band_fps: (17_000.0, 18_000.0),
             z_peak_ft: 150_000.0 + 1000.0 * alpha,
             z_ref_ft: 150_000.0 + 1000.0 * alpha,
+            gas: "equilibrium",
         }
     }
 
     fn run(cases: &[Case]) -> Vec<Claim> {
-        let mut csv = String::from("case,solver,method,alpha\n");
+        let mut csv = String::from("case,solver,method,alpha,gas\n");
         for (i, c) in cases.iter().enumerate() {
-            csv.push_str(&format!("c{i},heating.glide,{},{}\n", c.method, c.alpha));
+            csv.push_str(&format!(
+                "c{i},heating.glide,{},{},{}\n",
+                c.method, c.alpha, c.gas
+            ));
         }
         let r = results("fig2", &csv, |i, name| {
             let c = cases[i];
@@ -504,6 +509,22 @@ mod tests {
         assert_eq!(find(&with((14_000.0, 15_751.0)), id).status, Status::Pass);
         assert_eq!(find(&with((19_251.0, 21_000.0)), id).status, Status::Fail);
         assert_eq!(find(&with((14_000.0, 15_749.0)), id).status, Status::Fail);
+    }
+
+    #[test]
+    fn v_peak_band_counts_only_equilibrium_air() {
+        // A perfect-gas row is a model comparison: its band far from
+        // 17,500 ft/s does not fail the Note's statement, while the same row
+        // in equilibrium air does.
+        let id = "heating.v_peak_near_17500fps";
+        let with = |gas| {
+            let mut c = grid(&[10.0, 20.0], |_, _| 2000.0);
+            c[4].band_fps = (21_000.0, 22_000.0);
+            c[4].gas = gas;
+            run(&c)
+        };
+        assert_eq!(find(&with("perfect"), id).status, Status::Pass);
+        assert_eq!(find(&with("equilibrium"), id).status, Status::Fail);
     }
 
     /// Altitudes over 11 angles (10 steps) that fall at `downs` steps, and
