@@ -557,9 +557,15 @@ mod tests {
             ("heating.altitude_increases_with_alpha", false),
             ("heating.altitude_increases_with_alpha_at_V_ref", true),
         ] {
-            // 1 of 10 steps down: ≥ 90 % rise.
+            // 1 of 10 steps down: ≥ 90 % rise; the detail counts steps
+            // (angles − 1), per method.
             let c = altitudes(1, true, at_ref);
             assert_eq!(find(&c, id).status, Status::Pass, "{id}");
+            assert!(
+                find(&c, id).detail.contains("1/10 steps down"),
+                "{id}: {}",
+                find(&c, id).detail
+            );
             let c = altitudes(2, true, at_ref);
             let claim = find(&c, id);
             assert_eq!(claim.status, Status::Differs, "{id}");
