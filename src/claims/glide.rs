@@ -478,6 +478,15 @@ mod tests {
             _ => 2300.0,
         });
         assert_eq!(find(&run(&third), id).status, Status::Fail);
+        // An angle without spalding_chi is left out, not counted against it.
+        let mut without = grid(
+            &[10.0],
+            |m, _| if m == "spalding_chi" { 1990.0 } else { 2000.0 },
+        );
+        for m in ["eckert", "van_driest_ii", "white_christoph"] {
+            without.push(case(m, 20.0, 1500.0));
+        }
+        assert_eq!(find(&run(&without), id).status, Status::Pass);
         // Fewer than three methods at an angle: not evaluated.
         let two = [case("spalding_chi", 10.0, 1.0), case("eckert", 10.0, 2.0)];
         assert_eq!(find(&run(&two), id).status, Status::NotEvaluated);
