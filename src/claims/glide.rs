@@ -515,6 +515,11 @@ mod tests {
             run(&c)
         };
         assert_eq!(find(&with((19_249.0, 21_000.0)), id).status, Status::Pass);
+        // The detail counts the bands that hold 17,500 ft/s itself.
+        let all = find(&with((17_000.0, 18_000.0)), id).detail.clone();
+        assert!(all.contains("17,500 ft/s inside the band in 6"), "{all}");
+        let five = find(&with((17_501.0, 18_000.0)), id).detail.clone();
+        assert!(five.contains("17,500 ft/s inside the band in 5"), "{five}");
         assert_eq!(find(&with((14_000.0, 15_751.0)), id).status, Status::Pass);
         assert_eq!(find(&with((19_251.0, 21_000.0)), id).status, Status::Fail);
         assert_eq!(find(&with((14_000.0, 15_749.0)), id).status, Status::Fail);
