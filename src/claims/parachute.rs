@@ -394,9 +394,11 @@ mod tests {
     #[test]
     fn m_approx_fails_beyond_one_percent() {
         let id = "parachute.M_approx_large_tf_T";
-        let cases = [(2.0, 2.5), (4.0, 3.0), (2.0, 1.0)];
-        let c = run(&cases, |i| (1.1, 0.25, [0.0099, -0.0099, 0.5][i]));
+        // Out of the Note's domain (t_f/T = 1, or n = 1 exactly): not checked.
+        let cases = [(2.0, 2.5), (4.0, 3.0), (2.0, 1.0), (1.0, 2.5)];
+        let c = run(&cases, |i| (1.1, 0.25, [0.0099, -0.0099, 0.5, 0.5][i]));
         assert_eq!(status(&c, id), Status::Pass);
+        let cases = [(2.0, 2.5), (4.0, 3.0), (2.0, 1.0)];
         let c = run(&cases, |i| (1.1, 0.25, [0.0, -0.0101, 0.0][i]));
         assert_eq!(status(&c, id), Status::Fail);
         let c = run(&cases, |i| (1.1, 0.25, [0.0101, 0.0, 0.0][i]));
