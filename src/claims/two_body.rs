@@ -329,6 +329,12 @@ mod tests {
         let s = summarise(parts, 5);
         assert!(s.starts_with("5 group(s), 1 failing: g3; g0; g1"), "{s}");
         assert!(s.ends_with("… and 2 more"), "{s}");
+        // Exactly DETAIL_GROUPS parts: all named, nothing "more".
+        let parts = (0..DETAIL_GROUPS)
+            .map(|i| (true, format!("g{i}")))
+            .collect();
+        let s = summarise(parts, DETAIL_GROUPS);
+        assert!(!s.contains("more"), "{s}");
     }
 
     use crate::claims::testing::{find, results};
@@ -413,9 +419,28 @@ mod tests {
         assert_eq!(find(&c, id).status, Status::Pass);
         let c = run(&alts, &e, &[need - 1e-6, 0.5, 0.2], 0.99);
         assert_eq!(find(&c, id).status, Status::Fail);
-        // Nothing at or below 10,000 ft: not evaluated.
+        // Nothing at or below 10,000 ft: not evaluated, and the detail says
+        // the groups were there but too high.
         let c = run(&[20_000.0, 50_000.0], &e, &[3.0, 0.5], 0.99);
         assert_eq!(find(&c, id).status, Status::NotEvaluated);
+        assert_eq!(
+            find(&c, id).detail,
+            "no case of a Fig. 3 group at or below 10,000 ft"
+        );
+        // The same for the 80,000 ft claim when every case is lower.
+        let hi = "parachute.two_body.noteworthy_above_80kft";
+        assert_eq!(
+            find(&c, hi).detail,
+            "no case of a Fig. 3 group at or above 80,000 ft"
+        );
+        // No group at all: neither claim says anything about altitudes.
+        let none = run(&[20_000.0, 50_000.0], &e, &[3.0, 0.5], 0.5);
+        for id in [id, hi] {
+            assert!(
+                !find(&none, id).detail.contains("Fig. 3 group at or"),
+                "{id}"
+            );
+        }
     }
 
     #[test]
