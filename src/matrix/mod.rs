@@ -98,6 +98,9 @@ pub struct Origin {
     /// Sheets of the same workbook that hold no matrix (no `case`/`solver`
     /// header row), recorded on the workbook's first matrix only.
     pub skipped_sheets: Vec<String>,
+    /// Hidden sheets of the same workbook, which are not read (recorded on
+    /// the workbook's first matrix only).
+    pub hidden_sheets: Vec<String>,
     /// How CSV text was read when it is not comma-separated with decimal
     /// points, e.g. "`;`-separated with decimal commas (detected: …)".
     pub read_as: Option<String>,
@@ -1404,9 +1407,10 @@ impl<'a> Parser<'a> {
     ) -> Result<(Option<Value>, Option<String>), FileError> {
         // Messages are built only on the (rare) error paths: this runs per cell.
         let here = || format!("{} `{}`", self.place(line, col), spec.name);
-        let not_allowed = |v: f64, shown: &str| {
+        // `shown` gives the value as written, for the message only.
+        let not_allowed = |v: f64, shown: &dyn Fn() -> String| {
             if !v.is_finite() {
-                Some(format!("{}: {shown} is not a finite number", here()))
+                Some(format!("{}: {} is not a finite number", here(), shown()))
             } else if !spec.range.contains(v) {
                 let range = match (spec.kind, self.header[col].unit.as_deref()) {
                     (ParamKind::Number(_), Some(u)) if !u.is_empty() => {
@@ -1415,8 +1419,9 @@ impl<'a> Parser<'a> {
                     _ => describe_range(&spec.range, spec.kind),
                 };
                 Some(format!(
-                    "{}: {shown} is out of range; {} must be {range}",
+                    "{}: {} is out of range; {} must be {range}",
                     here(),
+                    shown(),
                     spec.name,
                 ))
             } else {
@@ -1438,7 +1443,7 @@ impl<'a> Parser<'a> {
         match (spec.kind, item) {
             (ParamKind::Number(_), sweep::Item::Number(raw)) => {
                 let si = conversion.to_si(*raw);
-                match not_allowed(si, &fmt_num(*raw)) {
+                match not_allowed(si, &|| fmt_num(*raw)) {
                     Some(e) => Ok((None, Some(e))),
                     None => Ok((Some(Value::Number(si)), None)),
                 }
@@ -1454,7 +1459,7 @@ impl<'a> Parser<'a> {
                     ));
                 };
                 let si = conversion.to_si(raw);
-                match not_allowed(si, t) {
+                match not_allowed(si, &|| t.to_string()) {
                     Some(e) => Ok((None, Some(e))),
                     None => Ok((Some(Value::Number(si)), None)),
                 }
@@ -1466,7 +1471,7 @@ impl<'a> Parser<'a> {
                 };
                 match v {
                     Some(v) if v.is_finite() && v.fract() == 0.0 && v.abs() < 9.0e15 => {
-                        match not_allowed(v, &fmt_num(v)) {
+                        match not_allowed(v, &|| fmt_num(v)) {
                             Some(e) => Ok((None, Some(e))),
                             None => Ok((Some(Value::Integer(v as i64)), None)),
                         }

@@ -20,7 +20,7 @@
 use super::error::{FileError, Location, cell_name, quote};
 use super::record::{Field, Record};
 use super::{Limits, Matrix, Origin, Parser, Source, file_stem, hex};
-use calamine::{Data, Ods, Range, Reader, Xlsx};
+use calamine::{Data, DataRef, Ods, Range, Reader, SheetType, SheetVisible, Xlsx, XlsxCellReader};
 use sha2::{Digest, Sha256};
 use std::io::Cursor;
 use std::path::Path;
@@ -35,39 +35,33 @@ pub fn is_workbook(path: &Path) -> bool {
         .is_some_and(|x| EXTENSIONS.iter().any(|e| x.eq_ignore_ascii_case(e)))
 }
 
-/// One worksheet's used cells, with the sheet columns the matrix reads.
+/// Where a sheet's matrix lies, for error positions: the header row and the
+/// sheet columns the matrix reads.
 pub struct Grid {
     sheet: String,
-    range: Range<Data>,
-    /// Absolute 0-based sheet column of each field (wholly blank columns left out).
+    /// 1-based sheet row of the header (rows above it hold directives).
+    header_row: u64,
+    /// 0-based sheet column of each field (the header's non-blank cells).
     columns: Vec<u32>,
 }
 
 impl Grid {
-    /// 0-based sheet row and column of the range's first cell.
-    fn origin(&self) -> (u32, u32) {
-        self.range.start().unwrap_or((0, 0))
-    }
-
-    fn cell(&self, row: u64, column: u32) -> Option<&Data> {
-        let row = u32::try_from(row.checked_sub(1)?).ok()?;
-        self.range.get_value((row, column))
-    }
-
-    /// The sheet column (0-based) of field `field`.
-    fn column(&self, field: usize) -> u32 {
-        self.columns
-            .get(field)
-            .copied()
-            .unwrap_or(self.origin().1 + field as u32)
+    /// The sheet column (0-based) of field `field` of 1-based row `row`: a
+    /// directive row has one field, its column-A cell.
+    fn column(&self, row: u64, field: usize) -> u32 {
+        if row < self.header_row {
+            return 0;
+        }
+        self.columns.get(field).copied().unwrap_or(0)
     }
 
     /// The A1 name of field `field` of 1-based row `row`.
     pub(super) fn cell_name(&self, row: u64, field: usize) -> String {
-        cell_name(row, self.column(field) as usize + 1)
+        cell_name(row, self.column(row, field) as usize + 1)
     }
 
-    /// An error at field `field` of 1-based row `row`, quoting the cell.
+    /// An error at field `field` of 1-based row `row`. The sheet reader,
+    /// which holds the row, quotes the cell's content ([`quote_cell`]).
     pub(super) fn cell_error(
         &self,
         path: &Path,
@@ -75,16 +69,13 @@ impl Grid {
         field: usize,
         message: String,
     ) -> FileError {
-        let column = self.column(field);
-        let content = self.cell(row, column).map(shown).unwrap_or_default();
-        let width = content.chars().count();
         FileError::new(path, message)
             .in_sheet(&self.sheet)
             .at(Location {
                 line: row,
-                column: column as usize + 1,
-                source_line: content,
-                width,
+                column: self.column(row, field) as usize + 1,
+                source_line: String::new(),
+                width: 0,
             })
     }
 
@@ -102,59 +93,212 @@ impl Grid {
 }
 
 /// A cell's content as the user sees it in the formula bar, for snippets.
-fn shown(d: &Data) -> String {
+fn shown(d: &DataRef) -> String {
     match d {
-        Data::Empty => String::new(),
-        Data::String(s) => s.clone(),
-        Data::Float(v) => super::fmt_num(*v),
-        Data::Int(v) => v.to_string(),
-        Data::Bool(b) => if *b { "TRUE" } else { "FALSE" }.into(),
-        Data::DateTime(d) => format!("(date) {}", d.as_f64()),
-        Data::DateTimeIso(s) | Data::DurationIso(s) => s.clone(),
-        Data::Error(e) => e.to_string(),
+        DataRef::Empty => String::new(),
+        DataRef::String(s) => s.clone(),
+        DataRef::SharedString(s) => s.to_string(),
+        DataRef::Float(v) => super::fmt_num(*v),
+        DataRef::Int(v) => v.to_string(),
+        DataRef::Bool(b) => if *b { "TRUE" } else { "FALSE" }.into(),
+        DataRef::DateTime(d) => format!("(date) {}", d.as_f64()),
+        DataRef::DateTimeIso(s) | DataRef::DurationIso(s) => s.clone(),
+        DataRef::Error(e) => e.to_string(),
     }
 }
 
-fn field(d: &Data) -> Field<'_> {
+fn field<'c>(d: &'c DataRef) -> Field<'c> {
     match d {
-        Data::Empty => Field::Text(""),
-        Data::String(s) => Field::Text(s),
-        Data::Float(v) => Field::Number(*v),
-        Data::Int(v) => Field::Number(*v as f64),
-        Data::Bool(b) => Field::Bool(*b),
-        Data::DateTime(_) | Data::DateTimeIso(_) | Data::DurationIso(_) => Field::Date,
-        Data::Error(e) => Field::FormulaError(e.to_string()),
+        DataRef::Empty => Field::Text(""),
+        DataRef::String(s) => Field::Text(s),
+        DataRef::SharedString(s) => Field::Text(s),
+        DataRef::Float(v) => Field::Number(*v),
+        DataRef::Int(v) => Field::Number(*v as f64),
+        DataRef::Bool(b) => Field::Bool(*b),
+        DataRef::DateTime(_) | DataRef::DateTimeIso(_) | DataRef::DurationIso(_) => Field::Date,
+        DataRef::Error(e) => Field::FormulaError(e.to_string()),
     }
 }
 
-/// One worksheet row seen through the grid's column map.
-struct SheetRow<'a> {
-    cells: &'a [Data],
-    /// Field → 0-based index into `cells`.
-    columns: &'a [usize],
-}
-
-impl Record for SheetRow<'_> {
-    fn len(&self) -> usize {
-        self.columns.len()
-    }
-    fn field(&self, i: usize) -> Field<'_> {
-        field(&self.cells[self.columns[i]])
-    }
-}
-
-fn is_blank(d: &Data) -> bool {
+fn is_blank(d: &DataRef) -> bool {
     match d {
-        Data::Empty => true,
-        Data::String(s) => s.trim().is_empty(),
+        DataRef::Empty => true,
+        DataRef::String(s) => s.trim().is_empty(),
+        DataRef::SharedString(s) => s.trim().is_empty(),
         _ => false,
     }
 }
 
-fn starts_with_hash(d: &Data) -> Option<&str> {
+fn starts_with_hash<'c>(d: &'c DataRef) -> Option<&'c str> {
     match d {
-        Data::String(s) => s.trim_start().strip_prefix('#'),
+        DataRef::String(s) => s.trim_start().strip_prefix('#'),
+        DataRef::SharedString(s) => s.trim_start().strip_prefix('#'),
         _ => None,
+    }
+}
+
+/// A cell of a range (an .ods sheet) as the streaming reader hands cells over.
+fn data_ref(d: &Data) -> DataRef<'_> {
+    match d {
+        Data::Empty => DataRef::Empty,
+        Data::String(s) => DataRef::SharedString(s),
+        Data::Float(v) => DataRef::Float(*v),
+        Data::Int(v) => DataRef::Int(*v),
+        Data::Bool(b) => DataRef::Bool(*b),
+        Data::DateTime(d) => DataRef::DateTime(*d),
+        Data::DateTimeIso(s) => DataRef::DateTimeIso(s.clone()),
+        Data::DurationIso(s) => DataRef::DurationIso(s.clone()),
+        Data::Error(e) => DataRef::Error(e.clone()),
+    }
+}
+
+/// One worksheet row's table cells, in field order.
+struct SheetRow<'r, 'c> {
+    cells: &'r [DataRef<'c>],
+}
+
+impl Record for SheetRow<'_, '_> {
+    fn len(&self) -> usize {
+        self.cells.len()
+    }
+    fn field(&self, i: usize) -> Field<'_> {
+        field(&self.cells[i])
+    }
+}
+
+/// A used cell of a worksheet row: not empty, or holding a formula.
+struct SheetCell<'c> {
+    /// 0-based sheet column.
+    column: u32,
+    value: DataRef<'c>,
+    formula: bool,
+}
+
+/// A worksheet's rows in sheet order, one at a time: an .xlsx sheet is
+/// streamed from its XML (never held whole), an .ods sheet comes from the
+/// range calamine reads.
+trait SheetRows<'c> {
+    /// Fill `cells` with the next row's used cells, in column order, and
+    /// give its 0-based row; `None` after the last row.
+    fn next_row(&mut self, cells: &mut Vec<SheetCell<'c>>) -> Result<Option<u32>, String>;
+}
+
+/// The cells of an .xlsx/.xlsm worksheet, streamed from its XML.
+struct XlsxRows<'a> {
+    reader: XlsxCellReader<'a, Cursor<Vec<u8>>>,
+    /// The first cell of the next row, read while looking for the row's end.
+    pending: Option<(u32, SheetCell<'a>)>,
+    /// The reader gave its last cell (it must not be asked again).
+    done: bool,
+    /// Read each cell's formula too (calamine's plain cell reading is
+    /// faster, for sheets known to have none).
+    formulas: bool,
+}
+
+impl<'a> SheetRows<'a> for XlsxRows<'a> {
+    fn next_row(&mut self, cells: &mut Vec<SheetCell<'a>>) -> Result<Option<u32>, String> {
+        cells.clear();
+        let mut row = None;
+        loop {
+            let next = match self.pending.take() {
+                Some(p) => Some(p),
+                None if self.done => None,
+                None if self.formulas => self
+                    .reader
+                    .next_cell_with_formula_metadata()
+                    .map_err(|e| e.to_string())?
+                    .map(|c| {
+                        let cell = SheetCell {
+                            column: c.pos.1,
+                            value: c.value,
+                            formula: c.formula.is_some(),
+                        };
+                        (c.pos.0, cell)
+                    }),
+                None => self
+                    .reader
+                    .next_cell()
+                    .map_err(|e| e.to_string())?
+                    .map(|c| {
+                        let (r, column) = c.get_position();
+                        let cell = SheetCell {
+                            column,
+                            value: c.get_value().clone(),
+                            formula: false,
+                        };
+                        (r, cell)
+                    }),
+            };
+            let Some((r, cell)) = next else {
+                self.done = true;
+                return Ok(row);
+            };
+            match row {
+                None => row = Some(r),
+                Some(current) if current != r => {
+                    self.pending = Some((r, cell));
+                    return Ok(row);
+                }
+                Some(_) => {}
+            }
+            if cell.formula || cell.value != DataRef::Empty {
+                cells.push(cell);
+            }
+        }
+    }
+}
+
+/// The cells of a worksheet read whole (.ods), with its formulas.
+struct RangeRows<'r> {
+    range: &'r Range<Data>,
+    formulas: &'r Range<String>,
+    /// Next row, relative to the range's start.
+    next: usize,
+}
+
+impl<'r> SheetRows<'r> for RangeRows<'r> {
+    fn next_row(&mut self, cells: &mut Vec<SheetCell<'r>>) -> Result<Option<u32>, String> {
+        cells.clear();
+        let Some((r0, c0)) = self.range.start() else {
+            return Ok(None);
+        };
+        let Some(row) = self.range.rows().nth(self.next) else {
+            return Ok(None);
+        };
+        let r = r0 + self.next as u32;
+        self.next += 1;
+        for (j, d) in row.iter().enumerate() {
+            let column = c0 + j as u32;
+            let formula = self
+                .formulas
+                .get_value((r, column))
+                .is_some_and(|f| !f.is_empty());
+            if formula || *d != Data::Empty {
+                cells.push(SheetCell {
+                    column,
+                    value: data_ref(d),
+                    formula,
+                });
+            }
+        }
+        Ok(Some(r))
+    }
+}
+
+/// Why reading a sheet stopped.
+enum Stop {
+    File(FileError),
+    /// A formula cell the matrix reads has no saved value (0-based row and
+    /// column): the caller, which can read the formula, reports it.
+    NoValue {
+        row: u32,
+        column: u32,
+    },
+}
+
+impl From<FileError> for Stop {
+    fn from(e: FileError) -> Self {
+        Stop::File(e)
     }
 }
 
@@ -166,14 +310,25 @@ enum Book {
     Ods(Ods<Cursor<Vec<u8>>>),
 }
 
+/// A sheet of a workbook: its name and whether it is read at all.
+struct SheetEntry {
+    name: String,
+    worksheet: bool,
+    hidden: bool,
+}
+
 impl Book {
-    fn sheet_names(&self) -> Vec<(String, bool)> {
+    fn sheets(&self) -> Vec<SheetEntry> {
         let meta = match self {
             Book::Xlsx(b) => b.sheets_metadata(),
             Book::Ods(b) => b.sheets_metadata(),
         };
         meta.iter()
-            .map(|s| (s.name.clone(), s.typ == calamine::SheetType::WorkSheet))
+            .map(|s| SheetEntry {
+                name: s.name.clone(),
+                worksheet: s.typ == SheetType::WorkSheet,
+                hidden: s.visible != SheetVisible::Visible,
+            })
             .collect()
     }
 
@@ -190,12 +345,67 @@ impl Book {
             Book::Ods(b) => b.worksheet_formula(name).map_err(|e| e.to_string()),
         }
     }
+
+    /// Read one sheet's matrix (`None`: the sheet holds none); `formulas`:
+    /// the sheet may hold formulas, whose saved values are then checked.
+    fn read_sheet(&mut self, input: &SheetInput, formulas: bool) -> Result<Option<Matrix>, Stop> {
+        let unreadable = |e: String| Stop::File(unreadable(input.path, e).in_sheet(input.sheet));
+        match self {
+            Book::Xlsx(b) => {
+                let reader = match b.worksheet_cells_reader(input.sheet) {
+                    Ok(r) => r,
+                    Err(calamine::XlsxError::NotAWorksheet(_)) => return Ok(None),
+                    Err(e) => return Err(unreadable(e.to_string())),
+                };
+                read_sheet(
+                    &mut XlsxRows {
+                        reader,
+                        pending: None,
+                        done: false,
+                        formulas,
+                    },
+                    input,
+                )
+            }
+            Book::Ods(b) => {
+                let range = b
+                    .worksheet_range(input.sheet)
+                    .map_err(|e| unreadable(e.to_string()))?;
+                let formulas = b
+                    .worksheet_formula(input.sheet)
+                    .map_err(|e| unreadable(e.to_string()))?;
+                read_sheet(
+                    &mut RangeRows {
+                        range: &range,
+                        formulas: &formulas,
+                        next: 0,
+                    },
+                    input,
+                )
+            }
+        }
+    }
+}
+
+fn unreadable(path: &Path, e: String) -> FileError {
+    FileError::new(path, format!("cannot read the workbook: {e}")).help(
+        "save it from Excel or LibreOffice as .xlsx or .ods (or export each sheet as CSV UTF-8)",
+    )
 }
 
 /// Read every matrix sheet of a workbook.
 pub fn load(path: &Path, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
     let bytes = super::read_bounded(path, limits, "split the matrices into several workbooks")?;
     parse(path, bytes, limits)
+}
+
+/// What every sheet of one workbook is read with.
+struct SheetInput<'i> {
+    path: &'i Path,
+    stem: &'i str,
+    sheet: &'i str,
+    sha256: &'i str,
+    limits: &'i Limits,
 }
 
 /// Parse workbook bytes; `path` names the file in messages and, with each
@@ -211,69 +421,73 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
         Vec::new()
     };
     // calamine finds merged regions by parsing a sheet's XML once more (as
-    // long as reading its cells): look for them only when some sheet has any.
-    let xlsx_merges = !ods && xlsx_has_merged_cells(&bytes);
-    let unreadable = |e: String| {
-        FileError::new(path, format!("cannot read the workbook: {e}")).help(
-            "save it from Excel or LibreOffice as .xlsx or .ods (or export each sheet as CSV UTF-8)",
-        )
+    // long as reading its cells): look for them only when some sheet has
+    // any; and read formulas only when some sheet has them.
+    let xml = if ods {
+        SheetXml::UNKNOWN
+    } else {
+        scan_sheet_xml(&bytes)
     };
     let mut book = if ods {
-        Book::Ods(Ods::new(Cursor::new(bytes)).map_err(|e| unreadable(e.to_string()))?)
+        Book::Ods(Ods::new(Cursor::new(bytes)).map_err(|e| unreadable(path, e.to_string()))?)
     } else {
-        Book::Xlsx(Xlsx::new(Cursor::new(bytes)).map_err(|e| unreadable(e.to_string()))?)
+        Book::Xlsx(Xlsx::new(Cursor::new(bytes)).map_err(|e| unreadable(path, e.to_string()))?)
     };
     let stem = file_stem(path);
     let mut matrices: Vec<Matrix> = Vec::new();
-    let mut skipped = Vec::new();
-    for (sheet, is_worksheet) in book.sheet_names() {
-        if !is_worksheet {
+    let (mut skipped, mut hidden) = (Vec::new(), Vec::new());
+    for entry in book.sheets() {
+        let sheet = entry.name;
+        if !entry.worksheet {
             skipped.push(sheet);
             continue;
         }
-        let range = book
-            .range(&sheet)
-            .map_err(|e| unreadable(e).in_sheet(&sheet))?;
-        let Some(layout) = layout(&range) else {
+        // A hidden sheet is one the user does not see in the workbook:
+        // running its rows would run cases nobody reviewed.
+        if entry.hidden {
+            hidden.push(sheet);
+            continue;
+        }
+        let input = SheetInput {
+            path,
+            stem: &stem,
+            sheet: &sheet,
+            sha256: &sha256,
+            limits,
+        };
+        let read = book.read_sheet(&input, xml.formulas);
+        if matches!(read, Ok(None)) {
             skipped.push(sheet);
             continue;
-        };
+        }
+        // Merged cells explain a sheet's other problems (blank cells), so
+        // they are reported first.
         if spans.contains(&sheet) {
             return Err(FileError::new(path, "the sheet has merged cells")
                 .in_sheet(&sheet)
                 .help("unmerge them (Format › Merge and Unmerge Cells › Unmerge) and fill each cell: a merged cell's value belongs to its first cell only"));
         }
-        if let Book::Xlsx(x) = &mut book
-            && xlsx_merges
-        {
-            let merged = x
-                .merge_cells_by_sheet_name(&sheet)
-                .map_err(|e| unreadable(e.to_string()).in_sheet(&sheet))?;
-            if let Some(m) = merged.first() {
-                let first = cell_name(u64::from(m.start.0) + 1, m.start.1 as usize + 1);
-                let last = cell_name(u64::from(m.end.0) + 1, m.end.1 as usize + 1);
-                return Err(FileError::new(path, format!("cells {first}:{last} are merged"))
-                    .in_sheet(&sheet)
-                    .at(Location {
-                        line: u64::from(m.start.0) + 1,
-                        column: m.start.1 as usize + 1,
-                        source_line: range.get_value(m.start).map(shown).unwrap_or_default(),
-                        width: 1,
-                    })
-                    .help("unmerge them (Home › Merge & Center › Unmerge Cells) and fill each cell: a merged cell's value belongs to its first cell only, the others would read as empty"));
+        if !ods && xml.merges {
+            xlsx_merged_error(path, &mut book, &sheet)?;
+        }
+        let m = match read {
+            Ok(Some(m)) => m,
+            Ok(None) => unreachable!("skipped above"),
+            Err(Stop::NoValue { row, column }) => {
+                let formulas = book
+                    .formulas(&sheet)
+                    .map_err(|e| unreadable(path, e).in_sheet(&sheet))?;
+                let f = formulas
+                    .get_value((row, column))
+                    .cloned()
+                    .unwrap_or_default();
+                return Err(formula_without_value(path, &sheet, row, column, &f));
             }
-        }
-        if layout.has_empty {
-            let formulas = book
-                .formulas(&sheet)
-                .map_err(|e| unreadable(e).in_sheet(&sheet))?;
-            check_cached_values(path, &sheet, &range, &formulas)?;
-        }
-        let m =
-            parse_sheet(path, &stem, &sheet, range, layout, &sha256, limits).map_err(|mut e| {
+            Err(Stop::File(mut e)) => {
                 e.sheet.get_or_insert_with(|| Box::new(sheet.clone()));
-                e
-            })?;
+                return Err(e);
+            }
+        };
         let folder = crate::run::report_name(&m.name).to_ascii_lowercase();
         if let Some(first) = matrices
             .iter()
@@ -294,174 +508,283 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
         matrices.push(m);
     }
     let Some(first) = matrices.first_mut() else {
+        let mut names: Vec<String> = skipped.iter().map(|s| quote(s)).collect();
+        names.extend(hidden.iter().map(|s| format!("{} (hidden)", quote(s))));
         return Err(FileError::new(
             path,
-            format!(
-                "no sheet holds a matrix (sheets: {})",
-                skipped.iter().map(|s| quote(s)).collect::<Vec<_>>().join(", ")
-            ),
+            format!("no sheet holds a matrix (sheets: {})", names.join(", ")),
         )
-        .help("a matrix sheet's first row (after `#` directive cells in column A) names a `case` and a `solver` column"));
+        .help("a matrix sheet's first row (after `#` directive cells in column A) names a `case` and a `solver` column; hidden sheets are not read (unhide them to run them)"));
     };
     first.origin.skipped_sheets = skipped;
+    first.origin.hidden_sheets = hidden;
     Ok(matrices)
 }
 
-/// Where a sheet's matrix is: its header row and the columns it uses.
-struct Layout {
-    /// 0-based index (in the range) of the header row.
-    header: usize,
-    /// Range-relative indices of the columns read (wholly blank ones left out).
-    columns: Vec<usize>,
-    /// Some cell of the header or a data row is blank (a formula saved
-    /// without its value reads as blank: then formulas are checked).
-    has_empty: bool,
-}
-
-/// The layout of a matrix sheet, or `None` when the sheet holds no matrix:
-/// it is empty, or its first row after the directives names neither `case`
-/// nor `solver`.
-fn layout(range: &Range<Data>) -> Option<Layout> {
-    let first_col = range.start()?.1;
-    let mut header = None;
-    for (i, row) in range.rows().enumerate() {
-        if row.iter().all(is_blank) {
-            continue;
-        }
-        if first_col == 0 && starts_with_hash(&row[0]).is_some() {
-            continue;
-        }
-        header = Some(i);
-        break;
-    }
-    let header = header?;
-    let names = |d: &Data| matches!(d, Data::String(s) if matches!(s.trim(), "case" | "solver"));
-    if !range.rows().nth(header)?.iter().any(names) {
-        return None;
-    }
-    let width = range.width();
-    let mut used = vec![false; width];
-    let mut has_empty = false;
-    for row in range.rows().skip(header) {
-        if row.iter().all(is_blank) || starts_with_hash(&row[0]).is_some() {
-            continue;
-        }
-        for (u, d) in used.iter_mut().zip(row) {
-            let blank = is_blank(d);
-            *u |= !blank;
-            has_empty |= blank;
-        }
-    }
-    Some(Layout {
-        header,
-        columns: (0..width).filter(|&c| used[c]).collect(),
-        has_empty,
-    })
+/// The error for the first merged region of an .xlsx sheet, if it has one.
+fn xlsx_merged_error(path: &Path, book: &mut Book, sheet: &str) -> Result<(), FileError> {
+    let Book::Xlsx(x) = book else {
+        return Ok(());
+    };
+    let merged = x
+        .merge_cells_by_sheet_name(sheet)
+        .map_err(|e| unreadable(path, e.to_string()).in_sheet(sheet))?;
+    let Some(m) = merged.first() else {
+        return Ok(());
+    };
+    let first = cell_name(u64::from(m.start.0) + 1, m.start.1 as usize + 1);
+    let last = cell_name(u64::from(m.end.0) + 1, m.end.1 as usize + 1);
+    let content = book
+        .range(sheet)
+        .ok()
+        .and_then(|r| r.get_value(m.start).map(|d| shown(&data_ref(d))))
+        .unwrap_or_default();
+    Err(FileError::new(path, format!("cells {first}:{last} are merged"))
+        .in_sheet(sheet)
+        .at(Location {
+            line: u64::from(m.start.0) + 1,
+            column: m.start.1 as usize + 1,
+            source_line: content,
+            width: 1,
+        })
+        .help("unmerge them (Home › Merge & Center › Unmerge Cells) and fill each cell: a merged cell's value belongs to its first cell only, the others would read as empty"))
 }
 
 /// A formula cell with no cached value reads as blank (calamine gives the
-/// cell's saved value; rust_xlsxwriter and other writers that do not compute
-/// formulas save an empty one): say so rather than let the parameter's
-/// default stand in for it.
-fn check_cached_values(
-    path: &Path,
-    sheet: &str,
-    range: &Range<Data>,
-    formulas: &Range<String>,
-) -> Result<(), FileError> {
-    let Some((r0, c0)) = formulas.start() else {
-        return Ok(());
-    };
-    for (i, row) in formulas.rows().enumerate() {
-        for (j, f) in row.iter().enumerate() {
-            if f.is_empty() {
-                continue;
-            }
-            let at = (r0 + i as u32, c0 + j as u32);
-            if range.get_value(at).is_none_or(is_blank) {
-                return Err(FileError::new(
-                    path,
-                    "the formula's saved value is empty: the workbook was saved without calculated values (or the formula gives empty text)",
-                )
-                .in_sheet(sheet)
-                .at(Location {
-                    line: u64::from(at.0) + 1,
-                    column: at.1 as usize + 1,
-                    source_line: format!("={f}"),
-                    width: f.chars().count() + 1,
-                })
-                .help("open the workbook in Excel or LibreOffice and save it (that stores each formula's value), or type the value"));
-            }
-        }
-    }
-    Ok(())
+/// cell's saved value; writers that do not compute formulas may save none):
+/// say so rather than let the parameter's default stand in for it.
+fn formula_without_value(path: &Path, sheet: &str, row: u32, column: u32, f: &str) -> FileError {
+    FileError::new(
+        path,
+        "the formula's saved value is empty: the workbook was saved without calculated values (or the formula gives empty text)",
+    )
+    .in_sheet(sheet)
+    .at(Location {
+        line: u64::from(row) + 1,
+        column: column as usize + 1,
+        source_line: format!("={f}"),
+        width: f.chars().count() + 1,
+    })
+    .help("open the workbook in Excel or LibreOffice and save it (that stores each formula's value), or type the value")
 }
 
-fn parse_sheet(
-    path: &Path,
-    stem: &str,
-    sheet: &str,
-    range: Range<Data>,
-    layout: Layout,
-    sha256: &str,
-    limits: &Limits,
-) -> Result<Matrix, FileError> {
-    let (r0, c0) = range.start().unwrap_or((0, 0));
-    let grid = Grid {
-        sheet: sheet.to_string(),
-        columns: layout.columns.iter().map(|&c| c0 + c as u32).collect(),
-        range,
-    };
-    let mut parser = Parser::new(path, Source::Sheet(&grid), Default::default(), limits);
-    let row_no = |i: usize| u64::from(r0) + i as u64 + 1;
-    if c0 == 0 {
-        for (i, row) in grid.range.rows().enumerate().take(layout.header) {
-            if let Some(rest) = starts_with_hash(&row[0]) {
-                parser.directive(rest, row_no(i), 1)?;
-            }
+/// Put the content of the cell an error points at into its snippet: the
+/// parser names cells, the sheet reader holds them (the current row, and the
+/// directive and header cells it keeps).
+fn quote_cell(
+    mut e: FileError,
+    kept: &[(u64, u32, String)],
+    current: Option<(u64, &[DataRef])>,
+    columns: &[u32],
+) -> FileError {
+    if let Some(loc) = &mut e.location
+        && loc.column > 0
+        && loc.source_line.is_empty()
+    {
+        let column = (loc.column - 1) as u32;
+        let text = current
+            .filter(|(row, _)| *row == loc.line)
+            .and_then(|(_, cells)| {
+                let f = columns.binary_search(&column).ok()?;
+                Some(shown(&cells[f]))
+            })
+            .or_else(|| {
+                kept.iter()
+                    .find(|k| k.0 == loc.line && k.1 == column)
+                    .map(|k| k.2.clone())
+            });
+        if let Some(text) = text {
+            loc.width = text.chars().count();
+            loc.source_line = text;
         }
     }
-    let mut reserved = None;
-    for (i, cells) in grid.range.rows().enumerate().skip(layout.header) {
-        if i % 65_536 == 0 && crate::interrupt::requested() {
-            return Err(FileError::new(path, "interrupted"));
-        }
-        if i > layout.header && starts_with_hash(&cells[0]).is_some() {
+    e
+}
+
+/// Read one worksheet row by row: directives are the leading column-A cells
+/// that start with `#`, the first other row is the header (the sheet holds
+/// no matrix, `None`, unless it names `case` or `solver`), then one record
+/// per row through the parser CSV files use. Only the header and directive
+/// cells are kept; a row is dropped once parsed.
+fn read_sheet<'c>(
+    rows: &mut impl SheetRows<'c>,
+    input: &SheetInput,
+) -> Result<Option<Matrix>, Stop> {
+    let path = input.path;
+    let unreadable = |e: String| Stop::File(unreadable(path, e).in_sheet(input.sheet));
+    let mut cells: Vec<SheetCell<'c>> = Vec::new();
+    // Directive cells: (1-based row, the text after `#`); and the content of
+    // the directive and header cells, for snippets.
+    let mut directives: Vec<(u64, String)> = Vec::new();
+    let mut kept: Vec<(u64, u32, String)> = Vec::new();
+    let header = loop {
+        let Some(r) = rows.next_row(&mut cells).map_err(unreadable)? else {
+            return Ok(None);
+        };
+        let Some(first) = cells.iter().find(|c| !is_blank(&c.value)) else {
+            continue;
+        };
+        if first.column == 0
+            && let Some(rest) = starts_with_hash(&first.value)
+        {
+            directives.push((u64::from(r) + 1, rest.to_string()));
+            kept.push((u64::from(r) + 1, 0, shown(&first.value)));
             continue;
         }
-        let record = SheetRow {
-            cells,
-            columns: &layout.columns,
-        };
-        parser.record(&record, row_no(i), &mut reserved)?;
+        break r;
+    };
+    let names = |c: &SheetCell| matches!(field(&c.value).text().trim(), "case" | "solver");
+    if !cells.iter().any(names) {
+        return Ok(None);
     }
-    parser.finish(reserved.is_some())?;
-    let columns = parser.columns()?;
+    let header_row = u64::from(header) + 1;
+    let columns: Vec<u32> = cells
+        .iter()
+        .filter(|c| !is_blank(&c.value))
+        .map(|c| c.column)
+        .collect();
+    kept.extend(
+        cells
+            .iter()
+            .map(|c| (header_row, c.column, shown(&c.value))),
+    );
+    // Sheet column → field (`NONE`: not a column of the table).
+    const NONE: u32 = u32::MAX;
+    let mut field_of = vec![NONE; columns.last().map_or(0, |&c| c as usize + 1)];
+    for (f, &c) in columns.iter().enumerate() {
+        field_of[c as usize] = f as u32;
+    }
+    let grid = Grid {
+        sheet: input.sheet.to_string(),
+        header_row,
+        columns,
+    };
+    let columns = &grid.columns;
+    let mut parser = Parser::new(path, Source::Sheet(&grid), Default::default(), input.limits);
+    let quoted = |e: FileError| quote_cell(e, &kept, None, columns);
+    for (row, rest) in &directives {
+        parser.directive(rest, *row, 1).map_err(quoted)?;
+    }
+    let mut dense: Vec<DataRef<'c>> = vec![DataRef::Empty; columns.len()];
+    let mut reserved = None;
+    let mut r = header;
+    let mut read = 0u64;
+    loop {
+        read += 1;
+        if read.is_multiple_of(65_536) && crate::interrupt::requested() {
+            return Err(FileError::new(path, "interrupted").into());
+        }
+        let row = u64::from(r) + 1;
+        // A comment row: its first cell (in or left of the table's first
+        // column) starts with `#`.
+        let comment = r != header
+            && cells
+                .iter()
+                .find(|c| !is_blank(&c.value))
+                .is_some_and(|c| c.column <= columns[0] && starts_with_hash(&c.value).is_some());
+        if !comment {
+            dense.iter_mut().for_each(|d| *d = DataRef::Empty);
+            for c in cells.iter_mut() {
+                match field_of.get(c.column as usize) {
+                    Some(&f) if f != NONE => {
+                        if c.formula && is_blank(&c.value) {
+                            return Err(Stop::NoValue {
+                                row: r,
+                                column: c.column,
+                            });
+                        }
+                        dense[f as usize] = std::mem::take(&mut c.value);
+                    }
+                    _ if is_blank(&c.value) => {}
+                    // A cell outside the table: a column without a name
+                    // (as a CSV row with more fields than the header).
+                    _ => {
+                        let n = columns.partition_point(|&k| k < c.column) + 1;
+                        let content = kept
+                            .iter()
+                            .find(|k| k.0 == header_row && k.1 == c.column)
+                            .map(|k| k.2.clone())
+                            .unwrap_or_default();
+                        return Err(FileError::new(path, format!("column {n} has no name"))
+                            .in_sheet(input.sheet)
+                            .at(Location {
+                                line: header_row,
+                                column: c.column as usize + 1,
+                                width: content.chars().count(),
+                                source_line: content,
+                            })
+                            .help("every header cell needs a column name")
+                            .into());
+                    }
+                }
+            }
+            parser
+                .record(&SheetRow { cells: &dense }, row, &mut reserved)
+                .map_err(|e| quote_cell(e, &kept, Some((row, &dense)), columns))?;
+        }
+        match rows.next_row(&mut cells).map_err(unreadable)? {
+            Some(next) => r = next,
+            None => break,
+        }
+    }
+    parser.finish(reserved.is_some()).map_err(quoted)?;
+    parser.check_sampling().map_err(quoted)?;
+    let matrix_columns = parser.columns().map_err(quoted)?;
     let origin = Origin {
-        sheet: Some(sheet.to_string()),
+        sheet: Some(input.sheet.to_string()),
         ..Origin::default()
     };
-    parser.into_matrix(
-        format!("{stem}.{sheet}"),
-        sha256.to_string(),
-        columns,
-        origin,
-    )
+    let m = parser
+        .into_matrix(
+            format!("{}.{}", input.stem, input.sheet),
+            input.sha256.to_string(),
+            matrix_columns,
+            origin,
+        )
+        .map_err(quoted)?;
+    Ok(Some(m))
 }
 
-/// True when some worksheet of an .xlsx/.xlsm file has a `<mergeCell>`
-/// element (a byte search of the decompressed XML, several times faster than
-/// calamine's XML parse of it). Unreadable entries count as having merges, so
-/// calamine then looks properly.
-fn xlsx_has_merged_cells(bytes: &[u8]) -> bool {
-    use std::io::Read;
-    let Ok(mut zip) = zip::ZipArchive::new(Cursor::new(bytes)) else {
-        return true;
+/// What a byte search of an .xlsx/.xlsm file's decompressed worksheet XML
+/// finds (several times faster than calamine's XML parse of it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SheetXml {
+    /// Some worksheet has a `mergeCell` element.
+    merges: bool,
+    /// Some worksheet may have a formula (an `f` element ends in `f>`:
+    /// `</f>`, or `<f>` in a namespace prefix; a shared formula's other
+    /// cells, `<f … si="0"/>`, only come with its first cell's `</f>`).
+    formulas: bool,
+}
+
+impl SheetXml {
+    /// What to assume when the archive cannot be searched: calamine then
+    /// reads it properly (or reports why not).
+    const UNKNOWN: SheetXml = SheetXml {
+        merges: true,
+        formulas: true,
     };
-    let mut xml = Vec::new();
+}
+
+/// Search every worksheet of an .xlsx/.xlsm file (streamed through a small
+/// buffer) for merged cells and formulas. A needle's false positives (the
+/// text in an inline string) only cost the slower reading.
+fn scan_sheet_xml(bytes: &[u8]) -> SheetXml {
+    use memchr::memmem::Finder;
+    use std::io::Read;
+    let (merge, formula) = (Finder::new(b"mergeCell"), Finder::new(b"f>"));
+    let Ok(mut zip) = zip::ZipArchive::new(Cursor::new(bytes)) else {
+        return SheetXml::UNKNOWN;
+    };
+    let mut found = SheetXml {
+        merges: false,
+        formulas: false,
+    };
+    let overlap = merge.needle().len() - 1;
+    let mut buf = vec![0u8; 1 << 16];
     for i in 0..zip.len() {
         let Ok(mut f) = zip.by_index(i) else {
-            return true;
+            return SheetXml::UNKNOWN;
         };
         let is_sheet = f
             .name()
@@ -469,15 +792,26 @@ fn xlsx_has_merged_cells(bytes: &[u8]) -> bool {
         if !is_sheet {
             continue;
         }
-        xml.clear();
-        if f.read_to_end(&mut xml).is_err() {
-            return true;
-        }
-        if xml.windows(10).any(|w| w == b"<mergeCell") {
-            return true;
+        // `kept` bytes at the start of `buf` are the previous read's tail,
+        // so a needle split across two reads is still found.
+        let mut kept = 0;
+        loop {
+            let n = match f.read(&mut buf[kept..]) {
+                Ok(0) => break,
+                Ok(n) => n,
+                Err(_) => return SheetXml::UNKNOWN,
+            };
+            let end = kept + n;
+            found.merges |= merge.find(&buf[..end]).is_some();
+            found.formulas |= formula.find(&buf[..end]).is_some();
+            if found.merges && found.formulas {
+                return found;
+            }
+            kept = overlap.min(end);
+            buf.copy_within(end - kept..end, 0);
         }
     }
-    false
+    found
 }
 
 /// Sheets of an .ods file with merged cells (`table:number-columns-spanned`
