@@ -499,6 +499,77 @@ fn sheets_without_a_matrix_are_skipped_and_hostile_names_stay_inside_the_report(
     assert!(!index.contains("<b>..CON"));
 }
 
+/// A workbook with a hidden matrix sheet `Old` and a visible one `Now`.
+fn hidden_sheet_book() -> Vec<u8> {
+    let matrix = "case,solver,n,tf_T\na,parachute.linear,2,1\n";
+    book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("Old").unwrap();
+        csv_to_sheet(ws, matrix);
+        ws.set_hidden(true);
+        let ws = wb.add_worksheet().set_name("Now").unwrap();
+        csv_to_sheet(ws, matrix);
+        ws.set_active(true);
+    })
+}
+
+/// A hidden sheet is not part of the workbook its user sees (old versions,
+/// scratch tables): it is skipped and listed, never run.
+#[test]
+fn hidden_sheets_are_skipped_listed_and_warned_about() {
+    let matrix = "case,solver,n,tf_T\na,parachute.linear,2,1\n";
+    let bytes = hidden_sheet_book();
+    let ms = parse_book("h.xlsx", bytes.clone()).unwrap();
+    let names: Vec<&str> = ms.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(names, ["h.Now"]);
+    assert_eq!(ms[0].origin.hidden_sheets, ["Old"]);
+    assert!(ms[0].origin.skipped_sheets.is_empty());
+    assert!(
+        ms[0]
+            .warnings
+            .iter()
+            .any(|w| w.contains("`Old`") && w.contains("hidden")),
+        "{:?}",
+        ms[0].warnings
+    );
+    let t = tempfile::tempdir().unwrap();
+    std::fs::write(t.path().join("h.xlsx"), &bytes).unwrap();
+    let o = casebook(t.path(), &["h.xlsx", "-o", "out"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("is hidden and was not read"),
+        "{}",
+        stderr(&o)
+    );
+    let index = std::fs::read_to_string(t.path().join("out/index.html")).unwrap();
+    assert!(
+        index.contains("Hidden sheets, skipped") && index.contains("h.xlsx[Old]"),
+        "the index lists the hidden sheet"
+    );
+    assert!(!t.path().join("out/h.Old").exists());
+    // The same sheet visible is read: the test's workbook is not broken.
+    let visible = book_bytes(|wb| {
+        csv_to_sheet(wb.add_worksheet().set_name("Old").unwrap(), matrix);
+    });
+    assert_eq!(parse_book("h.xlsx", visible).unwrap()[0].name, "h.Old");
+    // A workbook whose only matrix is hidden has none to run.
+    let only_hidden = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("Old").unwrap();
+        csv_to_sheet(ws, matrix);
+        ws.set_hidden(true);
+        wb.add_worksheet()
+            .set_name("Notes")
+            .unwrap()
+            .set_active(true);
+    });
+    let e = parse_book("h.xlsx", only_hidden).unwrap_err();
+    assert!(
+        e.message
+            .contains("no sheet holds a matrix (sheets: `Notes`, `Old` (hidden))"),
+        "{e}"
+    );
+    assert!(e.help.as_deref().unwrap().contains("unhide"), "{e}");
+}
+
 #[test]
 fn sheet_names_that_collide_and_books_without_matrices_are_file_errors() {
     let bytes = book_bytes(|wb| {
@@ -523,12 +594,13 @@ fn sheet_names_that_collide_and_books_without_matrices_are_file_errors() {
 
 /// The committed LibreOffice fixture (`tests/workbooks/libreoffice.ods`, and
 /// the `.xlsx` LibreOffice saved from it) was made from [`every_cell_type`]
-/// with `soffice --headless --convert-to ods` and back: LibreOffice computed
-/// and stored every formula's value.
+/// with `soffice --headless --convert-to ods` and back; `libreoffice.xls`
+/// with `--convert-to xls` (Excel 97) from the same source: LibreOffice
+/// computed and stored every formula's value.
 #[test]
 fn workbooks_saved_by_libreoffice_read_like_the_original() {
     let original = parse_book("cells.xlsx", book_bytes(every_cell_type)).unwrap();
-    for name in ["libreoffice.ods", "libreoffice.xlsx"] {
+    for name in ["libreoffice.ods", "libreoffice.xlsx", "libreoffice.xls"] {
         let bytes = std::fs::read(fixtures().join(name)).unwrap();
         let ms = parse_book(name, bytes).unwrap();
         assert_eq!(ms.len(), original.len(), "{name}");
@@ -564,6 +636,47 @@ fn merged_cells_in_an_ods_file_are_an_error() {
     let e = parse_book("merged.ods", bytes).unwrap_err();
     assert_eq!(e.position(), "merged.ods[S]");
     assert!(e.message.contains("merged cells"), "{e}");
+}
+
+/// Excel 97 workbooks (`.xls`, saved by LibreOffice from the sources
+/// [`fixture_sources`] writes) give the errors, positions and sheets the
+/// .xlsx versions give.
+#[test]
+fn xls_workbooks_give_the_errors_and_positions_of_xlsx() {
+    let read = |name: &str| parse_book(name, std::fs::read(fixtures().join(name)).unwrap());
+    let e = read("merged.xls").unwrap_err();
+    assert_eq!(e.position(), "merged.xls[S]!C2");
+    assert!(e.message.contains("cells C2:C3 are merged"), "{e}");
+    let e = read("div0.xls").unwrap_err();
+    assert_eq!(e.position(), "div0.xls[S]!C2");
+    assert!(e.message.contains("the formula error `#DIV/0!`"), "{e}");
+    let e = read("date.xls").unwrap_err();
+    assert_eq!(e.position(), "date.xls[S]!C2");
+    assert!(
+        e.message
+            .contains("a date or time is not a valid value for `n`"),
+        "{e}"
+    );
+    for name in ["hidden.xls", "hidden.ods"] {
+        let ms = read(name).unwrap();
+        assert_eq!(ms.len(), 1, "{name}");
+        assert_eq!(ms[0].origin.sheet.as_deref(), Some("Now"), "{name}");
+        assert_eq!(ms[0].origin.hidden_sheets, ["Old"], "{name}");
+    }
+}
+
+/// Formats calamine could read but nothing here can write a test file of
+/// are refused by name, not read as CSV text.
+#[test]
+fn unread_workbook_formats_are_a_clear_error() {
+    let t = tempfile::tempdir().unwrap();
+    std::fs::write(t.path().join("m.xlsb"), b"PK\x03\x04 binary").unwrap();
+    let o = casebook(t.path(), &["check", "m.xlsb"]);
+    assert_eq!(code(&o), 2);
+    let err = stderr(&o);
+    assert!(err.contains("`.xlsb` workbooks are not read"), "{err}");
+    assert!(err.contains(".csv, .xlsx, .xlsm, .xls and .ods"), "{err}");
+    assert!(!err.contains("UTF-8 (byte"), "{err}");
 }
 
 #[test]
@@ -607,6 +720,26 @@ fn fixture_sources() {
         ws.write_number(1, 2, 2.0).unwrap();
     });
     std::fs::write(dir.join("merged.xlsx"), merged).unwrap();
+    // Sources of the .xls (and hidden-sheet .ods) fixtures.
+    let sheet_s = |cell: fn(&mut Worksheet)| {
+        book_bytes(|wb| {
+            let ws = wb.add_worksheet().set_name("S").unwrap();
+            csv_to_sheet(ws, "case,solver,n,tf_T\na,parachute.linear,2,1\n");
+            cell(ws);
+        })
+    };
+    let div0 = sheet_s(|ws| {
+        ws.write_formula(1, 2, Formula::new("=1/0").set_result("#DIV/0!"))
+            .unwrap();
+    });
+    std::fs::write(dir.join("div0.xlsx"), div0).unwrap();
+    let date = sheet_s(|ws| {
+        let d = ExcelDateTime::from_ymd(2024, 3, 1).unwrap();
+        let f = rust_xlsxwriter::Format::new().set_num_format("yyyy-mm-dd");
+        ws.write_datetime_with_format(1, 2, &d, &f).unwrap();
+    });
+    std::fs::write(dir.join("date.xlsx"), date).unwrap();
+    std::fs::write(dir.join("hidden.xlsx"), hidden_sheet_book()).unwrap();
     // A 100,000-row matrix as CSV and as a workbook, for timing the readers.
     let rows = 100_000u32;
     let mut csv = String::from("case,solver,n,tf_T\n");

@@ -172,6 +172,9 @@ impl Matrix {
 /// Read and validate one matrix file: a CSV file gives one matrix, a
 /// workbook ([`workbook::is_workbook`]) one per sheet that holds one.
 pub fn load_file(path: &Path, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
+    if let Some(e) = workbook::unread_format(path) {
+        return Err(e);
+    }
     if workbook::is_workbook(path) {
         workbook::load(path, limits)
     } else {

@@ -20,19 +20,64 @@
 use super::error::{FileError, Location, cell_name, quote};
 use super::record::{Field, Record};
 use super::{Limits, Matrix, Origin, Parser, Source, file_stem, hex};
-use calamine::{Data, DataRef, Ods, Range, Reader, SheetType, SheetVisible, Xlsx, XlsxCellReader};
+use calamine::{
+    Data, DataRef, Dimensions, Ods, Range, Reader, SheetType, SheetVisible, Xls, Xlsx,
+    XlsxCellReader,
+};
 use sha2::{Digest, Sha256};
 use std::io::Cursor;
 use std::path::Path;
 
 /// File extensions read as workbooks (case-insensitive).
-pub const EXTENSIONS: &[&str] = &["xlsx", "xlsm", "ods"];
+pub const EXTENSIONS: &[&str] = &["xlsx", "xlsm", "xls", "ods"];
+
+/// Workbook formats that are not read, for a clear error instead of
+/// "invalid UTF-8": Excel's binary workbook (calamine reads it, but no
+/// program here can write a test file of it, so its reading is untested)
+/// and Apple Numbers.
+pub const UNREAD_EXTENSIONS: &[&str] = &["xlsb", "numbers"];
+
+/// The error for a workbook format that is not read (by its extension).
+pub fn unread_format(path: &Path) -> Option<FileError> {
+    let x = path.extension()?.to_str()?;
+    UNREAD_EXTENSIONS
+        .iter()
+        .find(|e| x.eq_ignore_ascii_case(e))?;
+    Some(
+        FileError::new(path, format!("`.{x}` workbooks are not read"))
+            .help("save it as .xlsx (Excel: File › Save As › Excel Workbook), .xls or .ods, or export each sheet as CSV UTF-8: matrix files are .csv, .xlsx, .xlsm, .xls and .ods"),
+    )
+}
 
 /// True when `path` names a workbook by its extension.
 pub fn is_workbook(path: &Path) -> bool {
     path.extension()
         .and_then(|x| x.to_str())
         .is_some_and(|x| EXTENSIONS.iter().any(|e| x.eq_ignore_ascii_case(e)))
+}
+
+/// The workbook formats read, by file extension.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Format {
+    /// .xlsx and .xlsm (Office Open XML): sheets are streamed.
+    Xlsx,
+    /// .xls (Excel 97–2003).
+    Xls,
+    /// .ods (OpenDocument).
+    Ods,
+}
+
+impl Format {
+    fn of(path: &Path) -> Format {
+        let is = |x: &str| path.extension().is_some_and(|e| e.eq_ignore_ascii_case(x));
+        if is("ods") {
+            Format::Ods
+        } else if is("xls") {
+            Format::Xls
+        } else {
+            Format::Xlsx
+        }
+    }
 }
 
 /// Where a sheet's matrix lies, for error positions: the header row and the
@@ -307,6 +352,7 @@ impl From<FileError> for Stop {
 #[allow(clippy::large_enum_variant)]
 enum Book {
     Xlsx(Xlsx<Cursor<Vec<u8>>>),
+    Xls(Xls<Cursor<Vec<u8>>>),
     Ods(Ods<Cursor<Vec<u8>>>),
 }
 
@@ -321,6 +367,7 @@ impl Book {
     fn sheets(&self) -> Vec<SheetEntry> {
         let meta = match self {
             Book::Xlsx(b) => b.sheets_metadata(),
+            Book::Xls(b) => b.sheets_metadata(),
             Book::Ods(b) => b.sheets_metadata(),
         };
         meta.iter()
@@ -335,6 +382,7 @@ impl Book {
     fn range(&mut self, name: &str) -> Result<Range<Data>, String> {
         match self {
             Book::Xlsx(b) => b.worksheet_range(name).map_err(|e| e.to_string()),
+            Book::Xls(b) => b.worksheet_range(name).map_err(|e| e.to_string()),
             Book::Ods(b) => b.worksheet_range(name).map_err(|e| e.to_string()),
         }
     }
@@ -342,7 +390,23 @@ impl Book {
     fn formulas(&mut self, name: &str) -> Result<Range<String>, String> {
         match self {
             Book::Xlsx(b) => b.worksheet_formula(name).map_err(|e| e.to_string()),
+            Book::Xls(b) => b.worksheet_formula(name).map_err(|e| e.to_string()),
             Book::Ods(b) => b.worksheet_formula(name).map_err(|e| e.to_string()),
+        }
+    }
+
+    /// The merged regions of a sheet (`None`: the format gives none, .ods).
+    fn merges(&mut self, name: &str) -> Result<Option<Vec<Dimensions>>, String> {
+        match self {
+            Book::Xlsx(b) => b
+                .merge_cells_by_sheet_name(name)
+                .map(Some)
+                .map_err(|e| e.to_string()),
+            Book::Xls(b) => b
+                .merge_cells_by_sheet_name(name)
+                .map(Some)
+                .map_err(|e| e.to_string()),
+            Book::Ods(_) => Ok(None),
         }
     }
 
@@ -367,13 +431,10 @@ impl Book {
                     input,
                 )
             }
-            Book::Ods(b) => {
-                let range = b
-                    .worksheet_range(input.sheet)
-                    .map_err(|e| unreadable(e.to_string()))?;
-                let formulas = b
-                    .worksheet_formula(input.sheet)
-                    .map_err(|e| unreadable(e.to_string()))?;
+            Book::Xls(_) | Book::Ods(_) => {
+                // Read whole: calamine streams only .xlsx sheets.
+                let range = self.range(input.sheet).map_err(unreadable)?;
+                let formulas = self.formulas(input.sheet).map_err(unreadable)?;
                 read_sheet(
                     &mut RangeRows {
                         range: &range,
@@ -389,7 +450,7 @@ impl Book {
 
 fn unreadable(path: &Path, e: String) -> FileError {
     FileError::new(path, format!("cannot read the workbook: {e}")).help(
-        "save it from Excel or LibreOffice as .xlsx or .ods (or export each sheet as CSV UTF-8)",
+        "save it from Excel or LibreOffice as .xlsx, .xls or .ods (or export each sheet as CSV UTF-8)",
     )
 }
 
@@ -412,10 +473,8 @@ struct SheetInput<'i> {
 /// sheet's name, the matrices.
 pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
     let sha256 = hex(&Sha256::digest(&bytes));
-    let ods = path
-        .extension()
-        .is_some_and(|x| x.eq_ignore_ascii_case("ods"));
-    let spans = if ods {
+    let format = Format::of(path);
+    let spans = if format == Format::Ods {
         ods_merged_sheets(&bytes)
     } else {
         Vec::new()
@@ -423,15 +482,16 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
     // calamine finds merged regions by parsing a sheet's XML once more (as
     // long as reading its cells): look for them only when some sheet has
     // any; and read formulas only when some sheet has them.
-    let xml = if ods {
-        SheetXml::UNKNOWN
-    } else {
+    let xml = if format == Format::Xlsx {
         scan_sheet_xml(&bytes)
-    };
-    let mut book = if ods {
-        Book::Ods(Ods::new(Cursor::new(bytes)).map_err(|e| unreadable(path, e.to_string()))?)
     } else {
-        Book::Xlsx(Xlsx::new(Cursor::new(bytes)).map_err(|e| unreadable(path, e.to_string()))?)
+        SheetXml::UNKNOWN
+    };
+    let open = |e: String| unreadable(path, e);
+    let mut book = match format {
+        Format::Xlsx => Book::Xlsx(Xlsx::new(Cursor::new(bytes)).map_err(|e| open(e.to_string()))?),
+        Format::Xls => Book::Xls(Xls::new(Cursor::new(bytes)).map_err(|e| open(e.to_string()))?),
+        Format::Ods => Book::Ods(Ods::new(Cursor::new(bytes)).map_err(|e| open(e.to_string()))?),
     };
     let stem = file_stem(path);
     let mut matrices: Vec<Matrix> = Vec::new();
@@ -467,8 +527,8 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
                 .in_sheet(&sheet)
                 .help("unmerge them (Format › Merge and Unmerge Cells › Unmerge) and fill each cell: a merged cell's value belongs to its first cell only"));
         }
-        if !ods && xml.merges {
-            xlsx_merged_error(path, &mut book, &sheet)?;
+        if xml.merges {
+            merged_error(path, &mut book, &sheet)?;
         }
         let m = match read {
             Ok(Some(m)) => m,
@@ -516,20 +576,24 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
         )
         .help("a matrix sheet's first row (after `#` directive cells in column A) names a `case` and a `solver` column; hidden sheets are not read (unhide them to run them)"));
     };
+    for h in &hidden {
+        first.warnings.push(format!(
+            "sheet {} of {} is hidden and was not read (unhide it to run its cases)",
+            quote(h),
+            path.display()
+        ));
+    }
     first.origin.skipped_sheets = skipped;
     first.origin.hidden_sheets = hidden;
     Ok(matrices)
 }
 
-/// The error for the first merged region of an .xlsx sheet, if it has one.
-fn xlsx_merged_error(path: &Path, book: &mut Book, sheet: &str) -> Result<(), FileError> {
-    let Book::Xlsx(x) = book else {
-        return Ok(());
-    };
-    let merged = x
-        .merge_cells_by_sheet_name(sheet)
-        .map_err(|e| unreadable(path, e.to_string()).in_sheet(sheet))?;
-    let Some(m) = merged.first() else {
+/// The error for the first merged region of a sheet, if it has one.
+fn merged_error(path: &Path, book: &mut Book, sheet: &str) -> Result<(), FileError> {
+    let merged = book
+        .merges(sheet)
+        .map_err(|e| unreadable(path, e).in_sheet(sheet))?;
+    let Some(m) = merged.as_ref().and_then(|m| m.first()) else {
         return Ok(());
     };
     let first = cell_name(u64::from(m.start.0) + 1, m.start.1 as usize + 1);

@@ -326,18 +326,19 @@ pub fn index(
         .iter()
         .map(|f| context! { position => f.position(), message => f.message.clone() })
         .collect();
-    let skipped_sheets: Vec<Value> = run
-        .matrices
-        .iter()
-        .flat_map(|m| {
-            let file = display_path(&m.matrix.path);
-            m.matrix
-                .origin
-                .skipped_sheets
-                .iter()
-                .map(move |s| context! { file => file.clone(), sheet => s.clone() })
-        })
-        .collect();
+    let sheets = |of: fn(&crate::matrix::Origin) -> &Vec<String>| -> Vec<Value> {
+        run.matrices
+            .iter()
+            .flat_map(|m| {
+                let file = display_path(&m.matrix.path);
+                of(&m.matrix.origin)
+                    .iter()
+                    .map(move |s| context! { file => file.clone(), sheet => s.clone() })
+            })
+            .collect()
+    };
+    let skipped_sheets = sheets(|o| &o.skipped_sheets);
+    let hidden_sheets = sheets(|o| &o.hidden_sheets);
     let count = |s: Status| run.claims.iter().filter(|c| c.status == s).count();
     let figure_errors: usize = figures.iter().map(|f| f.errors.len()).sum();
     env.get_template("index.html")
@@ -352,6 +353,7 @@ pub fn index(
                 matrix_count => run.matrices.len(),
                 failed_files => failed_files,
                 skipped_sheets => skipped_sheets,
+                hidden_sheets => hidden_sheets,
                 claims => claims,
                 claims_pass => count(Status::Pass),
                 claims_fail => count(Status::Fail),
