@@ -405,6 +405,119 @@ fn header_and_solver_errors_name_the_cell() {
     assert!(stray.message.contains("has no name"), "{stray}");
 }
 
+/// A table that does not start in column A: directives stay in column A,
+/// a row is a comment when its first cell starts with `#`, and a cell left
+/// of the table is a column without a name, as one right of it is.
+#[test]
+fn a_table_right_of_column_a_reads_by_its_own_columns() {
+    let table = |ws: &mut Worksheet, directive: &str| {
+        ws.write_string(0, 0, directive).unwrap();
+        for (c, h) in ["case", "solver", "n", "tf_T"].iter().enumerate() {
+            ws.write_string(2, c as u16 + 1, *h).unwrap();
+        }
+        for (r, id) in [(3, "a"), (5, "b")] {
+            ws.write_string(r, 1, id).unwrap();
+            ws.write_string(r, 2, "parachute.linear").unwrap();
+            ws.write_number(r, 3, 2.0).unwrap();
+            ws.write_number(r, 4, 1.0).unwrap();
+        }
+        // Row 5: a comment row, its first cell in the table's first column.
+        ws.write_string(4, 1, "# not a case").unwrap();
+        ws.write_number(4, 3, 99.0).unwrap();
+    };
+    let bytes = book_bytes(|wb| table(wb.add_worksheet().set_name("S").unwrap(), "# title: t"));
+    let m = &parse_book("b.xlsx", bytes).unwrap()[0];
+    assert_eq!(m.directives.title.as_deref(), Some("t"));
+    let lines: Vec<(&str, u64)> = m.cases.iter().map(|c| (c.id.as_str(), c.line)).collect();
+    assert_eq!(lines, [("a", 4), ("b", 6)]);
+    // A bad directive is an error at its column-A cell, quoted.
+    let bytes = book_bytes(|wb| {
+        table(
+            wb.add_worksheet().set_name("S").unwrap(),
+            "# sampling: sobol",
+        )
+    });
+    let e = parse_book("b.xlsx", bytes).unwrap_err();
+    assert_eq!(e.position(), "b.xlsx[S]!A1");
+    assert!(e.message.contains("bad directive"), "{e}");
+    assert!(e.to_string().contains(" A1 | # sampling: sobol"), "{e}");
+    // A note left of the table makes a column without a name, at its header cell.
+    let bytes = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("S").unwrap();
+        table(ws, "# title: t");
+        ws.write_string(5, 0, "see below").unwrap();
+    });
+    let e = parse_book("b.xlsx", bytes).unwrap_err();
+    assert_eq!(e.position(), "b.xlsx[S]!A3");
+    assert!(e.message.contains("column 1 has no name"), "{e}");
+}
+
+/// Sheets are read faster when the workbook has no formulas at all: both
+/// ways of reading give the same matrix.
+#[test]
+fn a_formula_anywhere_in_the_workbook_reads_the_same_matrix() {
+    let sheet = |wb: &mut Workbook| {
+        let ws = wb.add_worksheet().set_name("M").unwrap();
+        let text = std::fs::read_to_string(bundled_inputs().join("parachute_fig3.csv")).unwrap();
+        csv_to_sheet(ws, &text);
+    };
+    let plain = parse_book("f.xlsx", book_bytes(sheet)).unwrap();
+    let with_formula = parse_book(
+        "f.xlsx",
+        book_bytes(|wb| {
+            sheet(wb);
+            let ws = wb.add_worksheet().set_name("Notes").unwrap();
+            ws.write_formula(0, 0, Formula::new("=1+1").set_result("2"))
+                .unwrap();
+        }),
+    )
+    .unwrap();
+    let cases = |m: &Matrix| {
+        m.cases
+            .iter()
+            .map(|c| (c.id.clone(), c.line, c.values.clone(), c.error.clone()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(cases(&plain[0]), cases(&with_formula[0]));
+    assert!(!plain[0].cases.is_empty());
+    assert_eq!(plain[0].directives, with_formula[0].directives);
+}
+
+/// A percentage cell holds its fraction (25 % is 0.25): read as it is in a
+/// column without a unit, refused in a `[%]` column, which would divide it
+/// by 100 again.
+#[test]
+fn percentage_cells_are_fractions_and_refused_under_a_percent_unit() {
+    let book = |header: &str, percent: bool| {
+        book_bytes(|wb| {
+            let ws = wb.add_worksheet().set_name("S").unwrap();
+            for (c, h) in ["case", "solver", "n", header].iter().enumerate() {
+                ws.write_string(0, c as u16, *h).unwrap();
+            }
+            ws.write_string(1, 0, "a").unwrap();
+            ws.write_string(1, 1, "parachute.linear").unwrap();
+            ws.write_number(1, 2, 2.0).unwrap();
+            let value = if percent { 0.5 } else { 50.0 };
+            let format =
+                rust_xlsxwriter::Format::new().set_num_format(if percent { "0%" } else { "0" });
+            ws.write_number_with_format(1, 3, value, &format).unwrap();
+        })
+    };
+    let e = parse_book("p.xlsx", book("tf_T [%]", true)).unwrap_err();
+    assert_eq!(e.position(), "p.xlsx[S]!D2");
+    assert!(e.message.contains("formatted as a percentage"), "{e}");
+    assert!(e.to_string().contains(" D2 | 0.5"), "{e}");
+    assert!(
+        e.help.as_deref().unwrap().contains("remove the unit"),
+        "{e}"
+    );
+    // 50 in a Number cell under `[%]` is 50 %; a 50 % cell without a unit is 0.5.
+    let typed = &parse_book("p.xlsx", book("tf_T [%]", false)).unwrap()[0];
+    assert_eq!(number(typed, 0, "tf_T"), Some(0.5));
+    let fraction = &parse_book("p.xlsx", book("tf_T", true)).unwrap()[0];
+    assert_eq!(number(fraction, 0, "tf_T"), Some(0.5));
+}
+
 #[test]
 fn merged_cells_are_an_error() {
     let e = error_for(|ws| {

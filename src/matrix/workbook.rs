@@ -412,7 +412,11 @@ impl Book {
 
     /// Read one sheet's matrix (`None`: the sheet holds none); `formulas`:
     /// the sheet may hold formulas, whose saved values are then checked.
-    fn read_sheet(&mut self, input: &SheetInput, formulas: bool) -> Result<Option<Matrix>, Stop> {
+    fn read_sheet(
+        &mut self,
+        input: &SheetInput,
+        formulas: bool,
+    ) -> Result<Option<SheetMatrix>, Stop> {
         let unreadable = |e: String| Stop::File(unreadable(input.path, e).in_sheet(input.sheet));
         match self {
             Book::Xlsx(b) => {
@@ -531,7 +535,14 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
             merged_error(path, &mut book, &sheet)?;
         }
         let m = match read {
-            Ok(Some(m)) => m,
+            Ok(Some(m)) => {
+                if let Book::Xlsx(x) = &mut book
+                    && !m.percent_columns.is_empty()
+                {
+                    percent_error(path, x, &sheet, &m.percent_columns)?;
+                }
+                m.matrix
+            }
             Ok(None) => unreachable!("skipped above"),
             Err(Stop::NoValue { row, column }) => {
                 let formulas = book
@@ -614,6 +625,70 @@ fn merged_error(path: &Path, book: &mut Book, sheet: &str) -> Result<(), FileErr
         .help("unmerge them (Home › Merge & Center › Unmerge Cells) and fill each cell: a merged cell's value belongs to its first cell only, the others would read as empty"))
 }
 
+/// A numeric cell formatted as a percentage in a `[%]` column: the cell
+/// holds the fraction (25 % is 0.25), which the unit would divide by 100
+/// again. Only .xlsx/.xlsm sheets give cell formats (calamine reads none
+/// for .xls and .ods); this reads the sheet once more, for sheets with a
+/// `%` column only.
+fn percent_error(
+    path: &Path,
+    book: &mut Xlsx<Cursor<Vec<u8>>>,
+    sheet: &str,
+    columns: &[u32],
+) -> Result<(), FileError> {
+    let open = |e: calamine::XlsxError| unreadable(path, e.to_string()).in_sheet(sheet);
+    let mut reader = book.worksheet_cells_reader(sheet).map_err(open)?;
+    while let Some((cell, style)) = reader.next_cell_with_style_id().map_err(open)? {
+        let (row, column) = cell.get_position();
+        let v = match cell.get_value() {
+            DataRef::Float(v) => *v,
+            DataRef::Int(v) => *v as f64,
+            _ => continue,
+        };
+        let percent = reader
+            .styles()
+            .get(style)
+            .and_then(|s| s.number_format.as_ref())
+            .is_some_and(|f| is_percent_format(&f.format_code));
+        if percent && columns.contains(&column) {
+            let shown = super::fmt_num(v);
+            return Err(FileError::new(
+                path,
+                format!(
+                    "the cell is formatted as a percentage: it holds the fraction {shown}, which the `[%]` column would read as {shown} %"
+                ),
+            )
+            .in_sheet(sheet)
+            .at(Location {
+                line: u64::from(row) + 1,
+                column: column as usize + 1,
+                width: shown.chars().count(),
+                source_line: shown,
+            })
+            .help("remove the unit from the header (a percentage cell then gives its fraction, 25 % as 0.25), or format the column as Number and type 25 for 25 %"));
+        }
+    }
+    Ok(())
+}
+
+/// True when a number format code shows a percentage: a `%` outside
+/// quoted text and backslash escapes (`0.0%`, `0%;[Red]-0%`).
+fn is_percent_format(code: &str) -> bool {
+    let mut chars = code.chars();
+    let mut quoted = false;
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => quoted = !quoted,
+            '\\' if !quoted => {
+                chars.next();
+            }
+            '%' if !quoted => return true,
+            _ => {}
+        }
+    }
+    false
+}
+
 /// A formula cell with no cached value reads as blank (calamine gives the
 /// cell's saved value; writers that do not compute formulas may save none):
 /// say so rather than let the parameter's default stand in for it.
@@ -673,7 +748,7 @@ fn quote_cell(
 fn read_sheet<'c>(
     rows: &mut impl SheetRows<'c>,
     input: &SheetInput,
-) -> Result<Option<Matrix>, Stop> {
+) -> Result<Option<SheetMatrix>, Stop> {
     let path = input.path;
     let unreadable = |e: String| Stop::File(unreadable(path, e).in_sheet(input.sheet));
     let mut cells: Vec<SheetCell<'c>> = Vec::new();
@@ -794,6 +869,12 @@ fn read_sheet<'c>(
     parser.finish(reserved.is_some()).map_err(quoted)?;
     parser.check_sampling().map_err(quoted)?;
     let matrix_columns = parser.columns().map_err(quoted)?;
+    let percent_columns = parser
+        .header
+        .iter()
+        .filter(|h| h.unit.as_deref().map(str::trim) == Some("%"))
+        .map(|h| columns[h.field])
+        .collect();
     let origin = Origin {
         sheet: Some(input.sheet.to_string()),
         ..Origin::default()
@@ -806,7 +887,17 @@ fn read_sheet<'c>(
             origin,
         )
         .map_err(quoted)?;
-    Ok(Some(m))
+    Ok(Some(SheetMatrix {
+        matrix: m,
+        percent_columns,
+    }))
+}
+
+/// A sheet's matrix, with what the caller checks after reading it.
+struct SheetMatrix {
+    matrix: Matrix,
+    /// 0-based sheet columns whose header unit is `%`.
+    percent_columns: Vec<u32>,
 }
 
 /// What a byte search of an .xlsx/.xlsm file's decompressed worksheet XML
@@ -930,4 +1021,19 @@ fn attribute(tag: &str, name: &str) -> Option<String> {
             .replace("&apos;", "'")
             .replace("&amp;", "&"),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_percent_format;
+
+    #[test]
+    fn percent_formats_are_told_from_text_and_escapes() {
+        for code in ["0%", "0.00%", "0.0%;[Red]-0.0%", "#,##0.0 %"] {
+            assert!(is_percent_format(code), "{code}");
+        }
+        for code in ["General", "0.00", "0.0\"%\"", "0\\%", "yyyy-mm-dd"] {
+            assert!(!is_percent_format(code), "{code}");
+        }
+    }
 }
