@@ -78,7 +78,7 @@ impl Run {
 }
 
 /// The matrix files named by `paths`: files as given, folders' `*.csv` and
-/// workbooks (`*.xlsx`, `*.xlsm`, `*.ods`; not recursive), sorted by name so
+/// workbooks (`*.xlsx`, `*.xlsm`, `*.xls`, `*.ods`; not recursive), sorted by name so
 /// runs are deterministic. Spreadsheet programs' lock files (`~$book.xlsx`,
 /// `.~lock.book.ods#`) are left out.
 pub fn discover(paths: &[PathBuf]) -> Result<Vec<PathBuf>, FileError> {
@@ -95,9 +95,9 @@ pub fn discover(paths: &[PathBuf]) -> Result<Vec<PathBuf>, FileError> {
             if found.is_empty() {
                 return Err(FileError::new(
                     p,
-                    "the folder holds no matrix files (.csv, .xlsx, .xlsm, .ods)",
+                    "the folder holds no matrix files (.csv, .xlsx, .xlsm, .xls, .ods)",
                 )
-                .help("name matrix files *.csv (or *.xlsx, *.xlsm, *.ods), or pass the files themselves"));
+                .help("name matrix files *.csv (or *.xlsx, *.xlsm, *.xls, *.ods), or pass the files themselves"));
             }
             files.extend(found);
         } else if p.exists() {
