@@ -589,9 +589,8 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
     };
     for h in &hidden {
         first.warnings.push(format!(
-            "sheet {} of {} is hidden and was not read (unhide it to run its cases)",
-            quote(h),
-            path.display()
+            "sheet {} is hidden and was not read (unhide it to run its cases)",
+            quote(h)
         ));
     }
     first.origin.skipped_sheets = skipped;
