@@ -293,27 +293,38 @@ impl<'a> SheetRows<'a> for XlsxRows<'a> {
     }
 }
 
-/// The cells of a worksheet read whole (.ods), with its formulas.
+/// The cells of a worksheet read whole (.xls, .ods), with its formulas.
 struct RangeRows<'r> {
-    range: &'r Range<Data>,
+    rows: calamine::Rows<'r, Data>,
     formulas: &'r Range<String>,
-    /// Next row, relative to the range's start.
-    next: usize,
+    /// 0-based sheet row and column of the range's first cell.
+    start: (u32, u32),
+    /// 0-based sheet row of the next row.
+    next: u32,
+}
+
+impl<'r> RangeRows<'r> {
+    fn new(range: &'r Range<Data>, formulas: &'r Range<String>) -> Self {
+        let start = range.start().unwrap_or((0, 0));
+        RangeRows {
+            rows: range.rows(),
+            formulas,
+            start,
+            next: start.0,
+        }
+    }
 }
 
 impl<'r> SheetRows<'r> for RangeRows<'r> {
     fn next_row(&mut self, cells: &mut Vec<SheetCell<'r>>) -> Result<Option<u32>, String> {
         cells.clear();
-        let Some((r0, c0)) = self.range.start() else {
+        let Some(row) = self.rows.next() else {
             return Ok(None);
         };
-        let Some(row) = self.range.rows().nth(self.next) else {
-            return Ok(None);
-        };
-        let r = r0 + self.next as u32;
+        let r = self.next;
         self.next += 1;
         for (j, d) in row.iter().enumerate() {
-            let column = c0 + j as u32;
+            let column = self.start.1 + j as u32;
             let formula = self
                 .formulas
                 .get_value((r, column))
@@ -439,14 +450,7 @@ impl Book {
                 // Read whole: calamine streams only .xlsx sheets.
                 let range = self.range(input.sheet).map_err(unreadable)?;
                 let formulas = self.formulas(input.sheet).map_err(unreadable)?;
-                read_sheet(
-                    &mut RangeRows {
-                        range: &range,
-                        formulas: &formulas,
-                        next: 0,
-                    },
-                    input,
-                )
+                read_sheet(&mut RangeRows::new(&range, &formulas), input)
             }
         }
     }
