@@ -594,13 +594,13 @@ fn solvers_command(name: Option<&str>, format: Format) -> u8 {
     match (name, format) {
         (None, Format::Text) => print!("{}", casebook::reference::list()),
         (None, Format::Md) => print!("{}", casebook::reference::markdown_all()),
-        (Some(n), f) => match casebook::solver::find(n) {
+        (Some(n), f) => match casebook::solvers::find(n) {
             Some(s) => match f {
                 Format::Text => print!("{}", casebook::reference::text(s)),
                 Format::Md => print!("{}", casebook::reference::markdown(s)),
             },
             None => {
-                let known: Vec<&str> = casebook::solver::registry()
+                let known: Vec<&str> = casebook::solvers::registry()
                     .iter()
                     .map(|s| s.name())
                     .collect();

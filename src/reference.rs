@@ -66,7 +66,7 @@ pub fn markdown(s: &dyn Solver) -> String {
 
 /// The README's generated section: every solver.
 pub fn markdown_all() -> String {
-    crate::solver::registry()
+    crate::solvers::registry()
         .iter()
         .map(|s| markdown(*s))
         .collect::<Vec<_>>()
@@ -119,7 +119,7 @@ pub fn text(s: &dyn Solver) -> String {
 
 /// One line per solver.
 pub fn list() -> String {
-    let reg = crate::solver::registry();
+    let reg = crate::solvers::registry();
     let w = reg.iter().map(|s| s.name().len()).max().unwrap_or(0);
     let mut out = String::new();
     for s in reg {

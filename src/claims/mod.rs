@@ -153,7 +153,7 @@ mod subject_tests {
         assert!(!claims.is_empty());
         for c in &claims {
             let s = subject(c.id).unwrap_or_else(|| panic!("claim {} has no subject", c.id));
-            let solver = solvers::ALL
+            let solver = solvers::REGISTRY
                 .iter()
                 .find(|x| x.name() == s.solver)
                 .unwrap_or_else(|| panic!("claim {}: unknown solver {}", c.id, s.solver));

@@ -36,7 +36,7 @@ pub mod references;
 pub mod sweep;
 pub mod workbook;
 
-use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, Solver, Value};
+use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, Registry, Solver, Value};
 use crate::units::{self, Conversion};
 use dialect::Dialect;
 use directives::Directives;
@@ -203,6 +203,17 @@ pub(crate) fn read_bounded(path: &Path, limits: &Limits, help: &str) -> Result<V
 
 /// Parse matrix bytes; `path` names the file in messages and gives the matrix name.
 pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileError> {
+    parse_with(path, bytes, limits, crate::solvers::REGISTRY)
+}
+
+/// [`parse`] against a given set of solvers: the `solver` column names one of
+/// `registry`.
+pub fn parse_with(
+    path: &Path,
+    bytes: &[u8],
+    limits: &Limits,
+    registry: &'static Registry,
+) -> Result<Matrix, FileError> {
     let text = decode(path, bytes)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let dialect = dialect::of(text).map_err(|e| {
@@ -223,6 +234,7 @@ pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileE
         },
         dialect,
         limits,
+        registry,
     );
     // Hash the file on another core while parsing (SHA-256 of a large file
     // costs as much as reading it).
@@ -337,6 +349,8 @@ struct Parser<'a> {
     source: Source<'a>,
     dialect: Dialect,
     limits: &'a Limits,
+    /// The solvers a `solver` cell may name.
+    registry: &'static Registry,
     directives: Directives,
     warnings: Vec<String>,
     solvers: Vec<&'static dyn Solver>,
@@ -402,12 +416,19 @@ fn unclosed_quote(text: &str) -> Option<(u64, usize)> {
 }
 
 impl<'a> Parser<'a> {
-    fn new(path: &'a Path, source: Source<'a>, dialect: Dialect, limits: &'a Limits) -> Self {
+    fn new(
+        path: &'a Path,
+        source: Source<'a>,
+        dialect: Dialect,
+        limits: &'a Limits,
+        registry: &'static Registry,
+    ) -> Self {
         Parser {
             path,
             source,
             dialect,
             limits,
+            registry,
             directives: Directives::default(),
             warnings: Vec::new(),
             solvers: Vec::new(),
@@ -804,8 +825,8 @@ impl<'a> Parser<'a> {
         if let Some(i) = self.solvers.iter().position(|s| s.name() == name) {
             return Ok(i);
         }
-        let Some(solver) = crate::solver::find(name) else {
-            let known: Vec<&str> = crate::solver::registry().iter().map(|s| s.name()).collect();
+        let Some(solver) = self.registry.iter().copied().find(|s| s.name() == name) else {
+            let known: Vec<&str> = self.registry.iter().map(|s| s.name()).collect();
             return Err(self
                 .cell_error(
                     line,

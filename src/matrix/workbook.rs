@@ -274,10 +274,10 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
                 e.sheet.get_or_insert_with(|| Box::new(sheet.clone()));
                 e
             })?;
-        let folder = crate::run::report_name(&m.name).to_ascii_lowercase();
+        let folder = crate::format::folder_name(&m.name).to_ascii_lowercase();
         if let Some(first) = matrices
             .iter()
-            .find(|o| crate::run::report_name(&o.name).to_ascii_lowercase() == folder)
+            .find(|o| crate::format::folder_name(&o.name).to_ascii_lowercase() == folder)
         {
             return Err(FileError::new(
                 path,
@@ -285,7 +285,7 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
                     "sheets {} and {} would write the same report folder `{}`",
                     quote(first.origin.sheet.as_deref().unwrap_or("")),
                     quote(&sheet),
-                    crate::run::report_name(&m.name)
+                    crate::format::folder_name(&m.name)
                 ),
             )
             .in_sheet(&sheet)
@@ -412,7 +412,13 @@ fn parse_sheet(
         columns: layout.columns.iter().map(|&c| c0 + c as u32).collect(),
         range,
     };
-    let mut parser = Parser::new(path, Source::Sheet(&grid), Default::default(), limits);
+    let mut parser = Parser::new(
+        path,
+        Source::Sheet(&grid),
+        Default::default(),
+        limits,
+        crate::solvers::REGISTRY,
+    );
     let row_no = |i: usize| u64::from(r0) + i as u64 + 1;
     if c0 == 0 {
         for (i, row) in grid.range.rows().enumerate().take(layout.header) {

@@ -1,4 +1,6 @@
-//! The solvers. Each family lives in its own folder; `ALL` is the registry.
+//! The solvers, and their registry. Each family lives in its own folder;
+//! [`REGISTRY`] lists every solver casebook knows, and the matrix parser,
+//! `casebook solvers` and the README reference read it.
 
 pub mod atmosphere;
 pub mod boom;
@@ -7,10 +9,10 @@ pub mod heating;
 pub mod parachute;
 pub mod shock;
 
-use crate::solver::Solver;
+use crate::solver::{Registry, Solver};
 
-/// Every registered solver, in listing order.
-pub static ALL: &[&dyn Solver] = &[
+/// Every registered solver, in the order `casebook solvers` lists them.
+pub static REGISTRY: &Registry = &[
     &parachute::linear::LinearSolver,
     &parachute::two_body::TwoBodySolver,
     &atmosphere::Us1976Solver,
@@ -20,3 +22,13 @@ pub static ALL: &[&dyn Solver] = &[
     &gas_solver::EquilibriumAirSolver,
     &shock::ObliqueShockSolver,
 ];
+
+/// Every solver, in the order `casebook solvers` lists them.
+pub fn registry() -> &'static Registry {
+    REGISTRY
+}
+
+/// Look a solver up by its registry name.
+pub fn find(name: &str) -> Option<&'static dyn Solver> {
+    REGISTRY.iter().copied().find(|s| s.name() == name)
+}

@@ -1,0 +1,19 @@
+//! What a solved case returns: scalar outputs and chart series.
+
+/// A named (x, y) series a solver returns for charts, e.g. a force history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub name: &'static str,
+    pub x_label: &'static str,
+    pub y_label: &'static str,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// What a successful case produces.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Outcome {
+    /// Aligned with [`Solver::outputs`](super::Solver::outputs); `None` where an output does not apply
+    /// to this case (e.g. `F_max` without `q` and `CdS`). SI units.
+    pub values: Vec<Option<f64>>,
+    pub series: Vec<Series>,
+}
