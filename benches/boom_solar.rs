@@ -3,7 +3,7 @@
 //! O(N³) per iteration; expected ~ms at N = 128).
 
 use casebook::physics::constants::STEFAN_BOLTZMANN;
-use casebook::solvers::boom::solar_model::{Boom, Radiation, closed_form, finite_volume};
+use casebook::solvers::boom::solar::model::{Boom, Radiation, closed_form, finite_volume};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 

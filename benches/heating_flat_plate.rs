@@ -4,7 +4,7 @@
 
 use casebook::physics::gas::PerfectGas;
 use casebook::solvers::heating::analogy::Analogy;
-use casebook::solvers::heating::flat_plate_model::{Setup, Station};
+use casebook::solvers::heating::flat_plate::model::{Setup, Station};
 use casebook::solvers::heating::methods::Method;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;

@@ -6,10 +6,10 @@ use casebook::physics::equilibrium_air::EquilibriumAir;
 use casebook::physics::gas::GasModel;
 use casebook::physics::shock;
 use casebook::solvers::heating::analogy::Analogy;
+use casebook::solvers::heating::glide::model::{GasKind, GlideCase};
 use casebook::solvers::heating::glide::{
     DEFAULT_LENGTH, DEFAULT_V_MAX, DEFAULT_V_MIN, DEFAULT_WING_LOADING, SCAN_POINTS,
 };
-use casebook::solvers::heating::glide_model::{GasKind, GlideCase};
 use casebook::solvers::heating::methods::Method;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;

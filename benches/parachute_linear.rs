@@ -3,7 +3,7 @@
 //! The general path is dearest for 0.5 ≲ t_f/T ≲ 5.7, where a = 2π t_f/T falls
 //! in the Gauss–Legendre march (n + 3 < a < 36).
 
-use casebook::solvers::parachute::linear_model::amplification;
+use casebook::solvers::parachute::linear::model::amplification;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 

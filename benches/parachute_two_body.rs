@@ -11,7 +11,7 @@ use casebook::batch;
 use casebook::matrix::{self, Limits};
 use casebook::physics::atmosphere;
 use casebook::report::results;
-use casebook::solvers::parachute::two_body_model::{Params, solve};
+use casebook::solvers::parachute::two_body::model::{Params, solve};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;

@@ -4,7 +4,7 @@
 
 pub mod atmosphere;
 pub mod boom;
-pub mod gas_solver;
+pub mod gas;
 pub mod heating;
 pub mod parachute;
 pub mod shock;
@@ -15,12 +15,12 @@ use crate::solver::{Registry, Solver};
 pub static REGISTRY: &Registry = &[
     &parachute::linear::LinearSolver,
     &parachute::two_body::TwoBodySolver,
-    &atmosphere::Us1976Solver,
+    &atmosphere::us1976::Us1976Solver,
     &boom::solar::SolarSolver,
     &heating::flat_plate::FlatPlateSolver,
     &heating::glide::GlideSolver,
-    &gas_solver::EquilibriumAirSolver,
-    &shock::ObliqueShockSolver,
+    &gas::equilibrium_air::EquilibriumAirSolver,
+    &shock::oblique::ObliqueShockSolver,
 ];
 
 /// Every solver, in the order `casebook solvers` lists them.

@@ -2,4 +2,3 @@
 //! Cylindrical, Extendible Structures" and its erratum (σ, not α).
 
 pub mod solar;
-pub mod solar_model;

@@ -5,15 +5,13 @@
 //!
 //! Layers: [`incompressible`] and [`analogy`] are pure correlations;
 //! [`methods`] map an edge state and a wall state (through any
-//! [`crate::physics::gas::GasModel`]) to c_f and St; [`flat_plate_model`]
+//! [`crate::physics::gas::GasModel`]) to c_f and St; [`flat_plate::model`]
 //! builds the edge conditions and solves radiation equilibrium;
 //! [`flat_plate`] maps matrix columns to it.
 
 pub mod analogy;
 pub mod flat_plate;
-pub mod flat_plate_model;
 pub mod glide;
-pub mod glide_model;
 pub mod incompressible;
 pub mod methods;
 

@@ -1,6 +1,6 @@
 use super::*;
 use crate::solvers::heating::analogy::Analogy;
-use crate::solvers::heating::flat_plate_model::{Setup, Station as FpStation};
+use crate::solvers::heating::flat_plate::model::{Setup, Station as FpStation};
 use crate::solvers::heating::methods::Method;
 use crate::units::conversion;
 

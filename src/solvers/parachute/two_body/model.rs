@@ -531,7 +531,7 @@ mod tests {
     /// rtol 1e-12 contributes ~1e-10).
     #[test]
     fn a_infinite_mass_limit_matches_linear_closed_form() {
-        use crate::solvers::parachute::linear_model;
+        use crate::solvers::parachute::linear::model as linear_model;
         for (n, t_f) in [(1.0, 0.05), (2.0, 0.05), (3.0, 0.2), (2.5, 0.013)] {
             let q: f64 = 1000.0;
             let v_s: f64 = 1e9;

@@ -13,7 +13,7 @@
 //!    from the virtual origin, Re_x,turb = ρ_e u_e (x − x_tr)/μ_e;
 //! 4. radiation equilibrium (1 + c₃D) q_conv(T_w) = ε σ T_w⁴ with the 2-D
 //!    method's q_conv (solved as q_conv = (ε/(1 + c₃D)) σ T_w⁴ by
-//!    [`super::flat_plate_model::Setup::radiation_equilibrium`]); the
+//!    [`crate::solvers::heating::flat_plate::model::Setup::radiation_equilibrium`]); the
 //!    recovery factor is Pr_e^{1/3} (edge Prandtl number).
 //!
 //! **Peak over x.** The edge state is uniform along the centreline (plane
@@ -51,16 +51,16 @@
 //! 50°"; the default 0.13 is the Note's bound, i.e. the largest correction
 //! consistent with it).
 
-use super::HeatingError;
-use super::analogy::Analogy;
-use super::flat_plate_model::{Point, Setup};
-use super::incompressible::IncompressibleLaw;
-use super::methods::{Conditions, Method};
 use crate::physics::equilibrium_air::EquilibriumAir;
 use crate::physics::gas::{GasModel, GasState};
 use crate::physics::glide::{self, GlideError};
 use crate::physics::minimize::{self, Options};
 use crate::physics::shock::{self, ShockError};
+use crate::solvers::heating::HeatingError;
+use crate::solvers::heating::analogy::Analogy;
+use crate::solvers::heating::flat_plate::model::{Point, Setup};
+use crate::solvers::heating::incompressible::IncompressibleLaw;
+use crate::solvers::heating::methods::{Conditions, Method};
 
 /// The gas used for the shock and the boundary layer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

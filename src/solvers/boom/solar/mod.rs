@@ -2,7 +2,7 @@
 //! "Solar Deflection of Thin-Walled Cylindrical, Extendible Structures" with
 //! its erratum applied (σ, the Stefan–Boltzmann constant, where the printed
 //! Eqs. (6), (10), (15) and the example had α). The mathematics lives in
-//! [`super::solar_model`]; this file maps matrix columns to it.
+//! [`model`]; this file maps matrix columns to it.
 //!
 //! Options:
 //! * `sigma = codata | handbook_1960s` — σ from
@@ -18,20 +18,22 @@
 //!   Btu/(hr ft² °R⁴) — and the result converted to SI. `w_ratio` compares
 //!   each reading's tip deflection with the corrected one for the same boom.
 //! * `fv_cells = N` — also solve the full nonlinear Eq. (6) on N cells
-//!   ([`solar_model::finite_volume`]) and report the linearisation error.
+//!   ([`model::finite_volume`]) and report the linearisation error.
 //!
 //! The default S = 1361 W/m² is the IAU 2015 Resolution B3 nominal total
 //! solar irradiance, which rounds the SORCE/TIM value 1360.8 ± 0.5 W/m² of
 //! Kopp & Lean, *Geophys. Res. Lett.* 38, L01706 (2011). The erratum's
 //! example used 440 Btu/(hr ft²) ≈ 1388 W/m², a pre-satellite value.
 
-use super::solar_model::{self, Boom, FV_CELLS_MAX, Radiation};
+pub mod model;
+
 use crate::physics::constants;
 use crate::solver::{
     Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
     Value,
 };
 use crate::units::dims;
+use model::{Boom, FV_CELLS_MAX, Radiation};
 use std::f64::consts::PI;
 
 /// The `boom.solar` solver.
@@ -352,8 +354,8 @@ impl Solver for SolarSolver {
         }
         let sigma = sigma_value(inputs.choice("sigma").unwrap_or("codata"));
         let equations = inputs.choice("equations").unwrap_or("corrected");
-        let cf = solar_model::closed_form(&b, radiation(equations, sigma, b.alpha_s));
-        let corrected = solar_model::closed_form(&b, Radiation::corrected(sigma));
+        let cf = model::closed_form(&b, radiation(equations, sigma, b.alpha_s));
+        let corrected = model::closed_form(&b, Radiation::corrected(sigma));
         let w_ratio = if corrected.bending.tip_deflection == 0.0 {
             None
         } else {
@@ -365,7 +367,7 @@ impl Solver for SolarSolver {
                 let n = usize::try_from(n)
                     .map_err(|_| CaseError::new(format!("`fv_cells` = {n} must be positive")))?;
                 Some(
-                    solar_model::finite_volume(&b, sigma, n)
+                    model::finite_volume(&b, sigma, n)
                         .map_err(|e| CaseError::new(e.to_string()))?,
                 )
             }
@@ -377,7 +379,7 @@ impl Solver for SolarSolver {
                 Some(s.t_min),
                 Some(s.t_max),
                 Some(s.t1),
-                Some(solar_model::bending(&b, s.t1).tip_deflection),
+                Some(model::bending(&b, s.t1).tip_deflection),
                 (s.t1 != 0.0).then(|| (cf.t1 - s.t1) / s.t1),
             ),
             None => (None, None, None, None, None, None),

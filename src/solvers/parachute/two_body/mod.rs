@@ -2,7 +2,7 @@
 //! Suspension Line Elasticity on Parachute Loads", integrated numerically with
 //! density from the US Standard Atmosphere 1976: the Note's Fig. 3 (force
 //! histories at two altitudes, same q_s) and its altitude damping effect. The
-//! mathematics lives in [`super::two_body_model`]; this file maps matrix
+//! mathematics lives in [`model`]; this file maps matrix
 //! columns to it.
 //!
 //! Verification (see the model's tests): (a) the infinite-mass,
@@ -13,14 +13,16 @@
 //! decrement agrees with the prediction linearised about the post-inflation
 //! equilibrium within 0.5 % where damping is light.
 
-use super::linear_model;
-use super::two_body_model::{self, Params};
+pub mod model;
+
+use super::linear::model as linear_model;
 use crate::physics::atmosphere;
 use crate::solver::{
     Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Series,
     Solver, Value,
 };
 use crate::units::dims;
+use model::Params;
 use std::f64::consts::FRAC_PI_2;
 
 /// The `parachute.two_body` solver.
@@ -334,7 +336,7 @@ impl Solver for TwoBodySolver {
         };
         p.samples = ((SAMPLES_PER_PERIOD * p.t_end / period).ceil() as usize)
             .clamp(SAMPLES_MIN, SAMPLES_MAX);
-        let sol = two_body_model::solve(&p).map_err(CaseError::of)?;
+        let sol = model::solve(&p).map_err(CaseError::of)?;
         let tf_t = t_f / period;
         let m_linear = if (linear_model::TF_T_MIN..=linear_model::TF_T_MAX).contains(&tf_t) {
             linear_model::amplification(n, tf_t).ok().map(|pk| pk.m)

@@ -1,7 +1,7 @@
 //! `parachute.linear` — the infinite-mass opening load of "Effect of Suspension
 //! Line Elasticity on Parachute Loads": Eq. (2) with `f = (t/t_f)ⁿ`, Eqs. (3),
 //! Table 1 and the load amplification factor M of Fig. 2, exact for any real
-//! `0 < n ≤ 10`. The mathematics lives in [`super::linear_model`]; this file maps
+//! `0 < n ≤ 10`. The mathematics lives in [`model`]; this file maps
 //! matrix columns to it.
 //!
 //! Verification (see the model's tests): closed form (integer n) vs general-n
@@ -10,11 +10,13 @@
 //! maximum by quadrature. The `at_t_tf` input reports E at one instant by both
 //! the solver's path and quadrature, so a report can show the check per case.
 
-use super::linear_model::{self, ModelError, N_MAX, TAU_QUADRATURE_MAX, TF_T_MAX, TF_T_MIN};
+pub mod model;
+
 use crate::solver::{
     Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
 };
 use crate::units::dims;
+use model::{ModelError, N_MAX, TAU_QUADRATURE_MAX, TF_T_MAX, TF_T_MIN};
 use std::f64::consts::TAU;
 
 /// The `parachute.linear` solver.
@@ -23,7 +25,7 @@ pub struct LinearSolver;
 /// Two `tf_T` values (given, and from `t_f, k, m1, m2`) must agree this closely.
 const TF_T_AGREEMENT: f64 = 1e-9;
 
-/// The range over which the model is verified (see `linear_model`'s tests).
+/// The range over which the model is verified (see the model's tests).
 const N_RANGE: Range = Range {
     min: Bound::Exclusive(0.0),
     max: Bound::Inclusive(N_MAX),
@@ -283,9 +285,9 @@ impl Solver for LinearSolver {
         let cds = inputs.finite("CdS")?;
         let at = inputs.finite("at_t_tf")?;
 
-        let peak = linear_model::amplification(n, tf_t).map_err(model_error)?;
+        let peak = model::amplification(n, tf_t).map_err(model_error)?;
         let m = peak.m;
-        let m_approx = linear_model::m_approx(n, tf_t);
+        let m_approx = model::m_approx(n, tf_t);
         // The Note claims the approximation "for t_f/T > 2 and n > 1" only.
         let in_domain = approx_applies(n, tf_t);
 
@@ -317,8 +319,8 @@ impl Solver for LinearSolver {
                         "`at_t_tf` = {x} gives omega*t = {tau:e}, beyond the direct-quadrature limit {TAU_QUADRATURE_MAX:e}"
                     )));
                 }
-                let e = linear_model::state(n, tau, peak.a).map_err(model_error)?.e;
-                let eq = linear_model::quadrature_e(n, tau, peak.a)
+                let e = model::state(n, tau, peak.a).map_err(model_error)?.e;
+                let eq = model::quadrature_e(n, tau, peak.a)
                     .map_err(model_error)?
                     .value;
                 (Some(e), Some(eq), Some((e - eq).abs()))
@@ -424,7 +426,7 @@ mod tests {
             ("at_t_tf", 0.8),
         ])
         .unwrap();
-        let p = linear_model::amplification(2.0, t_f / period).unwrap();
+        let p = model::amplification(2.0, t_f / period).unwrap();
         assert!((out(&o, "T").unwrap() - period).abs() < 1e-15);
         assert_eq!(out(&o, "M").unwrap(), p.m);
         assert!((out(&o, "t_max").unwrap() - t_f * p.t_max_over_tf()).abs() < 1e-15);

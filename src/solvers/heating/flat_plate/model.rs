@@ -15,13 +15,13 @@
 //! [`crate::physics::roots::brent`] to machine precision in T_w (the flux residual then stays below 1e-10 even
 //! where T_w is within a fraction of a kelvin of T_aw).
 
-use super::HeatingError;
-use super::analogy::Analogy;
-use super::incompressible::IncompressibleLaw;
-use super::methods::{Conditions, Correlation, Method};
 use crate::physics::constants::STEFAN_BOLTZMANN;
 use crate::physics::gas::{GasModel, GasState};
 use crate::physics::roots::{Tolerance, brent};
+use crate::solvers::heating::HeatingError;
+use crate::solvers::heating::analogy::Analogy;
+use crate::solvers::heating::incompressible::IncompressibleLaw;
+use crate::solvers::heating::methods::{Conditions, Correlation, Method};
 
 /// Where along the plate: a Reynolds number or a distance from the virtual
 /// origin.

@@ -1,6 +1,6 @@
 //! `heating.flat_plate` — one turbulent flat-plate station by a named method
 //! (the heating Note's comparison of methods for fully turbulent flow). The
-//! physics lives in [`super::methods`] and [`super::flat_plate_model`]; this
+//! physics lives in [`super::methods`] and [`model`]; this
 //! file maps matrix columns to it.
 //!
 //! Verification (tests below and in the model files): the M → 0 limit of every
@@ -11,8 +11,9 @@
 //! the plate as a property test over random edge states; bad input as case
 //! errors.
 
+pub mod model;
+
 use super::analogy::ANALOGY_NAMES;
-use super::flat_plate_model::{Point, Setup, Station, Wall};
 use super::incompressible::LAW_NAMES;
 use super::methods::METHOD_NAMES;
 use crate::physics::gas::{AIR_GAS_CONSTANT, GasModel, PerfectGas};
@@ -21,6 +22,7 @@ use crate::solver::{
     Value,
 };
 use crate::units::dims;
+use model::{Point, Setup, Station, Wall};
 
 /// The `heating.flat_plate` solver.
 pub struct FlatPlateSolver;

@@ -1,7 +1,7 @@
 //! `heating.glide` — the heating Note's Fig. 2 case: peak centreline
 //! radiation-equilibrium temperature of a flat delta wing on an equilibrium
 //! glide, at peak fully turbulent heating, by one method. The physics is in
-//! [`super::glide_model`]; this file maps matrix columns to it.
+//! [`model`]; this file maps matrix columns to it.
 //!
 //! Verification (tests in `glide/tests.rs`): the peak is a maximum of the
 //! returned T_w(V) curve and of a dense independent scan; T_w decreases along
@@ -9,8 +9,9 @@
 //! the peak reproduces `heating.flat_plate` run with the same edge state
 //! (two code paths); the glide and shock pieces have their own tests.
 
+pub mod model;
+
 use super::analogy::ANALOGY_NAMES;
-use super::glide_model::{GasKind, GlideCase};
 use super::incompressible::LAW_NAMES;
 use super::methods::METHOD_NAMES;
 use crate::physics::equilibrium_air::EquilibriumAir;
@@ -21,6 +22,7 @@ use crate::solver::{
     Solver, Value,
 };
 use crate::units::dims;
+use model::{GasKind, GlideCase};
 
 /// The `heating.glide` solver.
 pub struct GlideSolver;
@@ -272,7 +274,7 @@ static OUTPUTS: &[OutputSpec] = &[
         unit: "-",
         doc: "Stanton number (2-D, edge based) at the peak.",
     },
-    // The flat peak (glide_model, "Flat peak").
+    // The flat peak (model.rs, "Flat peak").
     OutputSpec {
         name: "T_at_V_ref",
         unit: "K",

@@ -1,0 +1,3 @@
+//! The atmosphere as solvers.
+
+pub mod us1976;

@@ -1,0 +1,3 @@
+//! Gas models as solvers.
+
+pub mod equilibrium_air;

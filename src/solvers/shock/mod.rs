@@ -1,0 +1,3 @@
+//! Shock relations as solvers.
+
+pub mod oblique;
