@@ -57,6 +57,10 @@ pub fn markdown(s: &dyn Solver) -> String {
             p.doc
         );
     }
+    if !s.groups().is_empty() {
+        let rules: Vec<String> = s.groups().iter().map(|g| g.describe()).collect();
+        let _ = writeln!(out, "\nGive {}.", rules.join("; "));
+    }
     out.push_str("\n| output | unit | meaning |\n|---|---|---|\n");
     for o in s.outputs() {
         let _ = writeln!(out, "| `{}` | {} | {} |", o.name, o.unit, o.doc);
@@ -108,6 +112,12 @@ pub fn text(s: &dyn Solver) -> String {
             "",
             p.doc
         );
+    }
+    if !s.groups().is_empty() {
+        out.push_str("\nGive:\n");
+        for g in s.groups() {
+            let _ = writeln!(out, "  {}", g.describe().replace('`', ""));
+        }
     }
     out.push_str("\nOutputs:\n");
     let w = s.outputs().iter().map(|o| o.name.len()).max().unwrap_or(0);

@@ -21,7 +21,7 @@ pub mod testing;
 pub use error::CaseError;
 pub use inputs::Inputs;
 pub use outcome::{Outcome, Series};
-pub use spec::{Bound, OutputSpec, ParamKind, ParamSpec, Presence, Range, Value};
+pub use spec::{Bound, Group, OutputSpec, ParamKind, ParamSpec, Presence, Range, Value};
 use std::fmt;
 
 /// A solver: a pure function from one case's inputs to its outputs.
@@ -36,6 +36,11 @@ pub trait Solver: Send + Sync {
     fn title(&self) -> &'static str;
     fn params(&self) -> &'static [ParamSpec];
     fn outputs(&self) -> &'static [OutputSpec];
+    /// Rules over several parameters ("exactly one of `T`, `h`"); none by
+    /// default.
+    fn groups(&self) -> &'static [Group] {
+        &[]
+    }
     /// Names of the series ([`Series::name`]) this solver can return, for
     /// `# chart: … | series=NAME` (none by default).
     fn series(&self) -> &'static [&'static str] {

@@ -26,6 +26,37 @@ pub enum Value {
     Choice(usize),
 }
 
+impl Value {
+    /// The choice `name` of `names`, found when the spec is compiled: a
+    /// default is written by name (`Value::choice(GAS_MODELS, "perfect")`),
+    /// never by position, and a name not in the list fails the build.
+    pub const fn choice(names: &[&str], name: &str) -> Value {
+        let mut i = 0;
+        while i < names.len() {
+            if same(names[i].as_bytes(), name.as_bytes()) {
+                return Value::Choice(i);
+            }
+            i += 1;
+        }
+        panic!("a default choice that is not in the parameter's list")
+    }
+}
+
+/// Byte-wise equality, usable in constants.
+const fn same(a: &[u8], b: &[u8]) -> bool {
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
 /// Whether a parameter must be given, and what an empty cell means.
 #[derive(Debug, Clone, Copy)]
 pub enum Presence {
@@ -95,6 +126,56 @@ pub struct ParamSpec {
     pub doc: &'static str,
 }
 
+/// A rule over several optional parameters that no single parameter can
+/// state, such as "exactly one of `k`, `T`, `tf_T`". A solver declares its
+/// groups ([`crate::solver::Solver::groups`]); `casebook solvers` and the
+/// README list them, and a test breaks each rule on the bundled cases and
+/// expects a case error. The solver's `solve` says in its own words why a
+/// case breaks one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Group {
+    /// Exactly one of these is given.
+    ExactlyOne(&'static [&'static str]),
+    /// At least one of these is given (several may be, if they agree).
+    AtLeastOne(&'static [&'static str]),
+    /// All of these are given, or none.
+    AllOrNone(&'static [&'static str]),
+}
+
+impl Group {
+    /// The parameters the rule is about.
+    pub fn names(&self) -> &'static [&'static str] {
+        match *self {
+            Group::ExactlyOne(n) | Group::AtLeastOne(n) | Group::AllOrNone(n) => n,
+        }
+    }
+
+    /// Whether the rule holds, given which parameters a case gives.
+    pub fn holds(&self, given: impl Fn(&str) -> bool) -> bool {
+        let n = self.names().iter().filter(|p| given(p)).count();
+        match self {
+            Group::ExactlyOne(_) => n == 1,
+            Group::AtLeastOne(_) => n >= 1,
+            Group::AllOrNone(names) => n == 0 || n == names.len(),
+        }
+    }
+
+    /// The rule in words, e.g. "exactly one of `k`, `T`, `tf_T`".
+    pub fn describe(&self) -> String {
+        let list = self
+            .names()
+            .iter()
+            .map(|n| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        match self {
+            Group::ExactlyOne(_) => format!("exactly one of {list}"),
+            Group::AtLeastOne(_) => format!("at least one of {list}"),
+            Group::AllOrNone(_) => format!("all or none of {list}"),
+        }
+    }
+}
+
 /// A scalar solver output: one results column.
 #[derive(Debug, Clone, Copy)]
 pub struct OutputSpec {
@@ -103,4 +184,33 @@ pub struct OutputSpec {
     /// (`-` for dimensionless). Solvers always return SI; the report converts.
     pub unit: &'static str,
     pub doc: &'static str,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Value;
+
+    #[test]
+    fn groups_hold_as_stated() {
+        use super::Group;
+        let one = Group::ExactlyOne(&["k", "T"]);
+        assert!(one.holds(|n| n == "k"));
+        assert!(!one.holds(|_| true));
+        assert!(!one.holds(|_| false));
+        let all = Group::AllOrNone(&["q", "CdS"]);
+        assert!(all.holds(|_| true) && all.holds(|_| false));
+        assert!(!all.holds(|n| n == "q"));
+        let some = Group::AtLeastOne(&["tf_T", "t_f"]);
+        assert!(some.holds(|_| true) && !some.holds(|_| false));
+        assert_eq!(one.describe(), "exactly one of `k`, `T`");
+    }
+
+    #[test]
+    fn choices_are_found_by_name() {
+        const NAMES: &[&str] = &["equilibrium", "perfect"];
+        assert_eq!(Value::choice(NAMES, "perfect"), Value::Choice(1));
+        assert_eq!(Value::choice(NAMES, "equilibrium"), Value::Choice(0));
+        let missing = std::panic::catch_unwind(|| Value::choice(NAMES, "perfec"));
+        assert!(missing.is_err(), "a name not in the list is refused");
+    }
 }

@@ -7,13 +7,15 @@
 //! [`methods`] map an edge state and a wall state (through any
 //! [`crate::physics::gas::GasModel`]) to c_f and St; [`flat_plate::model`]
 //! builds the edge conditions and solves radiation equilibrium;
-//! [`flat_plate`] maps matrix columns to it.
+//! [`flat_plate`] maps matrix columns to it; [`spec`] declares the
+//! parameters and outputs both heating solvers share.
 
 pub mod analogy;
 pub mod flat_plate;
 pub mod glide;
 pub mod incompressible;
 pub mod methods;
+pub mod spec;
 
 use crate::physics::gas::GasError;
 use crate::solver::{CaseError, Inputs};
@@ -39,11 +41,12 @@ pub fn correlation_choice(
                 .ok_or_else(|| CaseError::new(format!("unknown `{name}` `{n}`"))),
         }
     }
-    let method = named(inputs, "method", Method::from_name)?
+    let method = named(inputs, spec::METHOD.name, Method::from_name)?
         .ok_or_else(|| CaseError::new("missing required value `method`"))?;
-    let law =
-        named(inputs, "incomp_law", IncompressibleLaw::from_name)?.unwrap_or(method.default_law());
-    let analogy = named(inputs, "analogy", Analogy::from_name)?.unwrap_or(Analogy::Colburn);
+    let law = named(inputs, spec::INCOMP_LAW.name, IncompressibleLaw::from_name)?
+        .unwrap_or(method.default_law());
+    let analogy =
+        named(inputs, spec::ANALOGY.name, Analogy::from_name)?.unwrap_or(Analogy::Colburn);
     Ok((method, law, analogy))
 }
 

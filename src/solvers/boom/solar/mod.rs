@@ -138,14 +138,14 @@ static PARAMS: &[ParamSpec] = &[
     ParamSpec {
         name: "sigma",
         kind: ParamKind::Choice(SIGMA_CHOICES),
-        presence: Presence::Default(Value::Choice(0)),
+        presence: Presence::Default(Value::choice(SIGMA_CHOICES, "codata")),
         range: Range::ANY,
         doc: "Stefan-Boltzmann constant: codata (5.670374419e-8 W/(m^2 K^4), exact; 0.1712295e-8 Btu/(hr ft^2 degR^4)) or handbook_1960s (0.1714e-8 Btu/(hr ft^2 degR^4), 0.1 % higher).",
     },
     ParamSpec {
         name: "equations",
         kind: ParamKind::Choice(EQUATION_CHOICES),
-        presence: Presence::Default(Value::Choice(0)),
+        presence: Presence::Default(Value::choice(EQUATION_CHOICES, "corrected")),
         range: Range::ANY,
         doc: "corrected (the erratum: sigma in Eqs. 6, 10, 15), or a misreading of the printed text evaluated in its US units: alpha_throughout (alpha_s for sigma in Eqs. 10 and 15) or alpha_in_eq15 (only Eq. 15 uncorrected).",
     },

@@ -6,7 +6,8 @@
 
 use crate::physics::equilibrium_air::{EquilibriumAir, SPECIES};
 use crate::solver::{
-    Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
+    Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
+    Solver,
 };
 use crate::units::dims;
 
@@ -143,6 +144,9 @@ impl Solver for EquilibriumAirSolver {
     }
     fn outputs(&self) -> &'static [OutputSpec] {
         OUTPUTS
+    }
+    fn groups(&self) -> &'static [Group] {
+        &[Group::ExactlyOne(&["T", "h"])]
     }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
         let g = EquilibriumAir;

@@ -13,32 +13,26 @@
 
 pub mod model;
 
-use super::analogy::ANALOGY_NAMES;
-use super::incompressible::LAW_NAMES;
-use super::methods::METHOD_NAMES;
+use super::spec;
 use crate::physics::gas::{AIR_GAS_CONSTANT, GasModel, PerfectGas};
 use crate::solver::{
-    Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
-    Value,
+    Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
+    Solver, Value,
 };
+use crate::solvers::gas::Gas;
 use crate::units::dims;
 use model::{Point, Setup, Station, Wall};
 
 /// The `heating.flat_plate` solver.
 pub struct FlatPlateSolver;
 
-/// Gas models by matrix name. Adding a model is one name here and one arm in
-/// [`build_gas`].
-pub const GAS_NAMES: &[&str] = &["perfect", "equilibrium"];
-
 /// The gas model of a case.
-pub fn build_gas(name: &str, gamma: f64, r: f64, pr: f64) -> Result<Box<dyn GasModel>, CaseError> {
-    match name {
-        "perfect" => Ok(Box::new(
+pub fn build_gas(gas: Gas, gamma: f64, r: f64, pr: f64) -> Result<Box<dyn GasModel>, CaseError> {
+    match gas {
+        Gas::Perfect => Ok(Box::new(
             PerfectGas::new(gamma, r, pr).map_err(|e| CaseError::new(e.to_string()))?,
         )),
-        "equilibrium" => Ok(Box::new(crate::physics::equilibrium_air::EquilibriumAir)),
-        other => Err(CaseError::new(format!("unknown gas model `{other}`"))),
+        Gas::Equilibrium => Ok(Box::new(crate::physics::equilibrium_air::EquilibriumAir)),
     }
 }
 
@@ -48,34 +42,13 @@ const RE_X_RANGE: Range = Range {
 };
 
 static PARAMS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "method",
-        kind: ParamKind::Choice(METHOD_NAMES),
-        presence: Presence::Required,
-        range: Range::ANY,
-        doc: "Turbulent heating method: eckert (reference enthalpy, 1955), sommer_short (T', 1955), van_driest_ii (1956), spalding_chi (1964), white_christoph (1972).",
-    },
-    ParamSpec {
-        name: "incomp_law",
-        kind: ParamKind::Choice(LAW_NAMES),
-        presence: Presence::Optional,
-        range: Range::ANY,
-        doc: "Incompressible local c_f law: karman_schoenherr, schultz_grunow, spalding (wall-law integration), white. Empty: the method's own (eckert: schultz_grunow; white_christoph: white; others: karman_schoenherr).",
-    },
-    ParamSpec {
-        name: "analogy",
-        kind: ParamKind::Choice(ANALOGY_NAMES),
-        presence: Presence::Default(Value::Choice(1)),
-        range: Range::ANY,
-        doc: "Reynolds-analogy factor s = 2St/c_f: reynolds (1), colburn (Pr^-2/3; Pr at the reference state for eckert/sommer_short, at the edge otherwise), von_karman.",
-    },
-    ParamSpec {
-        name: "gas",
-        kind: ParamKind::Choice(GAS_NAMES),
-        presence: Presence::Default(Value::Choice(0)),
-        range: Range::ANY,
-        doc: "Gas model: perfect (calorically perfect, gamma, R, Pr constant; Sutherland viscosity) or equilibrium (5-species equilibrium air; gamma, R, Pr ignored).",
-    },
+    spec::METHOD,
+    spec::INCOMP_LAW,
+    spec::ANALOGY,
+    Gas::param(
+        Gas::Perfect,
+        "Gas model: perfect (calorically perfect, gamma, R, Pr constant; Sutherland viscosity) or equilibrium (5-species equilibrium air; gamma, R, Pr ignored).",
+    ),
     ParamSpec {
         name: "M_e",
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
@@ -128,16 +101,7 @@ static PARAMS: &[ParamSpec] = &[
         range: Range::POSITIVE,
         doc: "Wall temperature over recovery temperature, T_w/T_aw (perfect gas: = h_w/h_aw).",
     },
-    ParamSpec {
-        name: "emissivity",
-        kind: ParamKind::Number(&dims::DIMENSIONLESS),
-        presence: Presence::Optional,
-        range: Range {
-            min: Bound::Exclusive(0.0),
-            max: Bound::Inclusive(1.0),
-        },
-        doc: "Surface emissivity: solve radiation equilibrium q_conv(T_w) = eps sigma T_w^4 for T_w.",
-    },
+    spec::EMISSIVITY,
     ParamSpec {
         name: "Pr",
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
@@ -178,16 +142,8 @@ static PARAMS: &[ParamSpec] = &[
 ];
 
 static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "cf",
-        unit: "-",
-        doc: "Local skin friction tau_w/(rho_e u_e^2/2).",
-    },
-    OutputSpec {
-        name: "St",
-        unit: "-",
-        doc: "Stanton number q_w/(rho_e u_e (h_aw - h_w)).",
-    },
+    spec::CF,
+    spec::ST,
     OutputSpec {
         name: "s",
         unit: "-",
@@ -218,11 +174,7 @@ static OUTPUTS: &[OutputSpec] = &[
         unit: "K",
         doc: "Reference temperature T* (eckert) or T' (sommer_short).",
     },
-    OutputSpec {
-        name: "T_aw",
-        unit: "K",
-        doc: "Adiabatic-wall (recovery) temperature.",
-    },
+    spec::T_AW,
     OutputSpec {
         name: "T_wall",
         unit: "K",
@@ -253,16 +205,8 @@ static OUTPUTS: &[OutputSpec] = &[
         unit: "m",
         doc: "Distance from the virtual origin (the input x, or Re_x mu_e/(rho_e u_e)).",
     },
-    OutputSpec {
-        name: "u_e",
-        unit: "m/s",
-        doc: "Edge velocity M_e a_e.",
-    },
-    OutputSpec {
-        name: "rho_e",
-        unit: "kg/m^3",
-        doc: "Edge density.",
-    },
+    spec::U_E,
+    spec::RHO_E,
 ];
 
 impl Solver for FlatPlateSolver {
@@ -281,9 +225,15 @@ impl Solver for FlatPlateSolver {
     fn outputs(&self) -> &'static [OutputSpec] {
         OUTPUTS
     }
+    fn groups(&self) -> &'static [Group] {
+        &[
+            Group::ExactlyOne(&["Re_x", "x"]),
+            Group::ExactlyOne(&["T_w", "Tw_Taw", "emissivity"]),
+        ]
+    }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
         let (method, law, analogy) = super::correlation_choice(inputs)?;
-        let gas_name = inputs.choice("gas").unwrap_or("perfect");
+        let gas_choice = Gas::of(inputs, Gas::Perfect)?;
         let pr = inputs.finite("Pr")?.unwrap_or(0.72);
         let gamma = inputs.finite("gamma")?.unwrap_or(1.4);
         let r_gas = inputs.finite("R")?.unwrap_or(AIR_GAS_CONSTANT);
@@ -292,7 +242,7 @@ impl Solver for FlatPlateSolver {
                 "`Pr` must be in [0.3, 10] (got {pr})"
             )));
         }
-        let gas = build_gas(gas_name, gamma, r_gas, pr)?;
+        let gas = build_gas(gas_choice, gamma, r_gas, pr)?;
 
         let mach = inputs.require("M_e")?;
         if !(mach.is_finite() && mach >= 0.0) {

@@ -11,9 +11,7 @@
 
 pub mod model;
 
-use super::analogy::ANALOGY_NAMES;
-use super::incompressible::LAW_NAMES;
-use super::methods::METHOD_NAMES;
+use super::spec;
 use crate::physics::equilibrium_air::EquilibriumAir;
 use crate::physics::gas::{GasModel, PerfectGas};
 use crate::physics::glide::newtonian_cl;
@@ -21,14 +19,12 @@ use crate::solver::{
     Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Series,
     Solver, Value,
 };
+use crate::solvers::gas::Gas;
 use crate::units::dims;
 use model::{GasKind, GlideCase};
 
 /// The `heating.glide` solver.
 pub struct GlideSolver;
-
-/// Gas choices of `heating.glide`.
-pub const GLIDE_GAS_NAMES: &[&str] = &["equilibrium", "perfect"];
 
 /// 50 lbf/ft² in Pa (50 × 0.45359237 × 9.80665 / 0.3048²; a test checks it
 /// against `units`).
@@ -46,13 +42,7 @@ pub const DEFAULT_BAND_DT: f64 = 50.0 / 9.0;
 pub const SCAN_POINTS: usize = 15;
 
 static PARAMS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "method",
-        kind: ParamKind::Choice(METHOD_NAMES),
-        presence: Presence::Required,
-        range: Range::ANY,
-        doc: "Turbulent heating method (as heating.flat_plate).",
-    },
+    spec::METHOD,
     ParamSpec {
         name: "alpha",
         kind: ParamKind::Number(&dims::ANGLE),
@@ -88,14 +78,9 @@ static PARAMS: &[ParamSpec] = &[
         doc: "Leading-edge sweep (the Note: 80 deg). Recorded only: the centreline model is 2-D (plane shock) and the 3-D effect is the corr3d_at_50 correction.",
     },
     ParamSpec {
-        name: "emissivity",
-        kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Default(Value::Number(0.85)),
-        range: Range {
-            min: Bound::Exclusive(0.0),
-            max: Bound::Inclusive(1.0),
-        },
         doc: "Surface emissivity of the radiation-equilibrium wall.",
+        ..spec::EMISSIVITY
     },
     ParamSpec {
         name: "Re_onset",
@@ -117,27 +102,12 @@ static PARAMS: &[ParamSpec] = &[
         },
         doc: "Reynolds number from which the flow is fully turbulent (must exceed Re_onset).",
     },
-    ParamSpec {
-        name: "analogy",
-        kind: ParamKind::Choice(ANALOGY_NAMES),
-        presence: Presence::Default(Value::Choice(1)),
-        range: Range::ANY,
-        doc: "Reynolds-analogy factor (as heating.flat_plate; default colburn).",
-    },
-    ParamSpec {
-        name: "incomp_law",
-        kind: ParamKind::Choice(LAW_NAMES),
-        presence: Presence::Optional,
-        range: Range::ANY,
-        doc: "Incompressible c_f law; empty: the method's own (as heating.flat_plate).",
-    },
-    ParamSpec {
-        name: "gas",
-        kind: ParamKind::Choice(GLIDE_GAS_NAMES),
-        presence: Presence::Default(Value::Choice(0)),
-        range: Range::ANY,
-        doc: "equilibrium (5-species equilibrium air for the shock and the boundary layer) or perfect (gamma 1.4; the shock detaches near 45 deg).",
-    },
+    spec::ANALOGY,
+    spec::INCOMP_LAW,
+    Gas::param(
+        Gas::Equilibrium,
+        "equilibrium (5-species equilibrium air for the shock and the boundary layer) or perfect (gamma 1.4; the shock detaches near 45 deg).",
+    ),
     ParamSpec {
         name: "corr3d_at_50",
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
@@ -230,9 +200,8 @@ static OUTPUTS: &[OutputSpec] = &[
         doc: "Edge enthalpy at the peak (zero: N2, O2 ground states at 0 K).",
     },
     OutputSpec {
-        name: "u_e",
-        unit: "m/s",
         doc: "Edge velocity at the peak.",
+        ..spec::U_E
     },
     OutputSpec {
         name: "M_e",
@@ -240,9 +209,8 @@ static OUTPUTS: &[OutputSpec] = &[
         doc: "Edge Mach number u_e/a_e (equilibrium sound speed) at the peak.",
     },
     OutputSpec {
-        name: "rho_e",
-        unit: "kg/m^3",
         doc: "Edge density at the peak.",
+        ..spec::RHO_E
     },
     OutputSpec {
         name: "beta",
@@ -250,9 +218,8 @@ static OUTPUTS: &[OutputSpec] = &[
         doc: "Shock angle at the peak.",
     },
     OutputSpec {
-        name: "T_aw",
-        unit: "K",
         doc: "Adiabatic-wall temperature at the peak (r = Pr_e^(1/3)).",
+        ..spec::T_AW
     },
     OutputSpec {
         name: "corr3d",
@@ -265,14 +232,12 @@ static OUTPUTS: &[OutputSpec] = &[
         doc: "Newtonian lift coefficient 2 sin^2(alpha) cos(alpha).",
     },
     OutputSpec {
-        name: "cf",
-        unit: "-",
         doc: "Skin friction at the peak.",
+        ..spec::CF
     },
     OutputSpec {
-        name: "St",
-        unit: "-",
         doc: "Stanton number (2-D, edge based) at the peak.",
+        ..spec::ST
     },
     // The flat peak (model.rs, "Flat peak").
     OutputSpec {
@@ -348,11 +313,10 @@ impl Solver for GlideSolver {
         let corr3d = num("corr3d_at_50", 0.13)? * alpha / 50f64.to_radians();
         let eq = EquilibriumAir;
         let pg = PerfectGas::air();
-        let (gas, kind): (&dyn GasModel, GasKind) =
-            match inputs.choice("gas").unwrap_or("equilibrium") {
-                "perfect" => (&pg, GasKind::Perfect),
-                _ => (&eq, GasKind::Equilibrium),
-            };
+        let (gas, kind): (&dyn GasModel, GasKind) = match Gas::of(inputs, Gas::Equilibrium)? {
+            Gas::Perfect => (&pg, GasKind::Perfect),
+            Gas::Equilibrium => (&eq, GasKind::Equilibrium),
+        };
         let case = GlideCase {
             gas,
             kind,

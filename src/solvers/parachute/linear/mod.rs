@@ -13,7 +13,8 @@
 pub mod model;
 
 use crate::solver::{
-    Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
+    Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
+    Solver,
 };
 use crate::units::dims;
 use model::{ModelError, N_MAX, TAU_QUADRATURE_MAX, TF_T_MAX, TF_T_MIN};
@@ -262,6 +263,13 @@ impl Solver for LinearSolver {
     }
     fn outputs(&self) -> &'static [OutputSpec] {
         OUTPUTS
+    }
+    fn groups(&self) -> &'static [Group] {
+        &[
+            Group::AtLeastOne(&["tf_T", "t_f"]),
+            Group::AllOrNone(&["t_f", "k", "m1", "m2"]),
+            Group::AllOrNone(&["q", "CdS"]),
+        ]
     }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
         let n = inputs.require("n")?;

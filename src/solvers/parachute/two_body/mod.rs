@@ -18,8 +18,8 @@ pub mod model;
 use super::linear::model as linear_model;
 use crate::physics::atmosphere;
 use crate::solver::{
-    Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Series,
-    Solver, Value,
+    Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
+    Series, Solver, Value,
 };
 use crate::units::dims;
 use model::Params;
@@ -277,6 +277,13 @@ impl Solver for TwoBodySolver {
     }
     fn outputs(&self) -> &'static [OutputSpec] {
         OUTPUTS
+    }
+    fn groups(&self) -> &'static [Group] {
+        &[
+            Group::ExactlyOne(&["altitude", "rho"]),
+            Group::ExactlyOne(&["q", "V_s"]),
+            Group::ExactlyOne(&["k", "T", "tf_T"]),
+        ]
     }
     fn series(&self) -> &'static [&'static str] {
         &["E_history"]

@@ -9,16 +9,14 @@ use crate::physics::equilibrium_air::EquilibriumAir;
 use crate::physics::gas::{AIR_GAS_CONSTANT, GasModel, GasState, PerfectGas};
 use crate::physics::shock;
 use crate::solver::{
-    Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
-    Value,
+    Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
+    Solver, Value,
 };
+use crate::solvers::gas::Gas;
 use crate::units::dims;
 
 /// The `shock.oblique` solver.
 pub struct ObliqueShockSolver;
-
-/// Gas choices.
-pub const GAS_NAMES: &[&str] = &["equilibrium", "perfect"];
 
 static PARAMS: &[ParamSpec] = &[
     ParamSpec {
@@ -81,13 +79,10 @@ static PARAMS: &[ParamSpec] = &[
         },
         doc: "Flow deflection (wedge half-angle).",
     },
-    ParamSpec {
-        name: "gas",
-        kind: ParamKind::Choice(GAS_NAMES),
-        presence: Presence::Default(Value::Choice(0)),
-        range: Range::ANY,
-        doc: "equilibrium (5-species equilibrium air) or perfect (gamma below, R of air).",
-    },
+    Gas::param(
+        Gas::Equilibrium,
+        "equilibrium (5-species equilibrium air) or perfect (gamma below, R of air).",
+    ),
     ParamSpec {
         name: "gamma",
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
@@ -176,6 +171,13 @@ impl Solver for ObliqueShockSolver {
     fn outputs(&self) -> &'static [OutputSpec] {
         OUTPUTS
     }
+    fn groups(&self) -> &'static [Group] {
+        &[
+            Group::ExactlyOne(&["M1", "V1"]),
+            Group::ExactlyOne(&["altitude", "p1"]),
+            Group::AllOrNone(&["p1", "T1"]),
+        ]
+    }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
         let theta = inputs.require("theta")?;
         let (p1, t1) = match (
@@ -194,7 +196,7 @@ impl Solver for ObliqueShockSolver {
                 ));
             }
         };
-        let perfect = inputs.choice("gas") == Some("perfect");
+        let perfect = Gas::of(inputs, Gas::Equilibrium)? == Gas::Perfect;
         let gamma = inputs.number("gamma").unwrap_or(1.4);
         let eq = EquilibriumAir;
         let pg = PerfectGas::new(gamma, AIR_GAS_CONSTANT, 0.72).map_err(CaseError::of)?;
