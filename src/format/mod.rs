@@ -8,6 +8,7 @@
 pub mod manifest;
 pub mod results;
 pub mod shard;
+pub mod templates;
 
 use serde::Deserialize;
 use std::path::{Path, PathBuf};

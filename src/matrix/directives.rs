@@ -35,6 +35,7 @@
 //! ```
 
 use super::distribution::Sampling;
+use crate::format::templates::include_names;
 
 /// A `# design: OUTPUT:pXX` directive: the percentile of an output a design
 /// is set to (`p99865` = 99.865 %, the one-sided 3σ level).
@@ -133,17 +134,6 @@ pub struct Directives {
     pub design: Vec<DesignSpec>,
 }
 
-/// Built-in page fragments a matrix may `# include:`.
-pub const INCLUDES: &[&str] = &[
-    "parachute-table1",
-    "parachute-fig2",
-    "parachute-fig3",
-    "boom-erratum",
-    "heating-methods",
-    "heating-data-ranges",
-    "heating-fig2",
-];
-
 /// Parse one directive line (without the leading `#`). `Ok(false)` means the
 /// line is a plain comment.
 pub fn parse_line(d: &mut Directives, text: &str, line: u64) -> Result<bool, String> {
@@ -167,10 +157,10 @@ pub fn parse_line_at(
         "title" => d.title = Some(value.to_string()),
         "description" => d.description.push(value.to_string()),
         "include" => {
-            if !INCLUDES.contains(&value) {
+            if !include_names().any(|n| n == value) {
                 return Err(format!(
                     "unknown include `{value}`; available: {}",
-                    INCLUDES.join(", ")
+                    include_names().collect::<Vec<_>>().join(", ")
                 ));
             }
             d.includes.push(value.to_string());

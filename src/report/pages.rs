@@ -7,6 +7,7 @@ use super::page_number;
 use super::table::{self, Cell, Role, RowMaker};
 use crate::batch::MatrixResults;
 use crate::claims::{self, Claim, Status};
+use crate::format::templates;
 use crate::matrix::directives::ChartSpec;
 use crate::run::{Run, display_path};
 use minijinja::{Environment, Value, context};
@@ -14,46 +15,6 @@ use std::path::Path;
 
 /// Failed cases listed on a matrix page.
 pub const MAX_ERROR_ROWS: usize = 200;
-
-const BUILTIN: &[(&str, &str)] = &[
-    ("style.css", include_str!("../../templates/style.css")),
-    ("base.html", include_str!("../../templates/base.html")),
-    ("index.html", include_str!("../../templates/index.html")),
-    ("matrix.html", include_str!("../../templates/matrix.html")),
-    ("diff.html", include_str!("../../templates/diff.html")),
-    (
-        "includes/parachute-table1.html",
-        include_str!("../../templates/includes/parachute-table1.html"),
-    ),
-    (
-        "includes/parachute-fig2.html",
-        include_str!("../../templates/includes/parachute-fig2.html"),
-    ),
-    (
-        "includes/boom-erratum.html",
-        include_str!("../../templates/includes/boom-erratum.html"),
-    ),
-    (
-        "includes/heating-methods.html",
-        include_str!("../../templates/includes/heating-methods.html"),
-    ),
-    (
-        "includes/heating-data-ranges.html",
-        include_str!("../../templates/includes/heating-data-ranges.html"),
-    ),
-    (
-        "includes/parachute-fig3.html",
-        include_str!("../../templates/includes/parachute-fig3.html"),
-    ),
-    (
-        "includes/heating-fig2.html",
-        include_str!("../../templates/includes/heating-fig2.html"),
-    ),
-    (
-        "includes/dispersion.html",
-        include_str!("../../templates/includes/dispersion.html"),
-    ),
-];
 
 /// The template environment: built-ins, each replaced by `DIR/NAME` when a
 /// template folder is given and holds that file.
@@ -68,7 +29,12 @@ pub fn environment(dir: Option<&Path>) -> Result<Environment<'static>, String> {
         }
         _ => minijinja::escape_formatter(out, state, value),
     });
-    for (name, src) in BUILTIN {
+    let includes = templates::INCLUDES
+        .iter()
+        .map(|(name, src)| (format!("includes/{name}.html"), *src));
+    let pages = templates::PAGES.iter().map(|(n, s)| (n.to_string(), *s));
+    for (name, src) in pages.chain(includes) {
+        let name = name.as_str();
         let text = match dir.map(|d| d.join(name)).filter(|p| p.is_file()) {
             Some(p) => std::fs::read_to_string(&p)
                 .map_err(|e| format!("cannot read template {}: {e}", p.display()))?,
