@@ -8,10 +8,10 @@
 //! `boom.solar` case with the corrected equations and those inputs, with
 //! either σ option.
 
+use super::view::cases_of;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
 use crate::matrix::fmt_num;
-use crate::solver::Value;
 use crate::units::{conversion, dims};
 
 const SOURCE: &str =
@@ -37,55 +37,36 @@ fn examples(results: &[MatrixResults]) -> Vec<Example<'_>> {
     let rankine = conversion("degR", &dims::TEMPERATURE).expect("known unit");
     let s_example = flux.to_si(440.0);
     let mut out = Vec::new();
-    for r in results {
-        for (i, case) in r.matrix.cases.iter().enumerate() {
-            let solver = r.matrix.solvers[case.solver];
-            if solver.name() != "boom.solar" {
-                continue;
-            }
-            let Ok(o) = &r.outcomes[i] else { continue };
-            let p = |name: &str| {
-                let k = solver.params().iter().position(|p| p.name == name)?;
-                case.values[k]
-            };
-            let num = |name: &str| match p(name) {
-                Some(Value::Number(v)) => Some(v),
-                _ => None,
-            };
-            let choice = |name: &str, names: &'static [&'static str]| match p(name) {
-                Some(Value::Choice(k)) => names.get(k).copied(),
-                _ => None,
-            };
-            let eq = choice("equations", crate::solvers::boom::solar::EQUATION_CHOICES);
-            let sigma = choice("sigma", crate::solvers::boom::solar::SIGMA_CHOICES);
-            let (Some(s), Some(a), Some(e), Some("corrected"), Some(sigma)) =
-                (num("S"), num("alpha_s"), num("eps_o"), eq, sigma)
-            else {
-                continue;
-            };
-            if ((s - s_example) / s_example).abs() > INPUT_MATCH
-                || ((a / e) / (5.0 / 3.0) - 1.0).abs() > INPUT_MATCH
-            {
-                continue;
-            }
-            let outv = |name: &str| {
-                let k = solver.outputs().iter().position(|x| x.name == name)?;
-                o.values.get(k).copied().flatten()
-            };
-            let (Some(s4), Some(s3), Some(t)) =
-                (outv("sigma_Tav4"), outv("sigma_Tav3"), outv("T_av"))
-            else {
-                continue;
-            };
-            out.push(Example {
-                matrix: &r.matrix.name,
-                case: &case.id,
-                sigma,
-                s4: flux.from_si(s4),
-                s3: htc.from_si(s3),
-                t_r: rankine.from_si(t),
-            });
+    for c in cases_of(results, "boom.solar") {
+        let (Some(s), Some(a), Some(e), Some("corrected"), Some(sigma)) = (
+            c.number("S"),
+            c.number("alpha_s"),
+            c.number("eps_o"),
+            c.choice("equations"),
+            c.choice("sigma"),
+        ) else {
+            continue;
+        };
+        if ((s - s_example) / s_example).abs() > INPUT_MATCH
+            || ((a / e) / (5.0 / 3.0) - 1.0).abs() > INPUT_MATCH
+        {
+            continue;
         }
+        let (Some(s4), Some(s3), Some(t)) = (
+            c.output("sigma_Tav4"),
+            c.output("sigma_Tav3"),
+            c.output("T_av"),
+        ) else {
+            continue;
+        };
+        out.push(Example {
+            matrix: c.matrix,
+            case: c.id,
+            sigma,
+            s4: flux.from_si(s4),
+            s3: htc.from_si(s3),
+            t_r: rankine.from_si(t),
+        });
     }
     out
 }

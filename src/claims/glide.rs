@@ -9,9 +9,9 @@
 //! A claim is evaluated over the α values at which every method in the
 //! group ran successfully.
 
+use super::view::cases_of;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
-use crate::solver::{ParamKind, Value};
 
 const SOURCE: &str = "Heating Note, Fig. 2 and text";
 const SOLVER: &str = "heating.glide";
@@ -36,63 +36,38 @@ struct Pt<'a> {
 
 fn points(results: &[MatrixResults]) -> Vec<Pt<'_>> {
     let mut out = Vec::new();
-    for r in results {
-        for (i, case) in r.matrix.cases.iter().enumerate() {
-            let solver = r.matrix.solvers[case.solver];
-            if solver.name() != SOLVER {
-                continue;
-            }
-            let Ok(o) = &r.outcomes[i] else { continue };
-            let param = |name: &str| {
-                solver
-                    .params()
-                    .iter()
-                    .position(|p| p.name == name)
-                    .and_then(|k| case.values[k].map(|v| (v, solver.params()[k].kind)))
-            };
-            let out_v = |name: &str| {
-                solver
-                    .outputs()
-                    .iter()
-                    .position(|p| p.name == name)
-                    .and_then(|k| o.values.get(k).copied().flatten())
-            };
-            let method = match param("method") {
-                Some((Value::Choice(k), ParamKind::Choice(names))) => names[k],
-                _ => continue,
-            };
-            let gas = match param("gas") {
-                Some((Value::Choice(k), ParamKind::Choice(names))) => names[k],
-                _ => "equilibrium",
-            };
-            let Some((Value::Number(alpha), _)) = param("alpha") else {
-                continue;
-            };
-            let (Some(t), Some(v), Some(z), Some(c), Some(lo), Some(hi)) = (
-                out_v("T_peak"),
-                out_v("V_peak"),
-                out_v("altitude_peak"),
-                out_v("corr3d"),
-                out_v("V_band_lo"),
-                out_v("V_band_hi"),
-            ) else {
-                continue;
-            };
-            out.push(Pt {
-                matrix: &r.matrix.name,
-                method,
-                gas,
-                alpha_deg: alpha.to_degrees(),
-                t_peak: t,
-                v_peak: v,
-                z_peak: z,
-                corr3d: c,
-                band_lo: lo,
-                band_hi: hi,
-                z_ref: out_v("altitude_at_V_ref"),
-                dt_ref: out_v("dT_peak_ref"),
-            });
-        }
+    for c in cases_of(results, SOLVER) {
+        let Some(method) = c.choice("method") else {
+            continue;
+        };
+        let gas = c.choice("gas").unwrap_or("equilibrium");
+        let Some(alpha) = c.number("alpha") else {
+            continue;
+        };
+        let (Some(t), Some(v), Some(z), Some(corr), Some(lo), Some(hi)) = (
+            c.output("T_peak"),
+            c.output("V_peak"),
+            c.output("altitude_peak"),
+            c.output("corr3d"),
+            c.output("V_band_lo"),
+            c.output("V_band_hi"),
+        ) else {
+            continue;
+        };
+        out.push(Pt {
+            matrix: c.matrix,
+            method,
+            gas,
+            alpha_deg: alpha.to_degrees(),
+            t_peak: t,
+            v_peak: v,
+            z_peak: z,
+            corr3d: corr,
+            band_lo: lo,
+            band_hi: hi,
+            z_ref: c.output("altitude_at_V_ref"),
+            dt_ref: c.output("dT_peak_ref"),
+        });
     }
     out
 }

@@ -7,6 +7,7 @@ pub mod boom;
 pub mod glide;
 pub mod parachute;
 pub mod two_body;
+pub mod view;
 
 use crate::batch::MatrixResults;
 

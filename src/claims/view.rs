@@ -1,0 +1,114 @@
+//! One typed view of a run's results for the claims: the ok cases of one
+//! solver, read by declared name in SI. Reading a parameter or output the
+//! solver does not declare is a bug in the claim and panics (the claims' tests
+//! run every evaluator), so renaming an output cannot silently turn a claim
+//! into "not evaluated".
+
+use crate::batch::MatrixResults;
+use crate::solver::{ParamKind, Solver, Value};
+
+/// One successfully solved case.
+#[derive(Clone, Copy)]
+pub struct CaseView<'a> {
+    /// The matrix's name.
+    pub matrix: &'a str,
+    /// The case id.
+    pub id: &'a str,
+    solver: &'static dyn Solver,
+    inputs: &'a [Option<Value>],
+    outputs: &'a [Option<f64>],
+}
+
+/// The ok cases of the solver named `solver`, in run order (matrices, then rows).
+pub fn cases_of<'a>(
+    results: &'a [MatrixResults],
+    solver: &'a str,
+) -> impl Iterator<Item = CaseView<'a>> + 'a {
+    results.iter().flat_map(move |r| {
+        r.matrix
+            .cases
+            .iter()
+            .zip(&r.outcomes)
+            .filter_map(move |(case, outcome)| {
+                let s = r.matrix.solvers[case.solver];
+                let o = outcome.as_ref().ok()?;
+                (s.name() == solver).then_some(CaseView {
+                    matrix: &r.matrix.name,
+                    id: &case.id,
+                    solver: s,
+                    inputs: &case.values,
+                    outputs: &o.values,
+                })
+            })
+    })
+}
+
+impl<'a> CaseView<'a> {
+    fn param(&self, name: &str) -> (Option<Value>, ParamKind) {
+        let k = self
+            .solver
+            .params()
+            .iter()
+            .position(|p| p.name == name)
+            .unwrap_or_else(|| panic!("{} declares no parameter `{name}`", self.solver.name()));
+        (self.inputs[k], self.solver.params()[k].kind)
+    }
+
+    /// A numeric input (SI), `None` when empty.
+    pub fn number(&self, name: &str) -> Option<f64> {
+        match self.param(name).0 {
+            Some(Value::Number(v)) => Some(v),
+            Some(Value::Integer(v)) => Some(v as f64),
+            _ => None,
+        }
+    }
+
+    /// The chosen name of a choice input, `None` when empty.
+    pub fn choice(&self, name: &str) -> Option<&'static str> {
+        match self.param(name) {
+            (Some(Value::Choice(k)), ParamKind::Choice(names)) => names.get(k).copied(),
+            _ => None,
+        }
+    }
+
+    /// An output (SI), `None` where it does not apply to this case.
+    pub fn output(&self, name: &str) -> Option<f64> {
+        let k = self
+            .solver
+            .outputs()
+            .iter()
+            .position(|o| o.name == name)
+            .unwrap_or_else(|| panic!("{} declares no output `{name}`", self.solver.name()));
+        self.outputs.get(k).copied().flatten()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cases_of;
+    use crate::claims::testing::results;
+
+    const CSV: &str = "case,solver,p,T\na,gas.equilibrium_air,1e5,300\nb,shock.oblique,,\n";
+
+    #[test]
+    fn reads_declared_names_of_one_solver() {
+        let r = [results("view", CSV, |i, name| {
+            (i == 0 && name == "rho").then_some(1.25)
+        })];
+        let cases: Vec<_> = cases_of(&r, "gas.equilibrium_air").collect();
+        assert_eq!(cases.len(), 1);
+        assert_eq!((cases[0].matrix, cases[0].id), ("view", "a"));
+        assert_eq!(cases[0].number("p"), Some(1e5));
+        assert_eq!(cases[0].output("rho"), Some(1.25));
+        assert_eq!(cases[0].output("a"), None);
+        assert_eq!(cases_of(&r, "shock.oblique").count(), 1);
+    }
+
+    #[test]
+    #[should_panic(expected = "declares no output `rho_typo`")]
+    fn an_undeclared_output_is_a_bug() {
+        let r = [results("view", CSV, |_, _| None)];
+        let case = cases_of(&r, "gas.equilibrium_air").next().unwrap();
+        case.output("rho_typo");
+    }
+}
