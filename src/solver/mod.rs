@@ -15,13 +15,14 @@
 mod error;
 mod inputs;
 mod outcome;
+pub mod outputs;
 mod spec;
 pub mod testing;
 
 pub use error::CaseError;
 pub use inputs::Inputs;
 pub use outcome::{Outcome, Series};
-pub use spec::{Bound, Group, OutputSpec, ParamKind, ParamSpec, Presence, Range, Value};
+pub use spec::{Bound, Group, OutputSpec, ParamKind, ParamSpec, Presence, Range, Value, same_text};
 use std::fmt;
 
 /// A solver: a pure function from one case's inputs to its outputs.

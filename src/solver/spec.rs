@@ -33,7 +33,7 @@ impl Value {
     pub const fn choice(names: &[&str], name: &str) -> Value {
         let mut i = 0;
         while i < names.len() {
-            if same(names[i].as_bytes(), name.as_bytes()) {
+            if same_text(names[i], name) {
                 return Value::Choice(i);
             }
             i += 1;
@@ -42,8 +42,9 @@ impl Value {
     }
 }
 
-/// Byte-wise equality, usable in constants.
-const fn same(a: &[u8], b: &[u8]) -> bool {
+/// Text equality, usable in constants (spec checks at compile time).
+pub const fn same_text(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
     if a.len() != b.len() {
         return false;
     }

@@ -23,38 +23,41 @@ static PARAMS: &[ParamSpec] = &[ParamSpec {
     doc: "Geometric altitude above sea level (the model stops at 86 km; above is an error).",
 }];
 
-static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "H",
-        unit: "m",
-        doc: "Geopotential altitude r0 z/(r0 + z), r0 = 6356.766 km.",
-    },
-    OutputSpec {
-        name: "T",
-        unit: "K",
-        doc: "Temperature (molecular-scale; equal to the kinetic temperature below 80 km, within 0.05 % up to 86 km).",
-    },
-    OutputSpec {
-        name: "p",
-        unit: "Pa",
-        doc: "Pressure.",
-    },
-    OutputSpec {
-        name: "rho",
-        unit: "kg/m^3",
-        doc: "Density.",
-    },
-    OutputSpec {
-        name: "a",
-        unit: "m/s",
-        doc: "Speed of sound sqrt(1.4 R T).",
-    },
-    OutputSpec {
-        name: "mu",
-        unit: "Pa s",
-        doc: "Dynamic viscosity (Sutherland: 1.458e-6 T^1.5/(T + 110.4)).",
-    },
-];
+crate::outputs! {
+    /// The outputs of `atmosphere.us1976`, in results-column order.
+    struct Outputs in OUTPUTS {
+        H: OutputSpec {
+            name: "H",
+            unit: "m",
+            doc: "Geopotential altitude r0 z/(r0 + z), r0 = 6356.766 km.",
+        },
+        T: OutputSpec {
+            name: "T",
+            unit: "K",
+            doc: "Temperature (molecular-scale; equal to the kinetic temperature below 80 km, within 0.05 % up to 86 km).",
+        },
+        p: OutputSpec {
+            name: "p",
+            unit: "Pa",
+            doc: "Pressure.",
+        },
+        rho: OutputSpec {
+            name: "rho",
+            unit: "kg/m^3",
+            doc: "Density.",
+        },
+        a: OutputSpec {
+            name: "a",
+            unit: "m/s",
+            doc: "Speed of sound sqrt(1.4 R T).",
+        },
+        mu: OutputSpec {
+            name: "mu",
+            unit: "Pa s",
+            doc: "Dynamic viscosity (Sutherland: 1.458e-6 T^1.5/(T + 110.4)).",
+        },
+    }
+}
 
 impl Solver for Us1976Solver {
     fn name(&self) -> &'static str {
@@ -73,14 +76,15 @@ impl Solver for Us1976Solver {
         let z = inputs.require("altitude")?;
         let s = atmosphere::at(z).map_err(|e| CaseError::new(e.to_string()))?;
         Ok(Outcome {
-            values: vec![
-                Some(s.h),
-                Some(s.t),
-                Some(s.p),
-                Some(s.rho),
-                Some(s.a),
-                Some(s.mu),
-            ],
+            values: Outputs {
+                H: Some(s.h),
+                T: Some(s.t),
+                p: Some(s.p),
+                rho: Some(s.rho),
+                a: Some(s.a),
+                mu: Some(s.mu),
+            }
+            .values(),
             series: Vec::new(),
         })
     }
@@ -102,7 +106,7 @@ mod tests {
             })
             .unwrap();
         assert_eq!(o.values.len(), OUTPUTS.len());
-        let rho = o.values[3].unwrap();
+        let rho = crate::solver::testing::output(&Us1976Solver, &o, "rho").unwrap();
         assert!((rho / 1.0269e-3 - 1.0).abs() < 1e-4);
         let values = [Some(Value::Number(86_001.0))];
         let e = Us1976Solver

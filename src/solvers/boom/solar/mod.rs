@@ -158,118 +158,121 @@ static PARAMS: &[ParamSpec] = &[
     },
 ];
 
-static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "T_av",
-        unit: "K",
-        doc: "Mean wall temperature from eps_o sigma T_av^4 = alpha_s S sin(sun_angle)/pi (Eq. 10).",
-    },
-    OutputSpec {
-        name: "T_av_R",
-        unit: "degR",
-        doc: "T_av in the erratum's unit, degrees Rankine.",
-    },
-    OutputSpec {
-        name: "sigma_Tav4",
-        unit: "W/m^2",
-        doc: "sigma T_av^4 (with a misreading: the constant it puts in Eq. 10 times T_av^4).",
-    },
-    OutputSpec {
-        name: "sigma_Tav4_US",
-        unit: "Btu/(hr ft^2)",
-        doc: "sigma_Tav4 in the erratum's units (corrected example: 233.43).",
-    },
-    OutputSpec {
-        name: "sigma_Tav3",
-        unit: "W/(m^2 K)",
-        doc: "sigma T_av^3 (with a misreading: the constant it puts in Eq. 15 times T_av^3).",
-    },
-    OutputSpec {
-        name: "sigma_Tav3_US",
-        unit: "Btu/(hr ft^2 degR)",
-        doc: "sigma_Tav3 in the erratum's units (corrected example: 0.384).",
-    },
-    OutputSpec {
-        name: "h_cond",
-        unit: "W/(m^2 K)",
-        doc: "Circumferential conductance k t/R^2 in Eq. 15.",
-    },
-    OutputSpec {
-        name: "h_rad",
-        unit: "W/(m^2 K)",
-        doc: "Outer radiation term 4 eps_o sigma T_av^3 in Eq. 15.",
-    },
-    OutputSpec {
-        name: "h_cav",
-        unit: "W/(m^2 K)",
-        doc: "Cavity exchange term [4 eps_i/(4 - eps_i)] 4 sigma T_av^3 in Eq. 15.",
-    },
-    OutputSpec {
-        name: "T1",
-        unit: "K",
-        doc: "First-harmonic amplitude of the wall temperature, T = T_av + T1 cos(phi) + ... (Eq. 15).",
-    },
-    OutputSpec {
-        name: "dT",
-        unit: "K",
-        doc: "Diametral temperature difference 2 T1 (sunlit minus shaded generator).",
-    },
-    OutputSpec {
-        name: "curvature",
-        unit: "1/m",
-        doc: "Thermal curvature cte T1/R = cte dT/D; the boom bows away from the sun.",
-    },
-    OutputSpec {
-        name: "tip_deflection",
-        unit: "m",
-        doc: "Tip deflection curvature L^2/2 (small rotation).",
-    },
-    OutputSpec {
-        name: "tip_deflection_arc",
-        unit: "m",
-        doc: "Tip deflection of the exact circular arc, (1 - cos(curvature L))/curvature.",
-    },
-    OutputSpec {
-        name: "tip_slope",
-        unit: "deg",
-        doc: "Tip slope curvature L.",
-    },
-    OutputSpec {
-        name: "w_ratio",
-        unit: "-",
-        doc: "Tip deflection with the selected equations over that of the corrected equations, same boom (1 when corrected).",
-    },
-    OutputSpec {
-        name: "T_av_fv",
-        unit: "K",
-        doc: "Circumferential mean temperature of the nonlinear finite-volume solution (with fv_cells).",
-    },
-    OutputSpec {
-        name: "T_min_fv",
-        unit: "K",
-        doc: "Coldest cell of the finite-volume solution (with fv_cells).",
-    },
-    OutputSpec {
-        name: "T_max_fv",
-        unit: "K",
-        doc: "Hottest cell of the finite-volume solution (with fv_cells).",
-    },
-    OutputSpec {
-        name: "T1_fv",
-        unit: "K",
-        doc: "First harmonic of the finite-volume solution, the part that bends the tube (with fv_cells).",
-    },
-    OutputSpec {
-        name: "tip_deflection_fv",
-        unit: "m",
-        doc: "Small-rotation tip deflection from T1_fv (with fv_cells).",
-    },
-    OutputSpec {
-        name: "linearisation_err",
-        unit: "-",
-        doc: "(T1 - T1_fv)/T1_fv: error of the closed form against the nonlinear solution (with fv_cells).",
-    },
-];
+crate::outputs! {
+    /// The outputs of `boom.solar`, in results-column order.
+    struct Outputs in OUTPUTS {
+        T_av: OutputSpec {
+            name: "T_av",
+            unit: "K",
+            doc: "Mean wall temperature from eps_o sigma T_av^4 = alpha_s S sin(sun_angle)/pi (Eq. 10).",
+        },
+        T_av_R: OutputSpec {
+            name: "T_av_R",
+            unit: "degR",
+            doc: "T_av in the erratum's unit, degrees Rankine.",
+        },
+        sigma_Tav4: OutputSpec {
+            name: "sigma_Tav4",
+            unit: "W/m^2",
+            doc: "sigma T_av^4 (with a misreading: the constant it puts in Eq. 10 times T_av^4).",
+        },
+        sigma_Tav4_US: OutputSpec {
+            name: "sigma_Tav4_US",
+            unit: "Btu/(hr ft^2)",
+            doc: "sigma_Tav4 in the erratum's units (corrected example: 233.43).",
+        },
+        sigma_Tav3: OutputSpec {
+            name: "sigma_Tav3",
+            unit: "W/(m^2 K)",
+            doc: "sigma T_av^3 (with a misreading: the constant it puts in Eq. 15 times T_av^3).",
+        },
+        sigma_Tav3_US: OutputSpec {
+            name: "sigma_Tav3_US",
+            unit: "Btu/(hr ft^2 degR)",
+            doc: "sigma_Tav3 in the erratum's units (corrected example: 0.384).",
+        },
+        h_cond: OutputSpec {
+            name: "h_cond",
+            unit: "W/(m^2 K)",
+            doc: "Circumferential conductance k t/R^2 in Eq. 15.",
+        },
+        h_rad: OutputSpec {
+            name: "h_rad",
+            unit: "W/(m^2 K)",
+            doc: "Outer radiation term 4 eps_o sigma T_av^3 in Eq. 15.",
+        },
+        h_cav: OutputSpec {
+            name: "h_cav",
+            unit: "W/(m^2 K)",
+            doc: "Cavity exchange term [4 eps_i/(4 - eps_i)] 4 sigma T_av^3 in Eq. 15.",
+        },
+        T1: OutputSpec {
+            name: "T1",
+            unit: "K",
+            doc: "First-harmonic amplitude of the wall temperature, T = T_av + T1 cos(phi) + ... (Eq. 15).",
+        },
+        dT: OutputSpec {
+            name: "dT",
+            unit: "K",
+            doc: "Diametral temperature difference 2 T1 (sunlit minus shaded generator).",
+        },
+        curvature: OutputSpec {
+            name: "curvature",
+            unit: "1/m",
+            doc: "Thermal curvature cte T1/R = cte dT/D; the boom bows away from the sun.",
+        },
+        tip_deflection: OutputSpec {
+            name: "tip_deflection",
+            unit: "m",
+            doc: "Tip deflection curvature L^2/2 (small rotation).",
+        },
+        tip_deflection_arc: OutputSpec {
+            name: "tip_deflection_arc",
+            unit: "m",
+            doc: "Tip deflection of the exact circular arc, (1 - cos(curvature L))/curvature.",
+        },
+        tip_slope: OutputSpec {
+            name: "tip_slope",
+            unit: "deg",
+            doc: "Tip slope curvature L.",
+        },
+        w_ratio: OutputSpec {
+            name: "w_ratio",
+            unit: "-",
+            doc: "Tip deflection with the selected equations over that of the corrected equations, same boom (1 when corrected).",
+        },
+        T_av_fv: OutputSpec {
+            name: "T_av_fv",
+            unit: "K",
+            doc: "Circumferential mean temperature of the nonlinear finite-volume solution (with fv_cells).",
+        },
+        T_min_fv: OutputSpec {
+            name: "T_min_fv",
+            unit: "K",
+            doc: "Coldest cell of the finite-volume solution (with fv_cells).",
+        },
+        T_max_fv: OutputSpec {
+            name: "T_max_fv",
+            unit: "K",
+            doc: "Hottest cell of the finite-volume solution (with fv_cells).",
+        },
+        T1_fv: OutputSpec {
+            name: "T1_fv",
+            unit: "K",
+            doc: "First harmonic of the finite-volume solution, the part that bends the tube (with fv_cells).",
+        },
+        tip_deflection_fv: OutputSpec {
+            name: "tip_deflection_fv",
+            unit: "m",
+            doc: "Small-rotation tip deflection from T1_fv (with fv_cells).",
+        },
+        linearisation_err: OutputSpec {
+            name: "linearisation_err",
+            unit: "-",
+            doc: "(T1 - T1_fv)/T1_fv: error of the closed form against the nonlinear solution (with fv_cells).",
+        },
+    }
+}
 
 /// The SI value of one Btu/(hr ft² °R⁴): what a pure number in the printed
 /// (α-for-σ) equations means when evaluated in the paper's units.
@@ -385,31 +388,31 @@ impl Solver for SolarSolver {
             None => (None, None, None, None, None, None),
         };
 
-        let values = vec![
-            Some(cf.t_av),
-            Some(cf.t_av),
-            Some(cf.x_tav4),
-            Some(cf.x_tav4),
-            Some(cf.x_tav3),
-            Some(cf.x_tav3),
-            Some(cf.h_cond),
-            Some(cf.h_rad),
-            Some(cf.h_cav),
-            Some(cf.t1),
-            Some(2.0 * cf.t1),
-            Some(cf.bending.curvature),
-            Some(cf.bending.tip_deflection),
-            Some(cf.bending.tip_deflection_arc),
-            Some(cf.bending.tip_slope),
+        let values = Outputs {
+            T_av: Some(cf.t_av),
+            T_av_R: Some(cf.t_av),
+            sigma_Tav4: Some(cf.x_tav4),
+            sigma_Tav4_US: Some(cf.x_tav4),
+            sigma_Tav3: Some(cf.x_tav3),
+            sigma_Tav3_US: Some(cf.x_tav3),
+            h_cond: Some(cf.h_cond),
+            h_rad: Some(cf.h_rad),
+            h_cav: Some(cf.h_cav),
+            T1: Some(cf.t1),
+            dT: Some(2.0 * cf.t1),
+            curvature: Some(cf.bending.curvature),
+            tip_deflection: Some(cf.bending.tip_deflection),
+            tip_deflection_arc: Some(cf.bending.tip_deflection_arc),
+            tip_slope: Some(cf.bending.tip_slope),
             w_ratio,
-            fv_mean,
-            fv_min,
-            fv_max,
-            fv_t1,
-            fv_w,
-            lin_err,
-        ];
-        debug_assert_eq!(values.len(), OUTPUTS.len());
+            T_av_fv: fv_mean,
+            T_min_fv: fv_min,
+            T_max_fv: fv_max,
+            T1_fv: fv_t1,
+            tip_deflection_fv: fv_w,
+            linearisation_err: lin_err,
+        }
+        .values();
         Ok(Outcome {
             values,
             series: Vec::new(),

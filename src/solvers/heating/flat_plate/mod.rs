@@ -141,73 +141,76 @@ static PARAMS: &[ParamSpec] = &[
     },
 ];
 
-static OUTPUTS: &[OutputSpec] = &[
-    spec::CF,
-    spec::ST,
-    OutputSpec {
-        name: "s",
-        unit: "-",
-        doc: "Reynolds-analogy factor 2St/cf used.",
-    },
-    OutputSpec {
-        name: "cf_inc",
-        unit: "-",
-        doc: "Incompressible-equivalent skin friction Fc cf = cf_inc(F_Rx Re_x).",
-    },
-    OutputSpec {
-        name: "Fc",
-        unit: "-",
-        doc: "Compressibility transformation Fc (cf Fc = cf_inc(F_Rx Re_x)); rho_e/rho_ref for reference-state methods.",
-    },
-    OutputSpec {
-        name: "F_Rx",
-        unit: "-",
-        doc: "Reynolds-number transformation F_Rx = F_Rth/Fc.",
-    },
-    OutputSpec {
-        name: "F_Rth",
-        unit: "-",
-        doc: "Momentum-thickness Reynolds-number transformation F_Rtheta.",
-    },
-    OutputSpec {
-        name: "T_ref",
-        unit: "K",
-        doc: "Reference temperature T* (eckert) or T' (sommer_short).",
-    },
-    spec::T_AW,
-    OutputSpec {
-        name: "T_wall",
-        unit: "K",
-        doc: "Wall temperature (given, from Tw_Taw, or radiation equilibrium); named T_wall because T_w is the input column.",
-    },
-    OutputSpec {
-        name: "hw_haw",
-        unit: "-",
-        doc: "Wall-to-recovery enthalpy ratio h_w/h_aw (the Note's table parameter).",
-    },
-    OutputSpec {
-        name: "q_w",
-        unit: "W/m^2",
-        doc: "Convective heat flux into the wall, St rho_e u_e (h_aw - h_w).",
-    },
-    OutputSpec {
-        name: "h",
-        unit: "W/(m^2 K)",
-        doc: "Heat-transfer coefficient q_w/(T_aw - T_w) (empty at an adiabatic wall).",
-    },
-    OutputSpec {
-        name: "Re_x_used",
-        unit: "-",
-        doc: "Edge Reynolds number used (the input Re_x, or rho_e u_e x/mu_e).",
-    },
-    OutputSpec {
-        name: "x_used",
-        unit: "m",
-        doc: "Distance from the virtual origin (the input x, or Re_x mu_e/(rho_e u_e)).",
-    },
-    spec::U_E,
-    spec::RHO_E,
-];
+crate::outputs! {
+    /// The outputs of `heating.flat_plate`, in results-column order.
+    struct Outputs in OUTPUTS {
+        cf: spec::CF,
+        St: spec::ST,
+        s: OutputSpec {
+            name: "s",
+            unit: "-",
+            doc: "Reynolds-analogy factor 2St/cf used.",
+        },
+        cf_inc: OutputSpec {
+            name: "cf_inc",
+            unit: "-",
+            doc: "Incompressible-equivalent skin friction Fc cf = cf_inc(F_Rx Re_x).",
+        },
+        Fc: OutputSpec {
+            name: "Fc",
+            unit: "-",
+            doc: "Compressibility transformation Fc (cf Fc = cf_inc(F_Rx Re_x)); rho_e/rho_ref for reference-state methods.",
+        },
+        F_Rx: OutputSpec {
+            name: "F_Rx",
+            unit: "-",
+            doc: "Reynolds-number transformation F_Rx = F_Rth/Fc.",
+        },
+        F_Rth: OutputSpec {
+            name: "F_Rth",
+            unit: "-",
+            doc: "Momentum-thickness Reynolds-number transformation F_Rtheta.",
+        },
+        T_ref: OutputSpec {
+            name: "T_ref",
+            unit: "K",
+            doc: "Reference temperature T* (eckert) or T' (sommer_short).",
+        },
+        T_aw: spec::T_AW,
+        T_wall: OutputSpec {
+            name: "T_wall",
+            unit: "K",
+            doc: "Wall temperature (given, from Tw_Taw, or radiation equilibrium); named T_wall because T_w is the input column.",
+        },
+        hw_haw: OutputSpec {
+            name: "hw_haw",
+            unit: "-",
+            doc: "Wall-to-recovery enthalpy ratio h_w/h_aw (the Note's table parameter).",
+        },
+        q_w: OutputSpec {
+            name: "q_w",
+            unit: "W/m^2",
+            doc: "Convective heat flux into the wall, St rho_e u_e (h_aw - h_w).",
+        },
+        h: OutputSpec {
+            name: "h",
+            unit: "W/(m^2 K)",
+            doc: "Heat-transfer coefficient q_w/(T_aw - T_w) (empty at an adiabatic wall).",
+        },
+        Re_x_used: OutputSpec {
+            name: "Re_x_used",
+            unit: "-",
+            doc: "Edge Reynolds number used (the input Re_x, or rho_e u_e x/mu_e).",
+        },
+        x_used: OutputSpec {
+            name: "x_used",
+            unit: "m",
+            doc: "Distance from the virtual origin (the input x, or Re_x mu_e/(rho_e u_e)).",
+        },
+        u_e: spec::U_E,
+        rho_e: spec::RHO_E,
+    }
+}
 
 impl Solver for FlatPlateSolver {
     fn name(&self) -> &'static str {
@@ -308,26 +311,26 @@ impl Solver for FlatPlateSolver {
             }
         };
         let p: Point = setup.solve(wall).map_err(CaseError::of)?;
-        let values = vec![
-            Some(p.corr.cf),
-            Some(p.corr.st),
-            Some(p.corr.s),
-            Some(p.corr.cf_inc),
-            Some(p.corr.fc),
-            Some(p.corr.f_rx),
-            Some(p.corr.f_rth),
-            p.corr.reference.map(|s| s.t),
-            Some(setup.t_aw),
-            Some(p.wall.t),
-            Some(p.wall.h / setup.cond.h_aw),
-            Some(p.q_w),
-            p.h_coef,
-            Some(setup.cond.re_x),
-            setup.x.is_finite().then_some(setup.x),
-            Some(setup.cond.u_e),
-            Some(setup.cond.edge.rho),
-        ];
-        debug_assert_eq!(values.len(), OUTPUTS.len());
+        let values = Outputs {
+            cf: Some(p.corr.cf),
+            St: Some(p.corr.st),
+            s: Some(p.corr.s),
+            cf_inc: Some(p.corr.cf_inc),
+            Fc: Some(p.corr.fc),
+            F_Rx: Some(p.corr.f_rx),
+            F_Rth: Some(p.corr.f_rth),
+            T_ref: p.corr.reference.map(|s| s.t),
+            T_aw: Some(setup.t_aw),
+            T_wall: Some(p.wall.t),
+            hw_haw: Some(p.wall.h / setup.cond.h_aw),
+            q_w: Some(p.q_w),
+            h: p.h_coef,
+            Re_x_used: Some(setup.cond.re_x),
+            x_used: setup.x.is_finite().then_some(setup.x),
+            u_e: Some(setup.cond.u_e),
+            rho_e: Some(setup.cond.edge.rho),
+        }
+        .values();
         if let Some(bad) = values.iter().flatten().find(|v| !v.is_finite()) {
             return Err(CaseError::new(format!(
                 "internal: a non-finite output ({bad}) — please report this case"

@@ -158,119 +158,122 @@ static PARAMS: &[ParamSpec] = &[
     },
 ];
 
-static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "T_peak",
-        unit: "K",
-        doc: "Peak centreline radiation-equilibrium temperature over the fully turbulent part and the trajectory.",
-    },
-    OutputSpec {
-        name: "V_peak",
-        unit: "m/s",
-        doc: "Flight speed at the peak.",
-    },
-    OutputSpec {
-        name: "altitude_peak",
-        unit: "m",
-        doc: "Geometric altitude at the peak (US 1976 atmosphere).",
-    },
-    OutputSpec {
-        name: "x_peak",
-        unit: "m",
-        doc: "Distance from the apex of the peak: the start of fully turbulent flow (Re_x = Re_turb).",
-    },
-    OutputSpec {
-        name: "q_peak",
-        unit: "W/m^2",
-        doc: "Convective heating at the peak, including the 3-D correction (= eps sigma T_peak^4).",
-    },
-    OutputSpec {
-        name: "p_e",
-        unit: "Pa",
-        doc: "Edge pressure behind the plane shock at the peak.",
-    },
-    OutputSpec {
-        name: "T_e",
-        unit: "K",
-        doc: "Edge temperature at the peak.",
-    },
-    OutputSpec {
-        name: "h_e",
-        unit: "J/kg",
-        doc: "Edge enthalpy at the peak (zero: N2, O2 ground states at 0 K).",
-    },
-    OutputSpec {
-        doc: "Edge velocity at the peak.",
-        ..spec::U_E
-    },
-    OutputSpec {
-        name: "M_e",
-        unit: "-",
-        doc: "Edge Mach number u_e/a_e (equilibrium sound speed) at the peak.",
-    },
-    OutputSpec {
-        doc: "Edge density at the peak.",
-        ..spec::RHO_E
-    },
-    OutputSpec {
-        name: "beta",
-        unit: "deg",
-        doc: "Shock angle at the peak.",
-    },
-    OutputSpec {
-        doc: "Adiabatic-wall temperature at the peak (r = Pr_e^(1/3)).",
-        ..spec::T_AW
-    },
-    OutputSpec {
-        name: "corr3d",
-        unit: "-",
-        doc: "3-D correction applied, corr3d_at_50 alpha/50deg.",
-    },
-    OutputSpec {
-        name: "CL",
-        unit: "-",
-        doc: "Newtonian lift coefficient 2 sin^2(alpha) cos(alpha).",
-    },
-    OutputSpec {
-        doc: "Skin friction at the peak.",
-        ..spec::CF
-    },
-    OutputSpec {
-        doc: "Stanton number (2-D, edge based) at the peak.",
-        ..spec::ST
-    },
+crate::outputs! {
+    /// The outputs of `heating.glide`, in results-column order.
+    struct Outputs in OUTPUTS {
+        T_peak: OutputSpec {
+            name: "T_peak",
+            unit: "K",
+            doc: "Peak centreline radiation-equilibrium temperature over the fully turbulent part and the trajectory.",
+        },
+        V_peak: OutputSpec {
+            name: "V_peak",
+            unit: "m/s",
+            doc: "Flight speed at the peak.",
+        },
+        altitude_peak: OutputSpec {
+            name: "altitude_peak",
+            unit: "m",
+            doc: "Geometric altitude at the peak (US 1976 atmosphere).",
+        },
+        x_peak: OutputSpec {
+            name: "x_peak",
+            unit: "m",
+            doc: "Distance from the apex of the peak: the start of fully turbulent flow (Re_x = Re_turb).",
+        },
+        q_peak: OutputSpec {
+            name: "q_peak",
+            unit: "W/m^2",
+            doc: "Convective heating at the peak, including the 3-D correction (= eps sigma T_peak^4).",
+        },
+        p_e: OutputSpec {
+            name: "p_e",
+            unit: "Pa",
+            doc: "Edge pressure behind the plane shock at the peak.",
+        },
+        T_e: OutputSpec {
+            name: "T_e",
+            unit: "K",
+            doc: "Edge temperature at the peak.",
+        },
+        h_e: OutputSpec {
+            name: "h_e",
+            unit: "J/kg",
+            doc: "Edge enthalpy at the peak (zero: N2, O2 ground states at 0 K).",
+        },
+        u_e: OutputSpec {
+            doc: "Edge velocity at the peak.",
+            ..spec::U_E
+        },
+        M_e: OutputSpec {
+            name: "M_e",
+            unit: "-",
+            doc: "Edge Mach number u_e/a_e (equilibrium sound speed) at the peak.",
+        },
+        rho_e: OutputSpec {
+            doc: "Edge density at the peak.",
+            ..spec::RHO_E
+        },
+        beta: OutputSpec {
+            name: "beta",
+            unit: "deg",
+            doc: "Shock angle at the peak.",
+        },
+        T_aw: OutputSpec {
+            doc: "Adiabatic-wall temperature at the peak (r = Pr_e^(1/3)).",
+            ..spec::T_AW
+        },
+        corr3d: OutputSpec {
+            name: "corr3d",
+            unit: "-",
+            doc: "3-D correction applied, corr3d_at_50 alpha/50deg.",
+        },
+        CL: OutputSpec {
+            name: "CL",
+            unit: "-",
+            doc: "Newtonian lift coefficient 2 sin^2(alpha) cos(alpha).",
+        },
+        cf: OutputSpec {
+            doc: "Skin friction at the peak.",
+            ..spec::CF
+        },
+        St: OutputSpec {
+            doc: "Stanton number (2-D, edge based) at the peak.",
+            ..spec::ST
+        },
     // The flat peak (model.rs, "Flat peak").
-    OutputSpec {
-        name: "T_at_V_ref",
-        unit: "K",
-        doc: "Centreline radiation-equilibrium temperature at V_ref (empty when the station is not fully turbulent there).",
-    },
-    OutputSpec {
-        name: "altitude_at_V_ref",
-        unit: "m",
-        doc: "Glide altitude at V_ref.",
-    },
-    OutputSpec {
-        name: "dT_peak_ref",
-        unit: "K",
-        doc: "T_peak - T_at_V_ref, a temperature difference (K interval; x 1.8 for degF).",
-    },
-    OutputSpec {
-        name: "V_band_lo",
-        unit: "m/s",
-        doc: "Lowest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
-    },
-    OutputSpec {
-        name: "V_band_hi",
-        unit: "m/s",
-        doc: "Highest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
-    },
-    OutputSpec {
-        name: "peak_limited",
-        unit: "-",
-        doc: "1 when the peak is pinned where the station first becomes fully turbulent (a speed 1 m/s beyond it has none), else 0.",
-    },
-];
+        T_at_V_ref: OutputSpec {
+            name: "T_at_V_ref",
+            unit: "K",
+            doc: "Centreline radiation-equilibrium temperature at V_ref (empty when the station is not fully turbulent there).",
+        },
+        altitude_at_V_ref: OutputSpec {
+            name: "altitude_at_V_ref",
+            unit: "m",
+            doc: "Glide altitude at V_ref.",
+        },
+        dT_peak_ref: OutputSpec {
+            name: "dT_peak_ref",
+            unit: "K",
+            doc: "T_peak - T_at_V_ref, a temperature difference (K interval; x 1.8 for degF).",
+        },
+        V_band_lo: OutputSpec {
+            name: "V_band_lo",
+            unit: "m/s",
+            doc: "Lowest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
+        },
+        V_band_hi: OutputSpec {
+            name: "V_band_hi",
+            unit: "m/s",
+            doc: "Highest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
+        },
+        peak_limited: OutputSpec {
+            name: "peak_limited",
+            unit: "-",
+            doc: "1 when the peak is pinned where the station first becomes fully turbulent (a speed 1 m/s beyond it has none), else 0.",
+        },
+    }
+}
 
 /// Series of T_w,max(V): one point per evaluated speed with turbulent flow.
 pub const SERIES: &[&str] = &["Tw_vs_V"];
@@ -354,32 +357,32 @@ impl Solver for GlideSolver {
         let at_ref = flat.at_ref.as_ref();
         let s = &peak.station;
         let t = s.point.wall.t;
-        let values = vec![
-            Some(t),
-            Some(s.v),
-            Some(s.glide.atm.z),
-            Some(s.x_ft),
-            Some(s.q),
-            Some(s.edge.p),
-            Some(s.edge.t),
-            Some(s.edge.h),
-            Some(s.u_e),
-            Some(s.u_e / s.edge.a),
-            Some(s.edge.rho),
-            Some(s.beta),
-            Some(s.t_aw),
-            Some(corr3d),
-            Some(newtonian_cl(alpha)),
-            Some(s.point.corr.cf),
-            Some(s.point.corr.st),
-            at_ref.map(|r| r.point.wall.t),
-            at_ref.map(|r| r.glide.atm.z),
-            at_ref.map(|r| t - r.point.wall.t),
-            Some(flat.band_lo),
-            Some(flat.band_hi),
-            Some(if flat.limited { 1.0 } else { 0.0 }),
-        ];
-        debug_assert_eq!(values.len(), OUTPUTS.len());
+        let values = Outputs {
+            T_peak: Some(t),
+            V_peak: Some(s.v),
+            altitude_peak: Some(s.glide.atm.z),
+            x_peak: Some(s.x_ft),
+            q_peak: Some(s.q),
+            p_e: Some(s.edge.p),
+            T_e: Some(s.edge.t),
+            h_e: Some(s.edge.h),
+            u_e: Some(s.u_e),
+            M_e: Some(s.u_e / s.edge.a),
+            rho_e: Some(s.edge.rho),
+            beta: Some(s.beta),
+            T_aw: Some(s.t_aw),
+            corr3d: Some(corr3d),
+            CL: Some(newtonian_cl(alpha)),
+            cf: Some(s.point.corr.cf),
+            St: Some(s.point.corr.st),
+            T_at_V_ref: at_ref.map(|r| r.point.wall.t),
+            altitude_at_V_ref: at_ref.map(|r| r.glide.atm.z),
+            dT_peak_ref: at_ref.map(|r| t - r.point.wall.t),
+            V_band_lo: Some(flat.band_lo),
+            V_band_hi: Some(flat.band_hi),
+            peak_limited: Some(if flat.limited { 1.0 } else { 0.0 }),
+        }
+        .values();
         if let Some(bad) = values.iter().flatten().find(|v| !v.is_finite()) {
             return Err(CaseError::new(format!(
                 "internal: a non-finite output ({bad}) — please report this case"

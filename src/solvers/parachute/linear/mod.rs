@@ -103,73 +103,76 @@ static PARAMS: &[ParamSpec] = &[
     },
 ];
 
-static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "M",
-        unit: "-",
-        doc: "Load amplification factor, max over t >= 0 of E = payload force / steady force (Fig. 2).",
-    },
-    OutputSpec {
-        name: "t_max_tf",
-        unit: "-",
-        doc: "Time of the (first) maximum over filling time, t_max/t_f.",
-    },
-    OutputSpec {
-        name: "dt_T",
-        unit: "-",
-        doc: "Delay of the maximum after full inflation, (t_max - t_f)/T, in [0, 1) (the Note: about 1/4).",
-    },
-    OutputSpec {
-        name: "M_approx",
-        unit: "-",
-        doc: "The Note's approximation 1 + nT/(2 pi t_f), only where the Note states it (t_f/T > 2 and n > 1); empty elsewhere.",
-    },
-    OutputSpec {
-        name: "approx_err",
-        unit: "-",
-        doc: "Relative error of the approximation, (M_approx - M)/M, where M_approx applies.",
-    },
-    OutputSpec {
-        name: "M_approx_raw",
-        unit: "-",
-        doc: "1 + nT/(2 pi t_f) for every case, inside the Note's domain or not.",
-    },
-    OutputSpec {
-        name: "approx_err_raw",
-        unit: "-",
-        doc: "(M_approx_raw - M)/M for every case.",
-    },
-    OutputSpec {
-        name: "T",
-        unit: "s",
-        doc: "Natural period 2 pi/omega, omega^2 = k/m1 + k/m2 (when t_f, k, m1, m2 are given).",
-    },
-    OutputSpec {
-        name: "t_max",
-        unit: "s",
-        doc: "Time of the maximum after snatch (when t_f, k, m1, m2 are given).",
-    },
-    OutputSpec {
-        name: "F_max",
-        unit: "N",
-        doc: "Peak payload (suspension-line) force k*xi = M q CdS m2/(m1+m2); M q CdS when masses are not given (m2 >> m1).",
-    },
-    OutputSpec {
-        name: "E_at",
-        unit: "-",
-        doc: "E at t/t_f = at_t_tf by the solver's path (closed form for integer n, general path otherwise).",
-    },
-    OutputSpec {
-        name: "E_at_quad",
-        unit: "-",
-        doc: "E at t/t_f = at_t_tf by direct adaptive quadrature of Duhamel's integral, Eq. (3).",
-    },
-    OutputSpec {
-        name: "E_at_diff",
-        unit: "-",
-        doc: "Absolute difference |E_at - E_at_quad|.",
-    },
-];
+crate::outputs! {
+    /// The outputs of `parachute.linear`, in results-column order.
+    struct Outputs in OUTPUTS {
+        M: OutputSpec {
+            name: "M",
+            unit: "-",
+            doc: "Load amplification factor, max over t >= 0 of E = payload force / steady force (Fig. 2).",
+        },
+        t_max_tf: OutputSpec {
+            name: "t_max_tf",
+            unit: "-",
+            doc: "Time of the (first) maximum over filling time, t_max/t_f.",
+        },
+        dt_T: OutputSpec {
+            name: "dt_T",
+            unit: "-",
+            doc: "Delay of the maximum after full inflation, (t_max - t_f)/T, in [0, 1) (the Note: about 1/4).",
+        },
+        M_approx: OutputSpec {
+            name: "M_approx",
+            unit: "-",
+            doc: "The Note's approximation 1 + nT/(2 pi t_f), only where the Note states it (t_f/T > 2 and n > 1); empty elsewhere.",
+        },
+        approx_err: OutputSpec {
+            name: "approx_err",
+            unit: "-",
+            doc: "Relative error of the approximation, (M_approx - M)/M, where M_approx applies.",
+        },
+        M_approx_raw: OutputSpec {
+            name: "M_approx_raw",
+            unit: "-",
+            doc: "1 + nT/(2 pi t_f) for every case, inside the Note's domain or not.",
+        },
+        approx_err_raw: OutputSpec {
+            name: "approx_err_raw",
+            unit: "-",
+            doc: "(M_approx_raw - M)/M for every case.",
+        },
+        T: OutputSpec {
+            name: "T",
+            unit: "s",
+            doc: "Natural period 2 pi/omega, omega^2 = k/m1 + k/m2 (when t_f, k, m1, m2 are given).",
+        },
+        t_max: OutputSpec {
+            name: "t_max",
+            unit: "s",
+            doc: "Time of the maximum after snatch (when t_f, k, m1, m2 are given).",
+        },
+        F_max: OutputSpec {
+            name: "F_max",
+            unit: "N",
+            doc: "Peak payload (suspension-line) force k*xi = M q CdS m2/(m1+m2); M q CdS when masses are not given (m2 >> m1).",
+        },
+        E_at: OutputSpec {
+            name: "E_at",
+            unit: "-",
+            doc: "E at t/t_f = at_t_tf by the solver's path (closed form for integer n, general path otherwise).",
+        },
+        E_at_quad: OutputSpec {
+            name: "E_at_quad",
+            unit: "-",
+            doc: "E at t/t_f = at_t_tf by direct adaptive quadrature of Duhamel's integral, Eq. (3).",
+        },
+        E_at_diff: OutputSpec {
+            name: "E_at_diff",
+            unit: "-",
+            doc: "Absolute difference |E_at - E_at_quad|.",
+        },
+    }
+}
 
 /// Physical parameters, when all of `t_f, k, m1, m2` are given.
 struct Physical {
@@ -335,22 +338,22 @@ impl Solver for LinearSolver {
             }
         };
 
-        let values = vec![
-            Some(m),
-            Some(peak.t_max_over_tf()),
-            Some(peak.dt_over_period()),
-            in_domain.then_some(m_approx),
-            in_domain.then_some((m_approx - m) / m),
-            Some(m_approx),
-            Some((m_approx - m) / m),
-            physical.as_ref().map(|p| p.period),
-            physical.as_ref().map(|p| p.t_f * peak.t_max_over_tf()),
-            f_max,
-            e_at,
-            e_at_quad,
-            e_at_diff,
-        ];
-        debug_assert_eq!(values.len(), OUTPUTS.len());
+        let values = Outputs {
+            M: Some(m),
+            t_max_tf: Some(peak.t_max_over_tf()),
+            dt_T: Some(peak.dt_over_period()),
+            M_approx: in_domain.then_some(m_approx),
+            approx_err: in_domain.then_some((m_approx - m) / m),
+            M_approx_raw: Some(m_approx),
+            approx_err_raw: Some((m_approx - m) / m),
+            T: physical.as_ref().map(|p| p.period),
+            t_max: physical.as_ref().map(|p| p.t_f * peak.t_max_over_tf()),
+            F_max: f_max,
+            E_at: e_at,
+            E_at_quad: e_at_quad,
+            E_at_diff: e_at_diff,
+        }
+        .values();
         Ok(Outcome {
             values,
             series: Vec::new(),

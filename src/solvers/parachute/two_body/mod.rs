@@ -165,83 +165,86 @@ static PARAMS: &[ParamSpec] = &[
     },
 ];
 
-static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "E_max",
-        unit: "-",
-        doc: "Peak payload (line) force over q_s CdS_o, max over [0, t_end].",
-    },
-    OutputSpec {
-        name: "t_max_tf",
-        unit: "-",
-        doc: "Time of the peak over filling time.",
-    },
-    OutputSpec {
-        name: "M_linear",
-        unit: "-",
-        doc: "parachute.linear's M (infinite mass, constant q) for the same n and t_f/T (when 1e-6 <= t_f/T <= 1e4).",
-    },
-    OutputSpec {
-        name: "log_decrement",
-        unit: "-",
-        doc: "Measured logarithmic decrement per period of the load oscillation after full inflation, from successive peak-to-trough heights (empty when there are too few extrema, or the line went slack).",
-    },
-    OutputSpec {
-        name: "zeta_linear",
-        unit: "-",
-        doc: "Linearised damping ratio about the post-inflation equilibrium (roots of s^3 + b s^2 + omega^2 s + b k/m2, b = rho CdS_o V/m1 with V the centre-of-mass velocity at full inflation; about rho V CdS_o/(2 m1 omega)).",
-    },
-    OutputSpec {
-        name: "log_decrement_linear",
-        unit: "-",
-        doc: "The logarithmic decrement the linearisation predicts, 2 pi sigma/omega_d (empty when zeta_linear >= 1).",
-    },
-    OutputSpec {
-        name: "extrema_after_tf",
-        unit: "-",
-        doc: "Number of local extrema (peaks and troughs) of E after full inflation up to t_end; an oscillation that has died into the slow drift of the mean load leaves none.",
-    },
-    OutputSpec {
-        name: "V_end",
-        unit: "m/s",
-        doc: "Payload velocity at t_end.",
-    },
-    OutputSpec {
-        name: "E_end",
-        unit: "-",
-        doc: "E at t_end (steady value (m2/(m1+m2)) q/q_s).",
-    },
-    OutputSpec {
-        name: "F_max",
-        unit: "N",
-        doc: "Peak payload force, E_max q_s CdS_o.",
-    },
-    OutputSpec {
-        name: "rho_s",
-        unit: "kg/m^3",
-        doc: "Air density used (from the altitude, or as given).",
-    },
-    OutputSpec {
-        name: "V_snatch",
-        unit: "m/s",
-        doc: "Snatch velocity sqrt(2 q_s/rho).",
-    },
-    OutputSpec {
-        name: "Mach_s",
-        unit: "-",
-        doc: "Snatch Mach number (when the altitude is given); the model has no compressibility effects.",
-    },
-    OutputSpec {
-        name: "T_period",
-        unit: "s",
-        doc: "Natural period 2 pi/omega.",
-    },
-    OutputSpec {
-        name: "tf_over_T",
-        unit: "-",
-        doc: "t_f/T.",
-    },
-];
+crate::outputs! {
+    /// The outputs of `parachute.two_body`, in results-column order.
+    struct Outputs in OUTPUTS {
+        E_max: OutputSpec {
+            name: "E_max",
+            unit: "-",
+            doc: "Peak payload (line) force over q_s CdS_o, max over [0, t_end].",
+        },
+        t_max_tf: OutputSpec {
+            name: "t_max_tf",
+            unit: "-",
+            doc: "Time of the peak over filling time.",
+        },
+        M_linear: OutputSpec {
+            name: "M_linear",
+            unit: "-",
+            doc: "parachute.linear's M (infinite mass, constant q) for the same n and t_f/T (when 1e-6 <= t_f/T <= 1e4).",
+        },
+        log_decrement: OutputSpec {
+            name: "log_decrement",
+            unit: "-",
+            doc: "Measured logarithmic decrement per period of the load oscillation after full inflation, from successive peak-to-trough heights (empty when there are too few extrema, or the line went slack).",
+        },
+        zeta_linear: OutputSpec {
+            name: "zeta_linear",
+            unit: "-",
+            doc: "Linearised damping ratio about the post-inflation equilibrium (roots of s^3 + b s^2 + omega^2 s + b k/m2, b = rho CdS_o V/m1 with V the centre-of-mass velocity at full inflation; about rho V CdS_o/(2 m1 omega)).",
+        },
+        log_decrement_linear: OutputSpec {
+            name: "log_decrement_linear",
+            unit: "-",
+            doc: "The logarithmic decrement the linearisation predicts, 2 pi sigma/omega_d (empty when zeta_linear >= 1).",
+        },
+        extrema_after_tf: OutputSpec {
+            name: "extrema_after_tf",
+            unit: "-",
+            doc: "Number of local extrema (peaks and troughs) of E after full inflation up to t_end; an oscillation that has died into the slow drift of the mean load leaves none.",
+        },
+        V_end: OutputSpec {
+            name: "V_end",
+            unit: "m/s",
+            doc: "Payload velocity at t_end.",
+        },
+        E_end: OutputSpec {
+            name: "E_end",
+            unit: "-",
+            doc: "E at t_end (steady value (m2/(m1+m2)) q/q_s).",
+        },
+        F_max: OutputSpec {
+            name: "F_max",
+            unit: "N",
+            doc: "Peak payload force, E_max q_s CdS_o.",
+        },
+        rho_s: OutputSpec {
+            name: "rho_s",
+            unit: "kg/m^3",
+            doc: "Air density used (from the altitude, or as given).",
+        },
+        V_snatch: OutputSpec {
+            name: "V_snatch",
+            unit: "m/s",
+            doc: "Snatch velocity sqrt(2 q_s/rho).",
+        },
+        Mach_s: OutputSpec {
+            name: "Mach_s",
+            unit: "-",
+            doc: "Snatch Mach number (when the altitude is given); the model has no compressibility effects.",
+        },
+        T_period: OutputSpec {
+            name: "T_period",
+            unit: "s",
+            doc: "Natural period 2 pi/omega.",
+        },
+        tf_over_T: OutputSpec {
+            name: "tf_over_T",
+            unit: "-",
+            doc: "t_f/T.",
+        },
+    }
+}
 
 /// Exactly one of the named optional numbers.
 fn one_of<'a>(inputs: &Inputs<'_>, names: &[&'a str]) -> Result<(&'a str, f64), CaseError> {
@@ -351,24 +354,24 @@ impl Solver for TwoBodySolver {
             None
         };
         let q_s = p.q_s();
-        let values = vec![
-            Some(sol.e_max),
-            Some(sol.t_max / t_f),
-            m_linear,
-            sol.log_decrement,
-            Some(sol.damping.zeta),
-            sol.damping.log_decrement,
-            Some(sol.extrema_after_tf as f64),
-            Some(sol.v2_end),
-            Some(sol.e_end),
-            Some(sol.e_max * q_s * cds),
-            Some(rho),
-            Some(v_s),
-            sound.map(|a| v_s / a),
-            Some(period),
-            Some(tf_t),
-        ];
-        debug_assert_eq!(values.len(), OUTPUTS.len());
+        let values = Outputs {
+            E_max: Some(sol.e_max),
+            t_max_tf: Some(sol.t_max / t_f),
+            M_linear: m_linear,
+            log_decrement: sol.log_decrement,
+            zeta_linear: Some(sol.damping.zeta),
+            log_decrement_linear: sol.damping.log_decrement,
+            extrema_after_tf: Some(sol.extrema_after_tf as f64),
+            V_end: Some(sol.v2_end),
+            E_end: Some(sol.e_end),
+            F_max: Some(sol.e_max * q_s * cds),
+            rho_s: Some(rho),
+            V_snatch: Some(v_s),
+            Mach_s: sound.map(|a| v_s / a),
+            T_period: Some(period),
+            tf_over_T: Some(tf_t),
+        }
+        .values();
         Ok(Outcome {
             values,
             series: vec![Series {

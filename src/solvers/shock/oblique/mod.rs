@@ -95,68 +95,71 @@ static PARAMS: &[ParamSpec] = &[
     },
 ];
 
-static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "beta",
-        unit: "deg",
-        doc: "Shock angle (weak branch).",
-    },
-    OutputSpec {
-        name: "p2",
-        unit: "Pa",
-        doc: "Pressure behind the shock.",
-    },
-    OutputSpec {
-        name: "T2",
-        unit: "K",
-        doc: "Temperature behind the shock.",
-    },
-    OutputSpec {
-        name: "rho2",
-        unit: "kg/m^3",
-        doc: "Density behind the shock.",
-    },
-    OutputSpec {
-        name: "h2",
-        unit: "J/kg",
-        doc: "Enthalpy behind the shock (zero at 0 K).",
-    },
-    OutputSpec {
-        name: "u2",
-        unit: "m/s",
-        doc: "Speed behind the shock.",
-    },
-    OutputSpec {
-        name: "M2",
-        unit: "-",
-        doc: "Mach number behind the shock (equilibrium sound speed).",
-    },
-    OutputSpec {
-        name: "theta_max",
-        unit: "deg",
-        doc: "Maximum deflection of an attached shock at these upstream conditions.",
-    },
-    OutputSpec {
-        name: "p2_p1",
-        unit: "-",
-        doc: "Pressure ratio.",
-    },
-    OutputSpec {
-        name: "rho2_rho1",
-        unit: "-",
-        doc: "Density ratio.",
-    },
-    OutputSpec {
-        name: "V1_out",
-        unit: "m/s",
-        doc: "Upstream speed used.",
-    },
-    OutputSpec {
-        name: "M1_out",
-        unit: "-",
-        doc: "Upstream Mach number used.",
-    },
-];
+crate::outputs! {
+    /// The outputs of `shock.oblique`, in results-column order.
+    struct Outputs in OUTPUTS {
+        beta: OutputSpec {
+            name: "beta",
+            unit: "deg",
+            doc: "Shock angle (weak branch).",
+        },
+        p2: OutputSpec {
+            name: "p2",
+            unit: "Pa",
+            doc: "Pressure behind the shock.",
+        },
+        T2: OutputSpec {
+            name: "T2",
+            unit: "K",
+            doc: "Temperature behind the shock.",
+        },
+        rho2: OutputSpec {
+            name: "rho2",
+            unit: "kg/m^3",
+            doc: "Density behind the shock.",
+        },
+        h2: OutputSpec {
+            name: "h2",
+            unit: "J/kg",
+            doc: "Enthalpy behind the shock (zero at 0 K).",
+        },
+        u2: OutputSpec {
+            name: "u2",
+            unit: "m/s",
+            doc: "Speed behind the shock.",
+        },
+        M2: OutputSpec {
+            name: "M2",
+            unit: "-",
+            doc: "Mach number behind the shock (equilibrium sound speed).",
+        },
+        theta_max: OutputSpec {
+            name: "theta_max",
+            unit: "deg",
+            doc: "Maximum deflection of an attached shock at these upstream conditions.",
+        },
+        p2_p1: OutputSpec {
+            name: "p2_p1",
+            unit: "-",
+            doc: "Pressure ratio.",
+        },
+        rho2_rho1: OutputSpec {
+            name: "rho2_rho1",
+            unit: "-",
+            doc: "Density ratio.",
+        },
+        V1_out: OutputSpec {
+            name: "V1_out",
+            unit: "m/s",
+            doc: "Upstream speed used.",
+        },
+        M1_out: OutputSpec {
+            name: "M1_out",
+            unit: "-",
+            doc: "Upstream Mach number used.",
+        },
+    }
+}
 
 impl Solver for ObliqueShockSolver {
     fn name(&self) -> &'static str {
@@ -219,20 +222,21 @@ impl Solver for ObliqueShockSolver {
             let (_, tmax) = shock::max_deflection(&eq, &up, v1).map_err(CaseError::of)?;
             (s.beta, s.state, s.u2, s.m2, tmax)
         };
-        let values = vec![
-            Some(beta),
-            Some(s2.p),
-            Some(s2.t),
-            Some(s2.rho),
-            Some(s2.h),
-            Some(u2),
-            Some(m2),
-            Some(theta_max),
-            Some(s2.p / up.p),
-            Some(s2.rho / up.rho),
-            Some(v1),
-            Some(m1),
-        ];
+        let values = Outputs {
+            beta: Some(beta),
+            p2: Some(s2.p),
+            T2: Some(s2.t),
+            rho2: Some(s2.rho),
+            h2: Some(s2.h),
+            u2: Some(u2),
+            M2: Some(m2),
+            theta_max: Some(theta_max),
+            p2_p1: Some(s2.p / up.p),
+            rho2_rho1: Some(s2.rho / up.rho),
+            V1_out: Some(v1),
+            M1_out: Some(m1),
+        }
+        .values();
         Ok(Outcome {
             values,
             series: Vec::new(),
