@@ -74,7 +74,7 @@ impl Solver for Us1976Solver {
     }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
         let z = inputs.require("altitude")?;
-        let s = atmosphere::at(z).map_err(|e| CaseError::new(e.to_string()))?;
+        let s = atmosphere::at(z).map_err(CaseError::of)?;
         Ok(Outcome {
             values: Outputs {
                 H: Some(s.h),
