@@ -1,0 +1,282 @@
+//! Cells: one cell's text as a typed, unit-converted value (number,
+//! integer, bool, choice), decimal-comma hints, and how numbers and ranges
+//! are written in messages.
+
+use super::*;
+
+impl<'a> Parser<'a> {
+    /// A parameter cell of a decimal-comma file with its commas made points;
+    /// a decimal point there means the file mixes conventions.
+    pub(super) fn decimal_point<'c>(
+        &self,
+        cell: &'c str,
+        spec: &ParamSpec,
+        line: u64,
+        col: usize,
+    ) -> Result<Cow<'c, str>, FileError> {
+        if !self.dialect.decimal_comma
+            || !matches!(spec.kind, ParamKind::Number(_) | ParamKind::Integer)
+        {
+            return Ok(Cow::Borrowed(cell));
+        }
+        if cell.contains('.') {
+            return Err(self
+                .cell_error(
+                    line,
+                    col,
+                    format!(
+                        "{} has a decimal point, but this file writes decimal commas ({})",
+                        error::quote(cell),
+                        if self.dialect.detected {
+                            "detected: its header line holds semicolons and no comma"
+                        } else {
+                            "its `# decimal: ,` directive says so"
+                        }
+                    ),
+                )
+                .help(format!(
+                    "write {} (thousands separators are not read), or declare the file's conventions with `# delimiter: ;` and `# decimal: .`",
+                    error::quote(&cell.replace('.', ","))
+                )));
+        }
+        Ok(if cell.contains(',') {
+            Cow::Owned(cell.replace(',', "."))
+        } else {
+            Cow::Borrowed(cell)
+        })
+    }
+
+    /// Type a worksheet's non-text cell for a parameter: a number goes to
+    /// the value as it is (the column's unit conversion applies), a boolean
+    /// to a yes/no parameter; dates and formula errors are file errors.
+    pub(super) fn typed_cell(
+        &self,
+        field: &Field<'_>,
+        spec: &ParamSpec,
+        conversion: Conversion,
+        line: u64,
+        col: usize,
+    ) -> Result<(Option<Value>, Option<String>), FileError> {
+        match (field, spec.kind) {
+            (Field::Number(v), ParamKind::Number(_) | ParamKind::Integer) => {
+                self.typed(&sweep::Item::Number(*v), spec, conversion, line, col)
+            }
+            (Field::Number(v), _) => {
+                self.typed(&sweep::Item::Text(fmt_num(*v)), spec, conversion, line, col)
+            }
+            (Field::Bool(b), ParamKind::Bool) => Ok((Some(Value::Bool(*b)), None)),
+            (Field::Text(t), _) => self.typed(
+                &sweep::Item::Text(t.to_string()),
+                spec,
+                conversion,
+                line,
+                col,
+            ),
+            (other, kind) => {
+                let accepted = match kind {
+                    ParamKind::Number(dim) => format!(
+                        "a number (its unit, {}, goes in the header), or text such as a sweep `1;2;4`; format the cell as a number or text",
+                        dim.name
+                    ),
+                    ParamKind::Integer => "a whole number such as `3`".into(),
+                    ParamKind::Bool => "TRUE or FALSE, or one of true, false, yes, no, 1, 0".into(),
+                    ParamKind::Choice(names) => format!("one of: {}", names.join(", ")),
+                };
+                let hint = if matches!(other, Field::FormulaError(_)) {
+                    "; fix the formula or type the value"
+                } else {
+                    ""
+                };
+                Err(self
+                    .cell_error(
+                        line,
+                        col,
+                        format!(
+                            "{} is not a valid value for `{}`",
+                            other.describe(),
+                            spec.name
+                        ),
+                    )
+                    .help(format!("{accepted}{hint}")))
+            }
+        }
+    }
+
+    /// Type one cell item for a parameter. A file error for text that does not
+    /// parse; `(None, Some(msg))` for a value that parses but is not allowed.
+    pub(super) fn typed(
+        &self,
+        item: &sweep::Item,
+        spec: &ParamSpec,
+        conversion: Conversion,
+        line: u64,
+        col: usize,
+    ) -> Result<(Option<Value>, Option<String>), FileError> {
+        // Messages are built only on the (rare) error paths: this runs per cell.
+        let here = || format!("{} `{}`", self.place(line, col), spec.name);
+        let not_allowed = |v: f64, shown: &str| {
+            if !v.is_finite() {
+                Some(format!("{}: {shown} is not a finite number", here()))
+            } else if !spec.range.contains(v) {
+                let range = match (spec.kind, self.header[col].unit.as_deref()) {
+                    (ParamKind::Number(_), Some(u)) if !u.is_empty() => {
+                        describe_range_in(&spec.range, conversion, u)
+                    }
+                    _ => describe_range(&spec.range, spec.kind),
+                };
+                Some(format!(
+                    "{}: {shown} is out of range; {} must be {range}",
+                    here(),
+                    spec.name,
+                ))
+            } else {
+                None
+            }
+        };
+        let bad_text = |text: &str, accepted: String| {
+            self.cell_error(
+                line,
+                col,
+                format!(
+                    "{} is not a valid value for `{}`",
+                    error::quote(text),
+                    spec.name
+                ),
+            )
+            .help(accepted)
+        };
+        match (spec.kind, item) {
+            (ParamKind::Number(_), sweep::Item::Number(raw)) => {
+                let si = conversion.to_si(*raw);
+                match not_allowed(si, &fmt_num(*raw)) {
+                    Some(e) => Ok((None, Some(e))),
+                    None => Ok((Some(Value::Number(si)), None)),
+                }
+            }
+            (ParamKind::Number(dim), sweep::Item::Text(t)) => {
+                let Some(raw) = parse_number(t) else {
+                    return Err(bad_text(
+                        t,
+                        format!(
+                            "a number such as `2.5`, `-1e-3` or a sweep; its unit ({}) goes in the header",
+                            dim.name
+                        ),
+                    ));
+                };
+                let si = conversion.to_si(raw);
+                match not_allowed(si, t) {
+                    Some(e) => Ok((None, Some(e))),
+                    None => Ok((Some(Value::Number(si)), None)),
+                }
+            }
+            (ParamKind::Integer, item) => {
+                let v = match item {
+                    sweep::Item::Number(v) => Some(*v),
+                    sweep::Item::Text(t) => parse_number(t),
+                };
+                match v {
+                    Some(v) if v.is_finite() && v.fract() == 0.0 && v.abs() < 9.0e15 => {
+                        match not_allowed(v, &fmt_num(v)) {
+                            Some(e) => Ok((None, Some(e))),
+                            None => Ok((Some(Value::Integer(v as i64)), None)),
+                        }
+                    }
+                    _ => Err(bad_text(
+                        &item_text(item),
+                        "a whole number such as `3`".into(),
+                    )),
+                }
+            }
+            (ParamKind::Bool, sweep::Item::Text(t)) => match t.to_ascii_lowercase().as_str() {
+                "true" | "yes" | "1" => Ok((Some(Value::Bool(true)), None)),
+                "false" | "no" | "0" => Ok((Some(Value::Bool(false)), None)),
+                _ => Err(bad_text(t, "one of true, false, yes, no, 1, 0".into())),
+            },
+            (ParamKind::Choice(names), sweep::Item::Text(t)) => {
+                match names.iter().position(|n| n.eq_ignore_ascii_case(t)) {
+                    Some(i) => Ok((Some(Value::Choice(i)), None)),
+                    None => Err(bad_text(t, format!("one of: {}", names.join(", ")))),
+                }
+            }
+            (ParamKind::Bool | ParamKind::Choice(_), sweep::Item::Number(_)) => Err(self
+                .cell_error(
+                    line,
+                    col,
+                    format!("`{}` takes names, not a numeric range", spec.name),
+                )
+                .help("list the values instead, e.g. `a;b;c`")),
+        }
+    }
+}
+
+pub(super) fn item_text(item: &sweep::Item) -> String {
+    match item {
+        sweep::Item::Text(t) => t.clone(),
+        sweep::Item::Number(v) => fmt_num(*v),
+    }
+}
+
+/// Shortest round-trip text of a number for messages and labels, without
+/// ryu's `.0` on whole numbers (`2`, not `2.0`).
+pub fn fmt_num(v: f64) -> String {
+    let mut b = ryu::Buffer::new();
+    let s = b.format(v);
+    s.strip_suffix(".0").unwrap_or(s).to_string()
+}
+
+/// A decimal number as a spreadsheet writes it: optional sign, digits, point,
+/// exponent. `inf`/`nan` are read (and then rejected as non-finite); a decimal
+/// comma is not a number.
+pub fn parse_number(t: &str) -> Option<f64> {
+    let t = t.trim();
+    let body = t.strip_prefix(['+', '-']).unwrap_or(t);
+    let ok = !body.is_empty()
+        && (body
+            .bytes()
+            .all(|b| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'+' | b'-'))
+            || matches!(
+                body.to_ascii_lowercase().as_str(),
+                "inf" | "infinity" | "nan"
+            ));
+    if ok { t.parse().ok() } else { None }
+}
+
+/// Describe a range in the parameter's default unit, e.g. `> 0 kg`.
+pub fn describe_range(r: &Range, kind: ParamKind) -> String {
+    match kind {
+        ParamKind::Number(dim) => match units::conversion(dim.default_unit, dim) {
+            Ok(c) => describe_range_in(r, c, dim.default_unit),
+            Err(_) => describe_range_in(r, Conversion::IDENTITY, dim.si_unit),
+        },
+        _ => describe_range_in(r, Conversion::IDENTITY, "-"),
+    }
+}
+
+/// Describe a range in the unit a column is written in (`conversion` is that
+/// unit's conversion to SI), so a message uses the user's own unit.
+pub fn describe_range_in(r: &Range, conversion: Conversion, unit: &str) -> String {
+    let show = |v: f64| {
+        let x = fmt_num(conversion.from_si(v));
+        if unit.is_empty() || unit == "-" {
+            x
+        } else {
+            format!("{x} {unit}")
+        }
+    };
+    let lo = match r.min {
+        Bound::Unbounded => None,
+        Bound::Inclusive(v) => Some(format!("≥ {}", show(v))),
+        Bound::Exclusive(v) => Some(format!("> {}", show(v))),
+    };
+    let hi = match r.max {
+        Bound::Unbounded => None,
+        Bound::Inclusive(v) => Some(format!("≤ {}", show(v))),
+        Bound::Exclusive(v) => Some(format!("< {}", show(v))),
+    };
+    match (lo, hi) {
+        (None, None) => "any finite number".into(),
+        (Some(l), None) => l,
+        (None, Some(h)) => h,
+        (Some(l), Some(h)) => format!("{l} and {h}"),
+    }
+}

@@ -1,0 +1,564 @@
+//! Rows: directives, then one case per record (a row with sweeps or
+//! distributions expands to several), case ids and their duplicates, and the
+//! checks that look at a whole record (mixed delimiters, sampling).
+
+use super::*;
+
+impl<'a> Parser<'a> {
+    pub(super) fn directives(&mut self) -> Result<(), FileError> {
+        for (i, line) in self.text().lines().enumerate() {
+            let trimmed = line.trim_start();
+            if trimmed.is_empty() {
+                continue;
+            }
+            let Some(rest) = trimmed.strip_prefix('#') else {
+                break;
+            };
+            // Character column of `rest` in the line: the indent and the `#`.
+            let base = line.chars().count() - rest.chars().count() + 1;
+            self.directive(rest, i as u64 + 1, base)?;
+        }
+        Ok(())
+    }
+
+    /// One directive (the text after `#`) on line or row `n`; `base` is the
+    /// 1-based character column where `rest` starts.
+    pub(super) fn directive(&mut self, rest: &str, n: u64, base: usize) -> Result<(), FileError> {
+        if let Err(msg) = directives::parse_line_at(&mut self.directives, rest, n, base) {
+            let e = match self.source {
+                Source::Sheet(_) => self.cell_error(n, 0, format!("bad directive: {msg}")),
+                Source::Text { .. } => self.line_error(n, format!("bad directive: {msg}")),
+            };
+            return Err(e);
+        }
+        if let Some(samples) = self.directives.samples
+            && samples > self.limits.max_cases
+        {
+            return Err(self
+                .line_error(
+                    n,
+                    format!(
+                        "bad directive: {samples} samples is over the limit of {} cases",
+                        self.limits.max_cases
+                    ),
+                )
+                .help("use fewer samples or split the matrix"));
+        }
+        Ok(())
+    }
+
+    pub(super) fn rows(&mut self) -> Result<(), FileError> {
+        if let Some((line, column)) = unclosed_quote(self.text()) {
+            return Err(FileError::new(self.path, "a quoted field is never closed")
+                .at(Location {
+                    line,
+                    column,
+                    source_line: self.source_line(line).to_string(),
+                    width: 1,
+                })
+                .help("close the field with a double quote; a quote inside a field is written twice (\"\"), and a field holding a quote must be quoted"));
+        }
+        // Line numbers come from byte offsets (the csv crate's own line count
+        // is off for CRLF files), counted incrementally: O(file size) in all.
+        let text: &'a str = self.text();
+        let bytes = text.as_bytes();
+        let (mut counted_byte, mut counted_line) = (0usize, 1u64);
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .comment(Some(b'#'))
+            .delimiter(self.dialect.delimiter)
+            .from_reader(bytes);
+        let mut record = csv::StringRecord::new();
+        let mut reserved = None;
+        loop {
+            let more = reader.read_record(&mut record).map_err(|e| {
+                let byte = e.position().map_or(0, |p| p.byte() as usize).min(bytes.len());
+                let line = count_newlines(&bytes[..byte]) + 1;
+                self.line_error(line, format!("cannot read CSV: {e}"))
+                    .help("fields with commas, quotes or line breaks must be enclosed in double quotes; a quote inside is written twice (\"\")")
+            })?;
+            if !more {
+                break;
+            }
+            // A big file takes seconds to read: let Ctrl-C stop it promptly.
+            if self.cases.len().is_multiple_of(65_536) && crate::interrupt::requested() {
+                return Err(FileError::new(self.path, "interrupted"));
+            }
+            let mut byte = record
+                .position()
+                .map_or(counted_byte, |p| p.byte() as usize)
+                .clamp(counted_byte, bytes.len());
+            // The reader's position is where it started looking: skip the line
+            // ends, blank lines and `#` comment lines it passed over.
+            loop {
+                match bytes.get(byte) {
+                    Some(b'\r' | b'\n') => byte += 1,
+                    Some(b'#') => {
+                        byte = bytes[byte..]
+                            .iter()
+                            .position(|&b| b == b'\n')
+                            .map_or(bytes.len(), |i| byte + i + 1);
+                    }
+                    _ => break,
+                }
+            }
+            counted_line += count_newlines(&bytes[counted_byte..byte]);
+            counted_byte = byte;
+            self.record(&record, counted_line, &mut reserved)?;
+        }
+        self.finish(reserved.is_some())
+    }
+
+    /// One record (a CSV record or a worksheet row) on line or row `line`:
+    /// the header if none was read yet, else a row of cases.
+    pub(super) fn record<R: Record>(
+        &mut self,
+        record: &R,
+        line: u64,
+        reserved: &mut Option<Reserved>,
+    ) -> Result<(), FileError> {
+        let too_big = (0..record.len()).find(|&i| match record.field(i) {
+            Field::Text(t) => t.len() > self.limits.max_cell_bytes,
+            _ => false,
+        });
+        if let Some(field) = too_big {
+            return Err(self
+                .cell_error(
+                    line,
+                    field,
+                    format!(
+                        "cell of {} bytes is over the limit of {} bytes",
+                        record.field(field).text().len(),
+                        self.limits.max_cell_bytes
+                    ),
+                )
+                .help(
+                    "a cell holds one value or a sweep; check the file is the matrix you meant",
+                ));
+        }
+        if (0..record.len()).all(|i| record.field(i).is_blank()) {
+            return Ok(());
+        }
+        match reserved {
+            None => *reserved = Some(self.header(record, line)?),
+            Some(r) => self.row(record, line, r)?,
+        }
+        Ok(())
+    }
+
+    /// After the last record: a header and at least one case were read.
+    pub(super) fn finish(&self, has_header: bool) -> Result<(), FileError> {
+        if !has_header {
+            return Err(FileError::new(self.path, "the file has no header row")
+                .help("a matrix needs a header row with `case` and `solver` columns"));
+        }
+        if self.cases.is_empty() {
+            return Err(self
+                .line_error(
+                    self.header_line_no,
+                    "the file has a header but no cases".into(),
+                )
+                .help("add one row per case below the header"));
+        }
+        Ok(())
+    }
+
+    pub(super) fn row<R: Record>(
+        &mut self,
+        record: &R,
+        line: u64,
+        r: &Reserved,
+    ) -> Result<(), FileError> {
+        if record.len() != self.header.len() {
+            if let Some(e) = self.mixed_delimiters(record, line) {
+                return Err(e);
+            }
+            return Err(self
+                .line_error(
+                    line,
+                    format!(
+                        "row has {} fields but the header has {}",
+                        record.len(),
+                        self.header.len()
+                    ),
+                )
+                .help("every row needs one field per header column (empty fields are fine: `a,,c`); quote fields that contain commas"));
+        }
+        let id = self.reserved_text(record, line, r.case)?;
+        let id = id.trim();
+        if id.is_empty() {
+            return Err(self
+                .cell_error(line, r.case, "empty case id".into())
+                .help("every row needs a unique `case` id"));
+        }
+        let solver_name = self.reserved_text(record, line, r.solver)?;
+        let solver_name = solver_name.trim();
+        if solver_name.is_empty() {
+            return Err(self
+                .cell_error(line, r.solver, "empty solver name".into())
+                .help("name the solver for this row, e.g. `parachute.linear`"));
+        }
+        let s = self.solver_index(solver_name, line, r.solver)?;
+        let solver = self.solvers[s];
+        let specs = solver.params();
+        let mut values: Vec<Option<Value>> = vec![None; specs.len()];
+        let mut given = std::mem::take(&mut self.given);
+        given.clear();
+        given.resize(specs.len(), false);
+        let mut error: Option<String> = None;
+        let mut sweeps: Vec<SweptColumn> = Vec::new();
+        let mut dispersed: Vec<DispersedColumn> = Vec::new();
+        for (col, binding) in self.bindings[s].iter().enumerate() {
+            let field = record.field(col);
+            match *binding {
+                Binding::Reserved => {}
+                Binding::Foreign => {
+                    if !field.is_blank() {
+                        return Err(self
+                            .cell_error(
+                                line,
+                                col,
+                                format!(
+                                    "`{}` is not a parameter of {}",
+                                    self.header[col].name,
+                                    solver.name()
+                                ),
+                            )
+                            .help(format!(
+                                "parameters of {}: {}; leave this cell empty",
+                                solver.name(),
+                                param_names(specs)
+                            )));
+                    }
+                }
+                Binding::Param { index, conversion } => {
+                    if field.is_blank() {
+                        continue;
+                    }
+                    given[index] = true;
+                    let spec = &specs[index];
+                    let cell = match field {
+                        Field::Text(t) => self.decimal_point(t.trim(), spec, line, col)?,
+                        typed => {
+                            let (v, e) = self.typed_cell(&typed, spec, conversion, line, col)?;
+                            values[index] = v;
+                            if error.is_none() {
+                                error = e;
+                            }
+                            continue;
+                        }
+                    };
+                    let cell: &str = &cell;
+                    if distribution::is_distribution(cell) {
+                        dispersed
+                            .push(self.dispersed(cell, id, spec, index, conversion, line, col)?);
+                    } else if sweep::is_sweep(cell) {
+                        let items = sweep::expand(cell, self.limits.max_cases).map_err(|e| {
+                            self.cell_error(
+                                line,
+                                col,
+                                format!("malformed sweep {}: {}", error::quote(cell), e.message),
+                            )
+                            .help(e.help)
+                        })?;
+                        let mut vals = Vec::with_capacity(items.len());
+                        let mut errs = Vec::with_capacity(items.len());
+                        for item in &items {
+                            let (v, e) = self.typed(item, spec, conversion, line, col)?;
+                            vals.push(v);
+                            errs.push(e);
+                        }
+                        sweeps.push((index, vals, errs));
+                    } else {
+                        let (v, e) = self.typed(
+                            &sweep::Item::Text(cell.to_string()),
+                            spec,
+                            conversion,
+                            line,
+                            col,
+                        )?;
+                        values[index] = v;
+                        if error.is_none() {
+                            error = e;
+                        }
+                    }
+                }
+            }
+        }
+        for (i, spec) in specs.iter().enumerate() {
+            if given[i] {
+                continue;
+            }
+            match spec.presence {
+                Presence::Default(v) => values[i] = Some(v),
+                Presence::Required if error.is_none() => {
+                    error = Some(format!(
+                        "missing required value `{}` ({}): {}",
+                        spec.name,
+                        self.place(line, usize::MAX),
+                        spec.doc
+                    ));
+                }
+                _ => {}
+            }
+        }
+        self.given = given;
+        if sweeps.is_empty() && dispersed.is_empty() {
+            self.push_case(id.to_string(), line, s, values, error, r)?;
+            return Ok(());
+        }
+        let samples = if dispersed.is_empty() {
+            1
+        } else {
+            self.directives.samples.unwrap_or(1)
+        };
+        let total = sweeps
+            .iter()
+            .try_fold(samples, |acc, (_, v, _)| acc.checked_mul(v.len()))
+            .filter(|&t| self.cases.len().saturating_add(t) <= self.limits.max_cases);
+        let Some(total) = total else {
+            return Err(self
+                .line_error(
+                    line,
+                    format!(
+                        "the sweeps and samples of this row expand to more than {} cases",
+                        self.limits.max_cases
+                    ),
+                )
+                .help("reduce the sweep counts or samples, or split the row"));
+        };
+        let points = total / samples;
+        let widths: Vec<usize> = sweeps
+            .iter()
+            .map(|(_, v, _)| v.len().to_string().len())
+            .collect();
+        let sample_width = samples.to_string().len().max(5);
+        let mut idx = vec![0usize; sweeps.len()];
+        let mut point_id = String::with_capacity(id.len() + 16);
+        let mut case_id = String::with_capacity(id.len() + 24);
+        for _ in 0..points {
+            let mut vals = values.clone();
+            let mut err = error.clone();
+            point_id.clear();
+            point_id.push_str(id);
+            for (k, (param, options, errs)) in sweeps.iter().enumerate() {
+                vals[*param] = options[idx[k]];
+                if err.is_none() {
+                    err.clone_from(&errs[idx[k]]);
+                }
+                use std::fmt::Write;
+                let _ = write!(point_id, ".{:0w$}", idx[k] + 1, w = widths[k]);
+            }
+            if dispersed.is_empty() {
+                self.push_case(point_id.clone(), line, s, vals, err, r)?;
+            } else {
+                self.sample_groups.push(SampleGroup {
+                    row: point_id.clone(),
+                    line,
+                    solver: s,
+                    first: self.cases.len(),
+                    count: samples,
+                    inputs: dispersed.iter().map(|d| d.index).collect(),
+                });
+                for j in 0..samples {
+                    let mut sample = vals.clone();
+                    let mut sample_err = err.clone();
+                    for d in &dispersed {
+                        sample[d.index] = d.values[j];
+                        if sample_err.is_none() {
+                            sample_err.clone_from(&d.errors[j]);
+                        }
+                    }
+                    case_id.clear();
+                    case_id.push_str(&point_id);
+                    use std::fmt::Write;
+                    let _ = write!(case_id, ".s{:0w$}", j + 1, w = sample_width);
+                    self.push_case(case_id.clone(), line, s, sample, sample_err, r)?;
+                }
+            }
+            for k in (0..idx.len()).rev() {
+                idx[k] += 1;
+                if idx[k] < sweeps[k].1.len() {
+                    break;
+                }
+                idx[k] = 0;
+            }
+        }
+        Ok(())
+    }
+
+    /// Read a distribution cell and draw its samples (typed and converted to SI;
+    /// a sample outside the parameter's range is that case's error).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn dispersed(
+        &self,
+        cell: &str,
+        row: &str,
+        spec: &ParamSpec,
+        index: usize,
+        conversion: Conversion,
+        line: u64,
+        col: usize,
+    ) -> Result<DispersedColumn, FileError> {
+        if !matches!(spec.kind, ParamKind::Number(_)) {
+            return Err(self
+                .cell_error(
+                    line,
+                    col,
+                    format!("`{}` is not a real-valued parameter and cannot be dispersed", spec.name),
+                )
+                .help("distributions apply to real-valued parameters; list the values as a sweep instead, e.g. `1;2;3`"));
+        }
+        let dist = distribution::parse(cell).map_err(|e| {
+            self.cell_error(
+                line,
+                col,
+                format!("bad distribution {}: {}", error::quote(cell), e.message),
+            )
+            .help(e.help)
+        })?;
+        let Some(n) = self.directives.samples else {
+            return Err(self
+                .cell_error(
+                    line,
+                    col,
+                    format!("distribution {} but no `# samples:` directive", error::quote(cell)),
+                )
+                .help("add a line `# samples: N` (e.g. `# samples: 1000`) above the header; `# seed: S` and `# sampling: random|lhs` are optional"));
+        };
+        let seed = self.directives.seed.unwrap_or(distribution::DEFAULT_SEED);
+        let raw = distribution::samples(&dist, seed, row, spec.name, n, self.directives.sampling);
+        let mut values = Vec::with_capacity(n);
+        let mut errors = Vec::with_capacity(n);
+        for x in raw {
+            let (v, e) = self.typed(&sweep::Item::Number(x), spec, conversion, line, col)?;
+            values.push(v);
+            errors.push(e);
+        }
+        Ok(DispersedColumn {
+            index,
+            values,
+            errors,
+        })
+    }
+
+    /// Checks once all rows are read: `# design:` names an output of a solver
+    /// of this matrix; `# samples:` without distribution cells is a warning.
+    pub(super) fn check_sampling(&mut self) -> Result<(), FileError> {
+        for d in &self.directives.design {
+            let known = self
+                .solvers
+                .iter()
+                .any(|s| s.outputs().iter().any(|o| o.name == d.output));
+            if !known {
+                let outputs: Vec<&str> = self
+                    .solvers
+                    .iter()
+                    .flat_map(|s| s.outputs().iter().map(|o| o.name))
+                    .collect();
+                return Err(self
+                    .line_error(
+                        d.line,
+                        format!(
+                            "bad directive: design output `{}` is not an output of this matrix",
+                            d.output
+                        ),
+                    )
+                    .help(format!("outputs: {}", outputs.join(", "))));
+            }
+        }
+        if self.directives.samples.is_some() && self.sample_groups.is_empty() {
+            self.warnings.push(
+                "`# samples:` is given but no cell holds a distribution (e.g. `normal:MEAN:SD`)"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+
+    pub(super) fn push_case(
+        &mut self,
+        id: String,
+        line: u64,
+        solver: usize,
+        values: Vec<Option<Value>>,
+        error: Option<String>,
+        r: &Reserved,
+    ) -> Result<(), FileError> {
+        if let Some(first) = self.duplicate_of(&id) {
+            let first = self.cases[first as usize].line;
+            return Err(self
+                .cell_error(
+                    line,
+                    r.case,
+                    format!(
+                        "duplicate case id {} (first used on line {first})",
+                        error::quote(&id)
+                    ),
+                )
+                .help("case ids must be unique within a matrix (sweep rows add `.i.j` suffixes)"));
+        }
+        self.cases.push(Case {
+            id,
+            line,
+            solver,
+            values,
+            error,
+        });
+        Ok(())
+    }
+
+    /// The index of an earlier case with this id, recording the id otherwise.
+    pub(super) fn duplicate_of(&mut self, id: &str) -> Option<u32> {
+        let next = self.cases.len() as u32;
+        let h = crate::format::fnv1a(id.as_bytes());
+        match self.ids.entry(h) {
+            std::collections::hash_map::Entry::Vacant(e) => {
+                e.insert(next);
+                None
+            }
+            std::collections::hash_map::Entry::Occupied(e) => {
+                let first = *e.get();
+                if self.cases[first as usize].id == id {
+                    return Some(first);
+                }
+                let earlier = self
+                    .id_collisions
+                    .iter()
+                    .copied()
+                    .find(|&c| self.cases[c as usize].id == id);
+                if earlier.is_none() {
+                    self.id_collisions.push(next);
+                }
+                earlier
+            }
+        }
+    }
+
+    /// A CSV row with a single field where the header has several, because
+    /// it separates fields the other way: the first line that disagrees.
+    pub(super) fn mixed_delimiters<R: Record>(&self, record: &R, line: u64) -> Option<FileError> {
+        let Source::Text { delimiter, .. } = self.source else {
+            return None;
+        };
+        if record.len() != 1 || self.header.len() < 2 {
+            return None;
+        }
+        let (other, ours, theirs) = match delimiter {
+            b';' => (',', "`;`-separated", "comma-separated"),
+            b',' => (';', "comma-separated", "`;`-separated"),
+            _ => return None,
+        };
+        if !record.field(0).text().contains(other) {
+            return None;
+        }
+        Some(
+            self.line_error(
+                line,
+                format!("line {line} is {theirs}, but the header is {ours}: the file mixes two conventions"),
+            )
+            .help("save the whole file with one convention; `# delimiter: ;` and `# decimal: ,` declare the European one"),
+        )
+    }
+}
