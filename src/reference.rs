@@ -21,9 +21,9 @@ fn default_of(p: &ParamSpec) -> String {
         Presence::Optional => "optional".into(),
         Presence::Default(v) => match (v, p.kind) {
             (Value::Number(x), ParamKind::Number(d)) => crate::units::conversion(d.default_unit, d)
-                .map(|c| crate::matrix::fmt_num(c.from_si(x)))
+                .map(|c| crate::format::number::fmt_num(c.from_si(x)))
                 .unwrap_or_default(),
-            (Value::Number(x), _) => crate::matrix::fmt_num(x),
+            (Value::Number(x), _) => crate::format::number::fmt_num(x),
             (Value::Integer(i), _) => i.to_string(),
             (Value::Bool(b), _) => b.to_string(),
             (Value::Choice(k), ParamKind::Choice(names)) => {

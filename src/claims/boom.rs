@@ -11,7 +11,7 @@
 use super::view::cases_of;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
-use crate::matrix::fmt_num;
+use crate::format::number::fmt_num;
 use crate::units::{conversion, dims};
 
 const SOURCE: &str =

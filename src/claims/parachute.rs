@@ -3,7 +3,7 @@
 
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
-use crate::matrix::fmt_num;
+use crate::format::number::fmt_num;
 
 const SOURCE: &str = "Parachute Note, Analysis and Results (Fig. 2)";
 

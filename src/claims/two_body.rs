@@ -14,7 +14,7 @@
 
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
-use crate::matrix::fmt_num;
+use crate::format::number::fmt_num;
 
 const SOURCE: &str = "Parachute Note, Analysis and Results (Eq. 4, Fig. 3)";
 

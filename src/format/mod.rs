@@ -6,6 +6,7 @@
 //! only change in one place.
 
 pub mod manifest;
+pub mod number;
 pub mod results;
 pub mod shard;
 pub mod templates;

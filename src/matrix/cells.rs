@@ -216,31 +216,6 @@ pub(super) fn item_text(item: &sweep::Item) -> String {
     }
 }
 
-/// Shortest round-trip text of a number for messages and labels, without
-/// ryu's `.0` on whole numbers (`2`, not `2.0`).
-pub fn fmt_num(v: f64) -> String {
-    let mut b = ryu::Buffer::new();
-    let s = b.format(v);
-    s.strip_suffix(".0").unwrap_or(s).to_string()
-}
-
-/// A decimal number as a spreadsheet writes it: optional sign, digits, point,
-/// exponent. `inf`/`nan` are read (and then rejected as non-finite); a decimal
-/// comma is not a number.
-pub fn parse_number(t: &str) -> Option<f64> {
-    let t = t.trim();
-    let body = t.strip_prefix(['+', '-']).unwrap_or(t);
-    let ok = !body.is_empty()
-        && (body
-            .bytes()
-            .all(|b| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'+' | b'-'))
-            || matches!(
-                body.to_ascii_lowercase().as_str(),
-                "inf" | "infinity" | "nan"
-            ));
-    if ok { t.parse().ok() } else { None }
-}
-
 /// Describe a range in the parameter's default unit, e.g. `> 0 kg`.
 pub fn describe_range(r: &Range, kind: ParamKind) -> String {
     match kind {

@@ -36,7 +36,7 @@
 //! Φ⁻¹ is Wichura's AS 241 (PPND16, Applied Statistics 37(3), 1988; relative
 //! accuracy about 1e-16); Φ is `erfc` from `libm`.
 
-use crate::matrix::parse_number;
+use crate::format::number::parse_number;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use sha2::{Digest, Sha256};

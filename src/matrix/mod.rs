@@ -47,9 +47,10 @@ pub mod references;
 pub mod sweep;
 pub mod workbook;
 
+pub use crate::format::number::{fmt_num, parse_number};
 use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, Registry, Solver, Value};
 use crate::units::{self, Conversion};
-pub use cells::{describe_range, describe_range_in, fmt_num, parse_number};
+pub use cells::{describe_range, describe_range_in};
 use decode::*;
 use dialect::Dialect;
 use directives::Directives;

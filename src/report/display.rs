@@ -29,6 +29,7 @@
 //! preset — a pure scale — never in °F, whose offset would be wrong for it.
 
 use crate::batch::MatrixResults;
+use crate::format::number::superscript_char;
 use crate::solver::ParamKind;
 use crate::units::{self, Conversion, dims};
 
@@ -270,7 +271,7 @@ pub fn pretty_unit(unit: &str) -> String {
                 .char_indices()
                 .find(|&(i, ch)| !(ch.is_ascii_digit() || (i == 0 && matches!(ch, '-' | '+'))))
                 .map_or(r.len(), |(i, _)| i);
-            out.extend(r[..end].chars().map(superscript));
+            out.extend(r[..end].chars().map(superscript_char));
             rest = &r[end..];
             continue;
         }
@@ -278,25 +279,6 @@ pub fn pretty_unit(unit: &str) -> String {
         rest = &rest[c.len_utf8()..];
     }
     if out == "deg" { "°".into() } else { out }
-}
-
-/// The superscript form of a digit or sign.
-pub fn superscript(c: char) -> char {
-    match c {
-        '0' => '⁰',
-        '1' => '¹',
-        '2' => '²',
-        '3' => '³',
-        '4' => '⁴',
-        '5' => '⁵',
-        '6' => '⁶',
-        '7' => '⁷',
-        '8' => '⁸',
-        '9' => '⁹',
-        '-' => '⁻',
-        '+' => '⁺',
-        other => other,
-    }
 }
 
 #[cfg(test)]

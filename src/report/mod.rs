@@ -10,7 +10,8 @@ pub mod dispersion;
 pub mod dispersion_charts;
 pub mod display;
 pub mod escape;
-pub mod page_number;
+/// Page numbers live with the other number formats ([`crate::format::number`]).
+pub use crate::format::number as page_number;
 pub mod pages;
 pub mod results;
 pub mod stats;

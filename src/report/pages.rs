@@ -7,6 +7,7 @@ use super::page_number;
 use super::table::{self, Cell, Role, RowMaker};
 use crate::batch::MatrixResults;
 use crate::claims::{self, Claim, Status};
+pub use crate::format::number::fmt_sig;
 use crate::format::templates;
 use crate::matrix::directives::ChartSpec;
 use crate::run::{Run, display_path};
@@ -51,36 +52,6 @@ pub fn stylesheet(env: &Environment<'_>) -> Result<String, String> {
     env.get_template("style.css")
         .map(|t| t.source().to_string())
         .map_err(|e| format!("style.css: {e}"))
-}
-
-/// Six significant digits for reading; the CSV keeps every digit.
-pub fn fmt_sig(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-4..1e6).contains(&a) {
-        let digits = 5 - a.log10().floor() as i32;
-        let s = format!("{v:.*}", digits.max(0) as usize);
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        let s = format!("{v:.5e}");
-        match s.split_once('e') {
-            Some((m, e)) => {
-                let m = if m.contains('.') {
-                    m.trim_end_matches('0').trim_end_matches('.')
-                } else {
-                    m
-                };
-                format!("{m}e{e}")
-            }
-            None => s,
-        }
-    }
 }
 
 /// One cell as the page shows it (`scale`: the column's largest magnitude,

@@ -26,8 +26,8 @@ pub mod text;
 pub mod ticks;
 
 use crate::batch::MatrixResults;
+use crate::format::number::fmt_num;
 use crate::matrix::directives::ChartSpec;
-use crate::matrix::fmt_num;
 use crate::report::display::{Display, DisplayUnits};
 
 /// Series longer than this are reduced (min/max per bucket keeps the envelope)

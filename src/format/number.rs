@@ -1,8 +1,14 @@
-//! Numbers as a report page shows them: at most [`SIGNIFICANT`] significant
+//! Numbers as text, in one place: for pages and messages, and read back
+//! from cells.
+//!
+//! On a page ([`page_number`]): at most [`SIGNIFICANT`] significant
 //! digits, a real minus sign (U+2212), powers of ten written ×10ⁿ with real
 //! superscript characters (one unbreakable word: the page never wraps an
 //! exponent at its minus sign, and copied text keeps its meaning), and
-//! round-off noise shown as 0. results.csv keeps every digit.
+//! round-off noise shown as 0. results.csv keeps every digit. In messages and
+//! labels ([`fmt_num`]): the shortest round-trip text. In chart data labels
+//! ([`fmt_sig`]): six significant digits. From a cell ([`parse_number`]): a
+//! decimal number as a spreadsheet writes it.
 
 /// Significant digits on a page (the report contract: at most 8).
 pub const SIGNIFICANT: usize = 8;
@@ -26,10 +32,7 @@ const FIXED_MAX_EXP: i32 = 8;
 
 /// Superscript form of an exponent: `-7` → `⁻⁷`.
 fn superscript(exp: i32) -> String {
-    exp.to_string()
-        .chars()
-        .map(super::display::superscript)
-        .collect()
+    exp.to_string().chars().map(superscript_char).collect()
 }
 
 /// Replace ASCII hyphen-minus by the minus sign U+2212.
@@ -146,6 +149,80 @@ pub fn scale_of(values: impl IntoIterator<Item = f64>) -> f64 {
         .into_iter()
         .filter(|v| v.is_finite())
         .fold(0.0, |m, v| m.max(v.abs()))
+}
+
+/// The superscript form of a digit or sign.
+pub fn superscript_char(c: char) -> char {
+    match c {
+        '0' => '⁰',
+        '1' => '¹',
+        '2' => '²',
+        '3' => '³',
+        '4' => '⁴',
+        '5' => '⁵',
+        '6' => '⁶',
+        '7' => '⁷',
+        '8' => '⁸',
+        '9' => '⁹',
+        '-' => '⁻',
+        '+' => '⁺',
+        other => other,
+    }
+}
+
+/// Shortest round-trip text of a number for messages and labels, without
+/// ryu's `.0` on whole numbers (`2`, not `2.0`).
+pub fn fmt_num(v: f64) -> String {
+    let mut b = ryu::Buffer::new();
+    let s = b.format(v);
+    s.strip_suffix(".0").unwrap_or(s).to_string()
+}
+
+/// A decimal number as a spreadsheet writes it: optional sign, digits, point,
+/// exponent. `inf`/`nan` are read (and then rejected as non-finite); a decimal
+/// comma is not a number.
+pub fn parse_number(t: &str) -> Option<f64> {
+    let t = t.trim();
+    let body = t.strip_prefix(['+', '-']).unwrap_or(t);
+    let ok = !body.is_empty()
+        && (body
+            .bytes()
+            .all(|b| b.is_ascii_digit() || matches!(b, b'.' | b'e' | b'E' | b'+' | b'-'))
+            || matches!(
+                body.to_ascii_lowercase().as_str(),
+                "inf" | "infinity" | "nan"
+            ));
+    if ok { t.parse().ok() } else { None }
+}
+
+/// Six significant digits for reading; the CSV keeps every digit.
+pub fn fmt_sig(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-4..1e6).contains(&a) {
+        let digits = 5 - a.log10().floor() as i32;
+        let s = format!("{v:.*}", digits.max(0) as usize);
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{v:.5e}");
+        match s.split_once('e') {
+            Some((m, e)) => {
+                let m = if m.contains('.') {
+                    m.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    m
+                };
+                format!("{m}e{e}")
+            }
+            None => s,
+        }
+    }
 }
 
 #[cfg(test)]
