@@ -112,19 +112,3 @@ pub fn parse(unit: &str) -> Result<([i8; 5], Conversion), UnitError> {
         },
     ))
 }
-
-/// Longest unit text accepted (characters).
-pub(super) const MAX_CHARS: usize = 200;
-/// Deepest parenthesis nesting accepted.
-pub(super) const MAX_DEPTH: usize = 16;
-/// Largest exponent magnitude, per literal and in the result (fits `i8`).
-pub(super) const MAX_EXP: i32 = 100;
-
-/// The unit text for an error message, cut short if very long.
-pub(super) fn shorten(text: &str) -> String {
-    const KEEP: usize = 40;
-    match text.char_indices().nth(KEEP) {
-        Some((i, _)) => format!("{}…", &text[..i]),
-        None => text.to_string(),
-    }
-}

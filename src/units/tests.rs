@@ -1,6 +1,7 @@
 use super::atoms::*;
 use super::conversion::*;
 use super::dims::*;
+use super::grammar::MAX_DEPTH;
 use super::*;
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -98,11 +99,10 @@ fn thermal_compounds() {
 }
 
 #[test]
-fn stefan_boltzmann_in_us_units() {
-    // σ itself lives only in `physics::constants` (its tests compare the
-    // derived US value with published figures); here: the parser's
-    // factor for Btu/(hr ft² °R⁴) is the one the constant was derived with.
-    use crate::physics::constants::{STEFAN_BOLTZMANN, STEFAN_BOLTZMANN_US};
+fn stefan_boltzmann_units() {
+    // σ itself lives only in `physics::constants` (its tests convert it with
+    // this parser and compare published figures); here: the factor of
+    // Btu/(hr ft² °R⁴) is the product of the exact definitions.
     let us = conversion(
         "Btu/(hr ft^2 °R^4)",
         &Dimension {
@@ -110,8 +110,9 @@ fn stefan_boltzmann_in_us_units() {
             ..HEAT_FLUX
         },
     )
-    .map(|c| c.from_si(STEFAN_BOLTZMANN));
-    assert_rel(us.unwrap_or(f64::NAN), STEFAN_BOLTZMANN_US, 1e-15);
+    .map(|c| c.to_si(1.0));
+    let exact = BTU / (HOUR * FOOT * FOOT * RANKINE.powi(4));
+    assert_rel(us.unwrap_or(f64::NAN), exact, 1e-15);
     assert_eq!(exps("W/(m²K⁴)"), [0, 1, -3, -4, 0]);
     assert_rel(scale("W/(m² K⁴)"), 1.0, 0.0);
 }
