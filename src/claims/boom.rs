@@ -8,14 +8,12 @@
 //! `boom.solar` case with the corrected equations and those inputs, with
 //! either σ option.
 
+use super::table::{self, Text};
 use super::view::cases_of;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
 use crate::format::number::fmt_num;
 use crate::units::{conversion, dims};
-
-const SOURCE: &str =
-    "Erratum, \"Solar Deflection of Thin-Walled Cylindrical, Extendible Structures\"";
 
 /// Relative tolerance for recognising the example's inputs (S, α_s/ε_o).
 const INPUT_MATCH: f64 = 1e-9;
@@ -72,9 +70,7 @@ fn examples(results: &[MatrixResults]) -> Vec<Example<'_>> {
 }
 
 fn claim(
-    id: &'static str,
-    statement: &'static str,
-    check: &'static str,
+    (id, statement, check): Text,
     ex: &[Example<'_>],
     value: impl Fn(&Example<'_>) -> f64,
     target: f64,
@@ -83,7 +79,7 @@ fn claim(
     if ex.is_empty() {
         return Claim::not_evaluated(
             id,
-            SOURCE,
+            table::source(id),
             statement,
             check,
             "no boom.solar case with the example's inputs (S = 440 Btu/(hr ft^2), alpha_s/eps_o = 5/3, corrected equations)",
@@ -105,7 +101,7 @@ fn claim(
         .join("; ");
     Claim {
         id,
-        source: SOURCE,
+        source: table::source(id),
         statement,
         check,
         status: Status::passed_if(ok),
@@ -118,18 +114,14 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     let ex = examples(results);
     let mut claims = vec![
         claim(
-            "boom.erratum_sigma_Tav4",
-            "σT_av⁴ = 233.43 (Btu/(hr ft²)) in the corrected example.",
-            "|σT_av⁴ − 233.43| ≤ 0.005 Btu/(hr ft²) (the printed value's last digit) for each σ option",
+            table::text("boom.erratum_sigma_Tav4"),
             &ex,
             |x| x.s4,
             233.43,
             0.005,
         ),
         claim(
-            "boom.erratum_sigma_Tav3",
-            "σT_av³ = 0.384 (Btu/(hr ft² °R)) in the corrected example.",
-            "|σT_av³ − 0.384| ≤ 0.0005 Btu/(hr ft² °R) (the printed value's last digit) for each σ option",
+            table::text("boom.erratum_sigma_Tav3"),
             &ex,
             |x| x.s3,
             0.384,
@@ -138,15 +130,11 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     ];
     // For information: which σ gives which T_av (the example does not print
     // T_av; the project notes quote ≈ 607.5 °R).
-    let (id, statement, check) = (
-        "boom.erratum_T_av",
-        "T_av of the example (not printed in the erratum; ≈ 607.5 °R in the project notes).",
-        "reported for information: T_av in °R per σ option",
-    );
+    let (id, statement, check) = table::text("boom.erratum_T_av");
     if ex.is_empty() {
         claims.push(Claim::not_evaluated(
             id,
-            SOURCE,
+            table::source(id),
             statement,
             check,
             "no boom.solar case with the example's inputs",
@@ -154,7 +142,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     } else {
         claims.push(Claim {
             id,
-            source: SOURCE,
+            source: table::source(id),
             statement,
             check,
             status: Status::Info,

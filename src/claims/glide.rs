@@ -9,11 +9,11 @@
 //! A claim is evaluated over the α values at which every method in the
 //! group ran successfully.
 
+use super::table::{self, Text};
 use super::view::cases_of;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
 
-const SOURCE: &str = "Heating Note, Fig. 2 and text";
 const SOLVER: &str = "heating.glide";
 const FT: f64 = 0.3048;
 
@@ -75,7 +75,7 @@ fn points(results: &[MatrixResults]) -> Vec<Pt<'_>> {
 fn not_evaluated(id: &'static str, statement: &'static str, check: &'static str) -> Claim {
     Claim::not_evaluated(
         id,
-        SOURCE,
+        table::source(id),
         statement,
         check,
         "no heating.glide cases with several methods at one angle of attack",
@@ -108,13 +108,7 @@ fn deg_f(dk: f64) -> f64 {
 const TWO_HUMPS: &str = "T_w(V) is flat near its maximum with two humps that nearly tie at these angles; the argmax V_peak jumps between them, and the altitude with it. At a fixed speed (V_ref) the glide altitude rises with α, since C_L = 2 sin²α cos α does up to 54.7°.";
 
 /// "The altitude of peak heating increases with α", on the altitude `z`.
-fn altitude_claim(
-    pts: &[Pt],
-    id: &'static str,
-    check: &'static str,
-    z: impl Fn(&Pt) -> Option<f64>,
-) -> Claim {
-    let st = "The altitude of peak heating increases with increasing angle of attack.";
+fn altitude_claim(pts: &[Pt], (id, st, check): Text, z: impl Fn(&Pt) -> Option<f64>) -> Claim {
     type Key<'k> = (&'k str, &'k str, &'k str);
     let mut series: Vec<(Key, Vec<(f64, f64)>)> = Vec::new();
     for p in pts {
@@ -163,7 +157,7 @@ fn altitude_claim(
     }
     let claim = Claim {
         id,
-        source: SOURCE,
+        source: table::source(id),
         statement: st,
         check,
         status: Status::passed_if(ok),
@@ -184,11 +178,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
 
     // 1. Spalding-Chi nearly lowest.
     {
-        let (id, st, ck) = (
-            "heating.spalding_chi_nearly_lowest",
-            "Spalding and Chi's correlation gives nearly the lowest peak temperature estimates.",
-            "at every angle of attack with ≥ 3 methods, spalding_chi's T_peak is the lowest or second lowest",
-        );
+        let (id, st, ck) = table::text("heating.spalding_chi_nearly_lowest");
         let with_sc: Vec<_> = groups
             .iter()
             .filter(|g| g.iter().any(|p| p.method == "spalding_chi"))
@@ -213,7 +203,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             }
             claims.push(Claim {
                 id,
-                source: SOURCE,
+                source: table::source(id),
                 statement: st,
                 check: ck,
                 status: Status::passed_if(bad.is_empty()),
@@ -231,11 +221,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
 
     // 2. Spread > 200 °F somewhere.
     {
-        let (id, st, ck) = (
-            "heating.spread_exceeds_200F",
-            "The difference between the lowest and highest predictions can be greater than 200 °F.",
-            "max over α of (highest − lowest T_peak) > 200 °F (temperatures are converged to < 0.01 °F)",
-        );
+        let (id, st, ck) = table::text("heating.spread_exceeds_200F");
         if groups.is_empty() {
             claims.push(not_evaluated(id, st, ck));
         } else {
@@ -252,7 +238,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             let above = spreads.iter().filter(|s| s.1 > 200.0).count();
             claims.push(Claim {
                 id,
-                source: SOURCE,
+                source: table::source(id),
                 statement: st,
                 check: ck,
                 status: Status::passed_if(max.1 > 200.0),
@@ -267,11 +253,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
 
     // 3. V at peak about 17,500 ft/s, read from the flat peak's band.
     {
-        let (id, st, ck) = (
-            "heating.v_peak_near_17500fps",
-            "The flight velocity for peak heating in fully turbulent flow is essentially constant at about 17,500 fps.",
-            "every heating.glide case in equilibrium air (the Note's gas; perfect-gas rows are a model comparison) has a band of speeds within band_dT (default 10 °F) of its peak temperature, [V_band_lo, V_band_hi], that overlaps 17,500 ft/s ± 10 % (15,750–19,250 ft/s); the argmax V_peak alone wanders where two humps of T_w(V) nearly tie",
-        );
+        let (id, st, ck) = table::text("heating.v_peak_near_17500fps");
         let perfect = pts.iter().filter(|p| p.gas != "equilibrium").count();
         let pts: Vec<&Pt> = pts.iter().filter(|p| p.gas == "equilibrium").collect();
         if pts.is_empty() {
@@ -296,7 +278,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             let dt_max = pts.iter().filter_map(|p| p.dt_ref).fold(f64::NAN, f64::max);
             claims.push(Claim {
                 id,
-                source: SOURCE,
+                source: table::source(id),
                 statement: st,
                 check: ck,
                 status: Status::passed_if(misses.is_empty()),
@@ -326,25 +308,19 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     // at V_ref.
     claims.push(altitude_claim(
         &pts,
-        "heating.altitude_increases_with_alpha",
-        "per matrix, method and gas, altitude_peak (at the argmax V_peak): pass if it rises at ≥ 90 % of consecutive α steps and from the lowest to the highest α; differs if it rises overall but falls over a sub-range (listed); fail if it does not rise overall",
+        table::text("heating.altitude_increases_with_alpha"),
         |p| Some(p.z_peak),
     ));
     claims.push(altitude_claim(
         &pts,
-        "heating.altitude_increases_with_alpha_at_V_ref",
-        "the same test on altitude_at_V_ref (the glide altitude at the reference speed, default 17,500 ft/s, where the Note places peak heating)",
+        table::text("heating.altitude_increases_with_alpha_at_V_ref"),
         |p| p.z_ref,
     ));
 
     // 5. 3-D correction < 13 % at 50 deg: an input of the model, so shown
     // for information (no check that cannot fail).
     {
-        let (id, st, ck) = (
-            "heating.corr3d_below_13pct_at_50",
-            "The 3-D correction increases nearly linearly with angle of attack and amounts to an increase in heating of less than 13 % at 50°.",
-            "information only: the correction is an input (corr3d_at_50 · α/50°, default 0.13, the Note's bound), not a prediction; the detail shows the value applied at 50°",
-        );
+        let (id, st, ck) = table::text("heating.corr3d_below_13pct_at_50");
         let at50: Vec<&Pt> = pts
             .iter()
             .filter(|p| (p.alpha_deg - 50.0).abs() < 1e-9)
@@ -355,7 +331,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             let max = at50.iter().map(|p| p.corr3d).fold(f64::MIN, f64::max);
             claims.push(Claim {
                 id,
-                source: SOURCE,
+                source: table::source(id),
                 statement: st,
                 check: ck,
                 status: Status::Info,

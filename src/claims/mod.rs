@@ -6,6 +6,7 @@
 pub mod boom;
 pub mod glide;
 pub mod parachute;
+pub mod table;
 pub mod two_body;
 pub mod view;
 
@@ -89,12 +90,16 @@ impl Claim {
     }
 }
 
-/// Every claim, evaluated over the run's results.
+/// Every claim of [`table::TABLE`], evaluated over the run's results, in
+/// table order (each family's evaluator runs once, for all its rows).
 pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
-    let mut claims = parachute::evaluate(results);
-    claims.extend(boom::evaluate(results));
-    claims.extend(two_body::evaluate(results));
-    claims.extend(glide::evaluate(results));
+    let mut claims: Vec<Claim> = Vec::new();
+    for row in table::TABLE {
+        // A family's evaluator produces all its rows at once.
+        if !claims.iter().any(|c| c.id == row.id) {
+            claims.extend((row.evaluator)(results));
+        }
+    }
     claims
 }
 
@@ -107,37 +112,13 @@ pub struct Subject {
     pub outputs: &'static [&'static str],
 }
 
-/// The subject of every claim, by id (see each family's `evaluate` for the
-/// check itself); `None` for an id not listed here.
+/// The subject of claim `id` (its row's solver and outputs); `None` for an
+/// id without a row.
 pub fn subject(id: &str) -> Option<Subject> {
-    const LINEAR: &str = "parachute.linear";
-    const TWO_BODY: &str = "parachute.two_body";
-    const BOOM: &str = "boom.solar";
-    const GLIDE: &str = "heating.glide";
-    let (solver, outputs): (&'static str, &'static [&'static str]) = match id {
-        "parachute.M_between_1_and_2" | "parachute.M_decreases_with_tf_T" => (LINEAR, &["M"]),
-        "parachute.M_approx_large_tf_T" => (LINEAR, &["M", "M_approx", "approx_err"]),
-        "parachute.t_max_n1" | "parachute.t_max_near_tf_plus_T_over_4" => {
-            (LINEAR, &["dt_T", "t_max_tf"])
-        }
-        "parachute.two_body.opening_load_amplified" => (TWO_BODY, &["E_history", "E_max"]),
-        "parachute.two_body.low_altitude_dies_out"
-        | "parachute.two_body.less_damping_at_altitude" => {
-            (TWO_BODY, &["E_history", "log_decrement"])
-        }
-        "parachute.two_body.noteworthy_above_80kft" => (TWO_BODY, &["log_decrement"]),
-        "boom.erratum_T_av" => (BOOM, &["T_av"]),
-        "boom.erratum_sigma_Tav4" | "boom.erratum_sigma_Tav3" => (BOOM, &["T_av"]),
-        "heating.spread_exceeds_200F" | "heating.spalding_chi_nearly_lowest" => {
-            (GLIDE, &["T_peak"])
-        }
-        "heating.v_peak_near_17500fps" => (GLIDE, &["V_peak"]),
-        "heating.altitude_increases_with_alpha" => (GLIDE, &["altitude_peak"]),
-        "heating.altitude_increases_with_alpha_at_V_ref" => (GLIDE, &["altitude_at_V_ref"]),
-        "heating.corr3d_below_13pct_at_50" => (GLIDE, &["corr3d"]),
-        _ => return None,
-    };
-    Some(Subject { solver, outputs })
+    table::TABLE.iter().find(|r| r.id == id).map(|r| Subject {
+        solver: r.solver,
+        outputs: r.outputs,
+    })
 }
 
 #[cfg(test)]
@@ -169,6 +150,23 @@ mod subject_tests {
             }
         }
         assert!(subject("no.such_claim").is_none());
+    }
+
+    /// Every row is evaluated, once, in table order, and nothing else is: a
+    /// claim an evaluator produces without a row (or a row no evaluator
+    /// produces) fails here.
+    #[test]
+    fn every_row_is_evaluated_in_table_order() {
+        let ids: Vec<&str> = super::evaluate(&[]).iter().map(|c| c.id).collect();
+        let rows: Vec<&str> = super::table::TABLE.iter().map(|r| r.id).collect();
+        assert_eq!(ids, rows);
+        for c in super::evaluate(&[]) {
+            let r = super::table::row(c.id);
+            assert_eq!(
+                (c.source, c.statement, c.check),
+                (r.source, r.statement, r.check)
+            );
+        }
     }
 }
 

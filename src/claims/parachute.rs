@@ -1,11 +1,10 @@
 //! Claims of "Effect of Suspension Line Elasticity on Parachute Loads" about
 //! the infinite-mass solution (Eq. 2, Table 1, Fig. 2).
 
+use super::table;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
 use crate::format::number::fmt_num;
-
-const SOURCE: &str = "Parachute Note, Analysis and Results (Fig. 2)";
 
 /// (matrix name, case index, tf_T, n, M, dt_T, approx_err) of every ok
 /// `parachute.linear` case.
@@ -57,7 +56,7 @@ fn points(results: &[MatrixResults]) -> Vec<Point<'_>> {
 fn not_evaluated(id: &'static str, statement: &'static str, check: &'static str) -> Claim {
     Claim::not_evaluated(
         id,
-        SOURCE,
+        table::source(id),
         statement,
         check,
         "no parachute.linear case in scope",
@@ -83,11 +82,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
 
     // 1. "M varies between 1 and 2".
     {
-        let (id, st, ck) = (
-            "parachute.M_between_1_and_2",
-            "M varies between 1 and 2.",
-            "1 ≤ M ≤ 2 for every parachute.linear case (no tolerance: M is computed to ~1e-12)",
-        );
+        let (id, st, ck) = table::text("parachute.M_between_1_and_2");
         if pts.is_empty() {
             claims.push(not_evaluated(id, st, ck));
         } else {
@@ -96,7 +91,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             let ok = lo.m >= 1.0 && hi.m <= 2.0;
             claims.push(Claim {
                 id,
-                source: SOURCE,
+                source: table::source(id),
                 statement: st,
                 check: ck,
                 status: Status::passed_if(ok),
@@ -117,11 +112,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
 
     // 2. "M ... is generally decreasing with increasing t_f/T".
     {
-        let (id, st, ck) = (
-            "parachute.M_decreases_with_tf_T",
-            "M is generally decreasing with increasing t_f/T.",
-            "per matrix and n with ≥ 10 cases: Kendall's τ between t_f/T and M ≤ −0.5 (a clear downward trend; n = 1 has bumps where sin(π t_f/T) = 0)",
-        );
+        let (id, st, ck) = table::text("parachute.M_decreases_with_tf_T");
         type Group<'a> = ((&'a str, u64), Vec<(f64, f64)>);
         let mut groups: Vec<Group> = Vec::new();
         // Indexed by key: a sampled matrix has as many distinct n as cases.
@@ -154,7 +145,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             }
             claims.push(Claim {
                 id,
-                source: SOURCE,
+                source: table::source(id),
                 statement: st,
                 check: ck,
                 status: Status::passed_if(worst >= 0.5),
@@ -166,11 +157,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
 
     // 3. "M occurs shortly after full inflation (at approximately t_f + T/4)".
     {
-        let (id, st, ck) = (
-            "parachute.t_max_near_tf_plus_T_over_4",
-            "M occurs shortly after full inflation (at approximately t_f + T/4).",
-            "for t_f/T > 2 and n > 1: |(t_max − t_f)/T − 1/4| ≤ 0.05 (i.e. within T/20)",
-        );
+        let (id, st, ck) = table::text("parachute.t_max_near_tf_plus_T_over_4");
         let scope: Vec<&Point> = pts.iter().filter(|p| p.tf_t > 2.0 && p.n > 1.0).collect();
         if scope.is_empty() {
             claims.push(not_evaluated(id, st, ck));
@@ -182,7 +169,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             let dev = (w.dt_t - 0.25).abs();
             claims.push(Claim {
                 id,
-                source: SOURCE,
+                source: table::source(id),
                 statement: st,
                 check: ck,
                 status: Status::passed_if(dev <= 0.05),
@@ -200,15 +187,11 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         }
         // The Note states it for every case of Table 1; for n = 1 it does not hold.
         let n1: Vec<&Point> = pts.iter().filter(|p| p.tf_t > 2.0 && p.n == 1.0).collect();
-        let (n1_id, n1_st, n1_ck) = (
-            "parachute.t_max_n1",
-            "(the same statement, for n = 1)",
-            "informational: for n = 1 the post-inflation response is (sin ω(t−t_f) − sin ωt)/(ω t_f), whose peak phase depends on t_f/T",
-        );
+        let (n1_id, n1_st, n1_ck) = table::text("parachute.t_max_n1");
         if n1.is_empty() {
             claims.push(Claim::not_evaluated(
                 n1_id,
-                SOURCE,
+                table::source(n1_id),
                 n1_st,
                 n1_ck,
                 "no parachute.linear case with n = 1 and t_f/T > 2",
@@ -221,7 +204,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 });
             claims.push(Claim {
                 id: n1_id,
-                source: SOURCE,
+                source: table::source(n1_id),
                 statement: n1_st,
                 check: n1_ck,
                 status: Status::Info,
@@ -238,11 +221,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
 
     // 4. "For t_f/T > 2 and n > 1, M varies approximately as 1 + nT/(2π t_f)".
     {
-        let (id, st, ck) = (
-            "parachute.M_approx_large_tf_T",
-            "For t_f/T > 2 and n > 1, M varies approximately as 1 + nT/(2π t_f).",
-            "for t_f/T > 2 and n > 1: |M_approx − M|/M ≤ 1 %",
-        );
+        let (id, st, ck) = table::text("parachute.M_approx_large_tf_T");
         let scope: Vec<&Point> = pts.iter().filter(|p| p.tf_t > 2.0 && p.n > 1.0).collect();
         if scope.is_empty() {
             claims.push(not_evaluated(id, st, ck));
@@ -253,7 +232,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 .unwrap();
             claims.push(Claim {
                 id,
-                source: SOURCE,
+                source: table::source(id),
                 statement: st,
                 check: ck,
                 status: Status::passed_if(w.approx_err.abs() <= 0.01),

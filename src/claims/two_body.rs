@@ -12,11 +12,10 @@
 //! computed history). A light payload is a finite-mass case the Note's
 //! statements do not address.
 
+use super::table::{self, Text};
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
 use crate::format::number::fmt_num;
-
-const SOURCE: &str = "Parachute Note, Analysis and Results (Eq. 4, Fig. 3)";
 
 /// Amplitude ratio that counts as "died out": 5 % of the first cycle.
 const DIED_OUT: f64 = 0.05;
@@ -158,10 +157,10 @@ fn summarise(mut parts: Vec<(bool, String)>, groups: usize) -> String {
     s
 }
 
-fn claim(id: &'static str, statement: &'static str, check: &'static str) -> Claim {
+fn claim((id, statement, check): Text) -> Claim {
     Claim::not_evaluated(
         id,
-        SOURCE,
+        table::source(id),
         statement,
         check,
         "no Fig. 3 group (same parachute.two_body system and q_s at ≥ 2 densities, nearly infinite mass: m2 ≥ 50 m1, V_end ≥ 0.9 V_s)",
@@ -173,11 +172,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     let mut claims = Vec::new();
 
     // 1. "Note for both cases that the opening load is amplified".
-    let mut c = claim(
-        "parachute.two_body.opening_load_amplified",
-        "Note for both cases that the opening load is amplified, as predicted by the earlier analysis.",
-        "every case of every Fig. 3 group: E_max > 1 (peak line force above the steady load q_s CdS_o)",
-    );
+    let mut c = claim(table::text("parachute.two_body.opening_load_amplified"));
     if !gs.is_empty() {
         let mut worst: Option<(f64, String)> = None;
         let mut n = 0;
@@ -200,11 +195,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     claims.push(c);
 
     // 2. "the higher altitude case has less damping than the lower".
-    let mut c = claim(
-        "parachute.two_body.less_damping_at_altitude",
-        "The load oscillation following full inflation for the higher altitude case has less damping than the lower altitude case.",
-        "per Fig. 3 group, ordered by falling density: the measured logarithmic decrement strictly decreases (every case must have one)",
-    );
+    let mut c = claim(table::text("parachute.two_body.less_damping_at_altitude"));
     if !gs.is_empty() {
         let mut ok = true;
         let mut parts = Vec::new();
@@ -234,11 +225,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     claims.push(c);
 
     // 3. Low altitude: high damping, the oscillation dies out within a few cycles.
-    let mut c = claim(
-        "parachute.two_body.low_altitude_dies_out",
-        "For parachute tests at lower altitudes, the elastic system will have high damping, and load oscillation due to suspension line elasticity would not be expected.",
-        "cases of Fig. 3 groups at or below 10,000 ft: amplitude below 5 % of the first cycle within 3 cycles, i.e. measured decrement ≥ ln(20)/3 ≈ 1.0 per period",
-    );
+    let mut c = claim(table::text("parachute.two_body.low_altitude_dies_out"));
     let low: Vec<(&Group, &Point)> = gs
         .iter()
         .flat_map(|g| g.points.iter().map(move |p| (g, p)))
@@ -277,13 +264,9 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         .flat_map(|g| g.points.iter().map(move |p| (g, p)))
         .filter(|(_, p)| p.altitude.is_some_and(|a| a >= ALT_80KFT_M - 1e-6))
         .collect();
-    let (hi_id, hi_st, hi_ck) = (
-        "parachute.two_body.noteworthy_above_80kft",
-        "This altitude or density effect can be noteworthy above about 80,000 ft.",
-        "informational: how slowly the oscillation decays at and above 80,000 ft (cycles to halve its amplitude, ln 2/decrement); 'noteworthy' has no threshold in the Note",
-    );
+    let (hi_id, hi_st, hi_ck) = table::text("parachute.two_body.noteworthy_above_80kft");
     if high.is_empty() {
-        let mut c = claim(hi_id, hi_st, hi_ck);
+        let mut c = claim((hi_id, hi_st, hi_ck));
         if !gs.is_empty() {
             c.detail = "no case of a Fig. 3 group at or above 80,000 ft".into();
         }
@@ -308,7 +291,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         };
         claims.push(Claim {
             id: hi_id,
-            source: SOURCE,
+            source: table::source(hi_id),
             statement: hi_st,
             check: hi_ck,
             status: Status::Info,
