@@ -21,9 +21,9 @@ fn default_of(p: &ParamSpec) -> String {
         Presence::Optional => "optional".into(),
         Presence::Default(v) => match (v, p.kind) {
             (Value::Number(x), ParamKind::Number(d)) => crate::units::conversion(d.default_unit, d)
-                .map(|c| crate::matrix::fmt_num(c.from_si(x)))
+                .map(|c| crate::format::number::fmt_num(c.from_si(x)))
                 .unwrap_or_default(),
-            (Value::Number(x), _) => crate::matrix::fmt_num(x),
+            (Value::Number(x), _) => crate::format::number::fmt_num(x),
             (Value::Integer(i), _) => i.to_string(),
             (Value::Bool(b), _) => b.to_string(),
             (Value::Choice(k), ParamKind::Choice(names)) => {
@@ -57,6 +57,10 @@ pub fn markdown(s: &dyn Solver) -> String {
             p.doc
         );
     }
+    if !s.groups().is_empty() {
+        let rules: Vec<String> = s.groups().iter().map(|g| g.describe()).collect();
+        let _ = writeln!(out, "\nGive {}.", rules.join("; "));
+    }
     out.push_str("\n| output | unit | meaning |\n|---|---|---|\n");
     for o in s.outputs() {
         let _ = writeln!(out, "| `{}` | {} | {} |", o.name, o.unit, o.doc);
@@ -66,7 +70,7 @@ pub fn markdown(s: &dyn Solver) -> String {
 
 /// The README's generated section: every solver.
 pub fn markdown_all() -> String {
-    crate::solver::registry()
+    crate::solvers::registry()
         .iter()
         .map(|s| markdown(*s))
         .collect::<Vec<_>>()
@@ -109,6 +113,12 @@ pub fn text(s: &dyn Solver) -> String {
             p.doc
         );
     }
+    if !s.groups().is_empty() {
+        out.push_str("\nGive:\n");
+        for g in s.groups() {
+            let _ = writeln!(out, "  {}", g.describe().replace('`', ""));
+        }
+    }
     out.push_str("\nOutputs:\n");
     let w = s.outputs().iter().map(|o| o.name.len()).max().unwrap_or(0);
     for o in s.outputs() {
@@ -119,7 +129,7 @@ pub fn text(s: &dyn Solver) -> String {
 
 /// One line per solver.
 pub fn list() -> String {
-    let reg = crate::solver::registry();
+    let reg = crate::solvers::registry();
     let w = reg.iter().map(|s| s.name().len()).max().unwrap_or(0);
     let mut out = String::new();
     for s in reg {

@@ -8,14 +8,12 @@
 //! `boom.solar` case with the corrected equations and those inputs, with
 //! either σ option.
 
+use super::table::{self, Text};
+use super::view::cases_of;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
-use crate::matrix::fmt_num;
-use crate::solver::Value;
+use crate::format::number::fmt_num;
 use crate::units::{conversion, dims};
-
-const SOURCE: &str =
-    "Erratum, \"Solar Deflection of Thin-Walled Cylindrical, Extendible Structures\"";
 
 /// Relative tolerance for recognising the example's inputs (S, α_s/ε_o).
 const INPUT_MATCH: f64 = 1e-9;
@@ -37,63 +35,42 @@ fn examples(results: &[MatrixResults]) -> Vec<Example<'_>> {
     let rankine = conversion("degR", &dims::TEMPERATURE).expect("known unit");
     let s_example = flux.to_si(440.0);
     let mut out = Vec::new();
-    for r in results {
-        for (i, case) in r.matrix.cases.iter().enumerate() {
-            let solver = r.matrix.solvers[case.solver];
-            if solver.name() != "boom.solar" {
-                continue;
-            }
-            let Ok(o) = &r.outcomes[i] else { continue };
-            let p = |name: &str| {
-                let k = solver.params().iter().position(|p| p.name == name)?;
-                case.values[k]
-            };
-            let num = |name: &str| match p(name) {
-                Some(Value::Number(v)) => Some(v),
-                _ => None,
-            };
-            let choice = |name: &str, names: &'static [&'static str]| match p(name) {
-                Some(Value::Choice(k)) => names.get(k).copied(),
-                _ => None,
-            };
-            let eq = choice("equations", crate::solvers::boom::solar::EQUATION_CHOICES);
-            let sigma = choice("sigma", crate::solvers::boom::solar::SIGMA_CHOICES);
-            let (Some(s), Some(a), Some(e), Some("corrected"), Some(sigma)) =
-                (num("S"), num("alpha_s"), num("eps_o"), eq, sigma)
-            else {
-                continue;
-            };
-            if ((s - s_example) / s_example).abs() > INPUT_MATCH
-                || ((a / e) / (5.0 / 3.0) - 1.0).abs() > INPUT_MATCH
-            {
-                continue;
-            }
-            let outv = |name: &str| {
-                let k = solver.outputs().iter().position(|x| x.name == name)?;
-                o.values.get(k).copied().flatten()
-            };
-            let (Some(s4), Some(s3), Some(t)) =
-                (outv("sigma_Tav4"), outv("sigma_Tav3"), outv("T_av"))
-            else {
-                continue;
-            };
-            out.push(Example {
-                matrix: &r.matrix.name,
-                case: &case.id,
-                sigma,
-                s4: flux.from_si(s4),
-                s3: htc.from_si(s3),
-                t_r: rankine.from_si(t),
-            });
+    for c in cases_of(results, "boom.solar") {
+        let (Some(s), Some(a), Some(e), Some("corrected"), Some(sigma)) = (
+            c.number("S"),
+            c.number("alpha_s"),
+            c.number("eps_o"),
+            c.choice("equations"),
+            c.choice("sigma"),
+        ) else {
+            continue;
+        };
+        if ((s - s_example) / s_example).abs() > INPUT_MATCH
+            || ((a / e) / (5.0 / 3.0) - 1.0).abs() > INPUT_MATCH
+        {
+            continue;
         }
+        let (Some(s4), Some(s3), Some(t)) = (
+            c.output("sigma_Tav4"),
+            c.output("sigma_Tav3"),
+            c.output("T_av"),
+        ) else {
+            continue;
+        };
+        out.push(Example {
+            matrix: c.matrix,
+            case: c.id,
+            sigma,
+            s4: flux.from_si(s4),
+            s3: htc.from_si(s3),
+            t_r: rankine.from_si(t),
+        });
     }
     out
 }
 
 fn claim(
-    id: &'static str,
-    statement: &'static str,
-    check: &'static str,
+    (id, statement, check): Text,
     ex: &[Example<'_>],
     value: impl Fn(&Example<'_>) -> f64,
     target: f64,
@@ -102,7 +79,7 @@ fn claim(
     if ex.is_empty() {
         return Claim::not_evaluated(
             id,
-            SOURCE,
+            table::source(id),
             statement,
             check,
             "no boom.solar case with the example's inputs (S = 440 Btu/(hr ft^2), alpha_s/eps_o = 5/3, corrected equations)",
@@ -124,7 +101,7 @@ fn claim(
         .join("; ");
     Claim {
         id,
-        source: SOURCE,
+        source: table::source(id),
         statement,
         check,
         status: Status::passed_if(ok),
@@ -137,18 +114,14 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     let ex = examples(results);
     let mut claims = vec![
         claim(
-            "boom.erratum_sigma_Tav4",
-            "σT_av⁴ = 233.43 (Btu/(hr ft²)) in the corrected example.",
-            "|σT_av⁴ − 233.43| ≤ 0.005 Btu/(hr ft²) (the printed value's last digit) for each σ option",
+            table::text("boom.erratum_sigma_Tav4"),
             &ex,
             |x| x.s4,
             233.43,
             0.005,
         ),
         claim(
-            "boom.erratum_sigma_Tav3",
-            "σT_av³ = 0.384 (Btu/(hr ft² °R)) in the corrected example.",
-            "|σT_av³ − 0.384| ≤ 0.0005 Btu/(hr ft² °R) (the printed value's last digit) for each σ option",
+            table::text("boom.erratum_sigma_Tav3"),
             &ex,
             |x| x.s3,
             0.384,
@@ -157,15 +130,11 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     ];
     // For information: which σ gives which T_av (the example does not print
     // T_av; the project notes quote ≈ 607.5 °R).
-    let (id, statement, check) = (
-        "boom.erratum_T_av",
-        "T_av of the example (not printed in the erratum; ≈ 607.5 °R in the project notes).",
-        "reported for information: T_av in °R per σ option",
-    );
+    let (id, statement, check) = table::text("boom.erratum_T_av");
     if ex.is_empty() {
         claims.push(Claim::not_evaluated(
             id,
-            SOURCE,
+            table::source(id),
             statement,
             check,
             "no boom.solar case with the example's inputs",
@@ -173,7 +142,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     } else {
         claims.push(Claim {
             id,
-            source: SOURCE,
+            source: table::source(id),
             statement,
             check,
             status: Status::Info,

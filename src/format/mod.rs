@@ -6,8 +6,10 @@
 //! only change in one place.
 
 pub mod manifest;
+pub mod number;
 pub mod results;
 pub mod shard;
+pub mod templates;
 
 use serde::Deserialize;
 use std::path::{Path, PathBuf};

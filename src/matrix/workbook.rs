@@ -563,10 +563,10 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
                 return Err(e);
             }
         };
-        let folder = crate::run::report_name(&m.name).to_ascii_lowercase();
+        let folder = crate::format::folder_name(&m.name).to_ascii_lowercase();
         if let Some(first) = matrices
             .iter()
-            .find(|o| crate::run::report_name(&o.name).to_ascii_lowercase() == folder)
+            .find(|o| crate::format::folder_name(&o.name).to_ascii_lowercase() == folder)
         {
             return Err(FileError::new(
                 path,
@@ -574,7 +574,7 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
                     "sheets {} and {} would write the same report folder `{}`",
                     quote(first.origin.sheet.as_deref().unwrap_or("")),
                     quote(&sheet),
-                    crate::run::report_name(&m.name)
+                    crate::format::folder_name(&m.name)
                 ),
             )
             .in_sheet(&sheet)
@@ -802,7 +802,13 @@ fn read_sheet<'c>(
         columns,
     };
     let columns = &grid.columns;
-    let mut parser = Parser::new(path, Source::Sheet(&grid), Default::default(), input.limits);
+    let mut parser = Parser::new(
+        path,
+        Source::Sheet(&grid),
+        Default::default(),
+        input.limits,
+        crate::solvers::REGISTRY,
+    );
     let quoted = |e: FileError| quote_cell(e, &kept, None, columns);
     for (row, rest) in &directives {
         parser.directive(rest, *row, 1).map_err(quoted)?;

@@ -7,6 +7,8 @@ use super::page_number;
 use super::table::{self, Cell, Role, RowMaker};
 use crate::batch::MatrixResults;
 use crate::claims::{self, Claim, Status};
+pub use crate::format::number::fmt_sig;
+use crate::format::templates;
 use crate::matrix::directives::ChartSpec;
 use crate::run::{Run, display_path};
 use minijinja::{Environment, Value, context};
@@ -14,46 +16,6 @@ use std::path::Path;
 
 /// Failed cases listed on a matrix page.
 pub const MAX_ERROR_ROWS: usize = 200;
-
-const BUILTIN: &[(&str, &str)] = &[
-    ("style.css", include_str!("../../templates/style.css")),
-    ("base.html", include_str!("../../templates/base.html")),
-    ("index.html", include_str!("../../templates/index.html")),
-    ("matrix.html", include_str!("../../templates/matrix.html")),
-    ("diff.html", include_str!("../../templates/diff.html")),
-    (
-        "includes/parachute-table1.html",
-        include_str!("../../templates/includes/parachute-table1.html"),
-    ),
-    (
-        "includes/parachute-fig2.html",
-        include_str!("../../templates/includes/parachute-fig2.html"),
-    ),
-    (
-        "includes/boom-erratum.html",
-        include_str!("../../templates/includes/boom-erratum.html"),
-    ),
-    (
-        "includes/heating-methods.html",
-        include_str!("../../templates/includes/heating-methods.html"),
-    ),
-    (
-        "includes/heating-data-ranges.html",
-        include_str!("../../templates/includes/heating-data-ranges.html"),
-    ),
-    (
-        "includes/parachute-fig3.html",
-        include_str!("../../templates/includes/parachute-fig3.html"),
-    ),
-    (
-        "includes/heating-fig2.html",
-        include_str!("../../templates/includes/heating-fig2.html"),
-    ),
-    (
-        "includes/dispersion.html",
-        include_str!("../../templates/includes/dispersion.html"),
-    ),
-];
 
 /// The template environment: built-ins, each replaced by `DIR/NAME` when a
 /// template folder is given and holds that file.
@@ -68,7 +30,12 @@ pub fn environment(dir: Option<&Path>) -> Result<Environment<'static>, String> {
         }
         _ => minijinja::escape_formatter(out, state, value),
     });
-    for (name, src) in BUILTIN {
+    let includes = templates::INCLUDES
+        .iter()
+        .map(|(name, src)| (format!("includes/{name}.html"), *src));
+    let pages = templates::PAGES.iter().map(|(n, s)| (n.to_string(), *s));
+    for (name, src) in pages.chain(includes) {
+        let name = name.as_str();
         let text = match dir.map(|d| d.join(name)).filter(|p| p.is_file()) {
             Some(p) => std::fs::read_to_string(&p)
                 .map_err(|e| format!("cannot read template {}: {e}", p.display()))?,
@@ -85,36 +52,6 @@ pub fn stylesheet(env: &Environment<'_>) -> Result<String, String> {
     env.get_template("style.css")
         .map(|t| t.source().to_string())
         .map_err(|e| format!("style.css: {e}"))
-}
-
-/// Six significant digits for reading; the CSV keeps every digit.
-pub fn fmt_sig(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-4..1e6).contains(&a) {
-        let digits = 5 - a.log10().floor() as i32;
-        let s = format!("{v:.*}", digits.max(0) as usize);
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        let s = format!("{v:.5e}");
-        match s.split_once('e') {
-            Some((m, e)) => {
-                let m = if m.contains('.') {
-                    m.trim_end_matches('0').trim_end_matches('.')
-                } else {
-                    m
-                };
-                format!("{m}e{e}")
-            }
-            None => s,
-        }
-    }
 }
 
 /// One cell as the page shows it (`scale`: the column's largest magnitude,

@@ -1,22 +1,34 @@
-//! The solvers. Each family lives in its own folder; `ALL` is the registry.
+//! The solvers, and their registry. Each family lives in its own folder;
+//! [`REGISTRY`] lists every solver casebook knows, and the matrix parser,
+//! `casebook solvers` and the README reference read it.
 
 pub mod atmosphere;
 pub mod boom;
-pub mod gas_solver;
+pub mod gas;
 pub mod heating;
 pub mod parachute;
 pub mod shock;
 
-use crate::solver::Solver;
+use crate::solver::{Registry, Solver};
 
-/// Every registered solver, in listing order.
-pub static ALL: &[&dyn Solver] = &[
+/// Every registered solver, in the order `casebook solvers` lists them.
+pub static REGISTRY: &Registry = &[
     &parachute::linear::LinearSolver,
     &parachute::two_body::TwoBodySolver,
-    &atmosphere::Us1976Solver,
+    &atmosphere::us1976::Us1976Solver,
     &boom::solar::SolarSolver,
     &heating::flat_plate::FlatPlateSolver,
     &heating::glide::GlideSolver,
-    &gas_solver::EquilibriumAirSolver,
-    &shock::ObliqueShockSolver,
+    &gas::equilibrium_air::EquilibriumAirSolver,
+    &shock::oblique::ObliqueShockSolver,
 ];
+
+/// Every solver, in the order `casebook solvers` lists them.
+pub fn registry() -> &'static Registry {
+    REGISTRY
+}
+
+/// Look a solver up by its registry name.
+pub fn find(name: &str) -> Option<&'static dyn Solver> {
+    REGISTRY.iter().copied().find(|s| s.name() == name)
+}

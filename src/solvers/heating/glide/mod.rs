@@ -1,7 +1,7 @@
 //! `heating.glide` — the heating Note's Fig. 2 case: peak centreline
 //! radiation-equilibrium temperature of a flat delta wing on an equilibrium
 //! glide, at peak fully turbulent heating, by one method. The physics is in
-//! [`super::glide_model`]; this file maps matrix columns to it.
+//! [`model`]; this file maps matrix columns to it.
 //!
 //! Verification (tests in `glide/tests.rs`): the peak is a maximum of the
 //! returned T_w(V) curve and of a dense independent scan; T_w decreases along
@@ -9,10 +9,9 @@
 //! the peak reproduces `heating.flat_plate` run with the same edge state
 //! (two code paths); the glide and shock pieces have their own tests.
 
-use super::analogy::ANALOGY_NAMES;
-use super::glide_model::{GasKind, GlideCase};
-use super::incompressible::LAW_NAMES;
-use super::methods::METHOD_NAMES;
+pub mod model;
+
+use super::spec;
 use crate::physics::equilibrium_air::EquilibriumAir;
 use crate::physics::gas::{GasModel, PerfectGas};
 use crate::physics::glide::newtonian_cl;
@@ -20,13 +19,12 @@ use crate::solver::{
     Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Series,
     Solver, Value,
 };
+use crate::solvers::gas::Gas;
 use crate::units::dims;
+use model::{GasKind, GlideCase};
 
 /// The `heating.glide` solver.
 pub struct GlideSolver;
-
-/// Gas choices of `heating.glide`.
-pub const GLIDE_GAS_NAMES: &[&str] = &["equilibrium", "perfect"];
 
 /// 50 lbf/ft² in Pa (50 × 0.45359237 × 9.80665 / 0.3048²; a test checks it
 /// against `units`).
@@ -44,13 +42,7 @@ pub const DEFAULT_BAND_DT: f64 = 50.0 / 9.0;
 pub const SCAN_POINTS: usize = 15;
 
 static PARAMS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "method",
-        kind: ParamKind::Choice(METHOD_NAMES),
-        presence: Presence::Required,
-        range: Range::ANY,
-        doc: "Turbulent heating method (as heating.flat_plate).",
-    },
+    spec::METHOD,
     ParamSpec {
         name: "alpha",
         kind: ParamKind::Number(&dims::ANGLE),
@@ -86,14 +78,9 @@ static PARAMS: &[ParamSpec] = &[
         doc: "Leading-edge sweep (the Note: 80 deg). Recorded only: the centreline model is 2-D (plane shock) and the 3-D effect is the corr3d_at_50 correction.",
     },
     ParamSpec {
-        name: "emissivity",
-        kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Default(Value::Number(0.85)),
-        range: Range {
-            min: Bound::Exclusive(0.0),
-            max: Bound::Inclusive(1.0),
-        },
         doc: "Surface emissivity of the radiation-equilibrium wall.",
+        ..spec::EMISSIVITY
     },
     ParamSpec {
         name: "Re_onset",
@@ -115,27 +102,12 @@ static PARAMS: &[ParamSpec] = &[
         },
         doc: "Reynolds number from which the flow is fully turbulent (must exceed Re_onset).",
     },
-    ParamSpec {
-        name: "analogy",
-        kind: ParamKind::Choice(ANALOGY_NAMES),
-        presence: Presence::Default(Value::Choice(1)),
-        range: Range::ANY,
-        doc: "Reynolds-analogy factor (as heating.flat_plate; default colburn).",
-    },
-    ParamSpec {
-        name: "incomp_law",
-        kind: ParamKind::Choice(LAW_NAMES),
-        presence: Presence::Optional,
-        range: Range::ANY,
-        doc: "Incompressible c_f law; empty: the method's own (as heating.flat_plate).",
-    },
-    ParamSpec {
-        name: "gas",
-        kind: ParamKind::Choice(GLIDE_GAS_NAMES),
-        presence: Presence::Default(Value::Choice(0)),
-        range: Range::ANY,
-        doc: "equilibrium (5-species equilibrium air for the shock and the boundary layer) or perfect (gamma 1.4; the shock detaches near 45 deg).",
-    },
+    spec::ANALOGY,
+    spec::INCOMP_LAW,
+    Gas::param(
+        Gas::Equilibrium,
+        "equilibrium (5-species equilibrium air for the shock and the boundary layer) or perfect (gamma 1.4; the shock detaches near 45 deg).",
+    ),
     ParamSpec {
         name: "corr3d_at_50",
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
@@ -186,124 +158,122 @@ static PARAMS: &[ParamSpec] = &[
     },
 ];
 
-static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "T_peak",
-        unit: "K",
-        doc: "Peak centreline radiation-equilibrium temperature over the fully turbulent part and the trajectory.",
-    },
-    OutputSpec {
-        name: "V_peak",
-        unit: "m/s",
-        doc: "Flight speed at the peak.",
-    },
-    OutputSpec {
-        name: "altitude_peak",
-        unit: "m",
-        doc: "Geometric altitude at the peak (US 1976 atmosphere).",
-    },
-    OutputSpec {
-        name: "x_peak",
-        unit: "m",
-        doc: "Distance from the apex of the peak: the start of fully turbulent flow (Re_x = Re_turb).",
-    },
-    OutputSpec {
-        name: "q_peak",
-        unit: "W/m^2",
-        doc: "Convective heating at the peak, including the 3-D correction (= eps sigma T_peak^4).",
-    },
-    OutputSpec {
-        name: "p_e",
-        unit: "Pa",
-        doc: "Edge pressure behind the plane shock at the peak.",
-    },
-    OutputSpec {
-        name: "T_e",
-        unit: "K",
-        doc: "Edge temperature at the peak.",
-    },
-    OutputSpec {
-        name: "h_e",
-        unit: "J/kg",
-        doc: "Edge enthalpy at the peak (zero: N2, O2 ground states at 0 K).",
-    },
-    OutputSpec {
-        name: "u_e",
-        unit: "m/s",
-        doc: "Edge velocity at the peak.",
-    },
-    OutputSpec {
-        name: "M_e",
-        unit: "-",
-        doc: "Edge Mach number u_e/a_e (equilibrium sound speed) at the peak.",
-    },
-    OutputSpec {
-        name: "rho_e",
-        unit: "kg/m^3",
-        doc: "Edge density at the peak.",
-    },
-    OutputSpec {
-        name: "beta",
-        unit: "deg",
-        doc: "Shock angle at the peak.",
-    },
-    OutputSpec {
-        name: "T_aw",
-        unit: "K",
-        doc: "Adiabatic-wall temperature at the peak (r = Pr_e^(1/3)).",
-    },
-    OutputSpec {
-        name: "corr3d",
-        unit: "-",
-        doc: "3-D correction applied, corr3d_at_50 alpha/50deg.",
-    },
-    OutputSpec {
-        name: "CL",
-        unit: "-",
-        doc: "Newtonian lift coefficient 2 sin^2(alpha) cos(alpha).",
-    },
-    OutputSpec {
-        name: "cf",
-        unit: "-",
-        doc: "Skin friction at the peak.",
-    },
-    OutputSpec {
-        name: "St",
-        unit: "-",
-        doc: "Stanton number (2-D, edge based) at the peak.",
-    },
-    // The flat peak (glide_model, "Flat peak").
-    OutputSpec {
-        name: "T_at_V_ref",
-        unit: "K",
-        doc: "Centreline radiation-equilibrium temperature at V_ref (empty when the station is not fully turbulent there).",
-    },
-    OutputSpec {
-        name: "altitude_at_V_ref",
-        unit: "m",
-        doc: "Glide altitude at V_ref.",
-    },
-    OutputSpec {
-        name: "dT_peak_ref",
-        unit: "K",
-        doc: "T_peak - T_at_V_ref, a temperature difference (K interval; x 1.8 for degF).",
-    },
-    OutputSpec {
-        name: "V_band_lo",
-        unit: "m/s",
-        doc: "Lowest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
-    },
-    OutputSpec {
-        name: "V_band_hi",
-        unit: "m/s",
-        doc: "Highest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
-    },
-    OutputSpec {
-        name: "peak_limited",
-        unit: "-",
-        doc: "1 when the peak is pinned where the station first becomes fully turbulent (a speed 1 m/s beyond it has none), else 0.",
-    },
-];
+crate::outputs! {
+    /// The outputs of `heating.glide`, in results-column order.
+    struct Outputs in OUTPUTS {
+        T_peak: OutputSpec {
+            name: "T_peak",
+            unit: "K",
+            doc: "Peak centreline radiation-equilibrium temperature over the fully turbulent part and the trajectory.",
+        },
+        V_peak: OutputSpec {
+            name: "V_peak",
+            unit: "m/s",
+            doc: "Flight speed at the peak.",
+        },
+        altitude_peak: OutputSpec {
+            name: "altitude_peak",
+            unit: "m",
+            doc: "Geometric altitude at the peak (US 1976 atmosphere).",
+        },
+        x_peak: OutputSpec {
+            name: "x_peak",
+            unit: "m",
+            doc: "Distance from the apex of the peak: the start of fully turbulent flow (Re_x = Re_turb).",
+        },
+        q_peak: OutputSpec {
+            name: "q_peak",
+            unit: "W/m^2",
+            doc: "Convective heating at the peak, including the 3-D correction (= eps sigma T_peak^4).",
+        },
+        p_e: OutputSpec {
+            name: "p_e",
+            unit: "Pa",
+            doc: "Edge pressure behind the plane shock at the peak.",
+        },
+        T_e: OutputSpec {
+            name: "T_e",
+            unit: "K",
+            doc: "Edge temperature at the peak.",
+        },
+        h_e: OutputSpec {
+            name: "h_e",
+            unit: "J/kg",
+            doc: "Edge enthalpy at the peak (zero: N2, O2 ground states at 0 K).",
+        },
+        u_e: OutputSpec {
+            doc: "Edge velocity at the peak.",
+            ..spec::U_E
+        },
+        M_e: OutputSpec {
+            name: "M_e",
+            unit: "-",
+            doc: "Edge Mach number u_e/a_e (equilibrium sound speed) at the peak.",
+        },
+        rho_e: OutputSpec {
+            doc: "Edge density at the peak.",
+            ..spec::RHO_E
+        },
+        beta: OutputSpec {
+            name: "beta",
+            unit: "deg",
+            doc: "Shock angle at the peak.",
+        },
+        T_aw: OutputSpec {
+            doc: "Adiabatic-wall temperature at the peak (r = Pr_e^(1/3)).",
+            ..spec::T_AW
+        },
+        corr3d: OutputSpec {
+            name: "corr3d",
+            unit: "-",
+            doc: "3-D correction applied, corr3d_at_50 alpha/50deg.",
+        },
+        CL: OutputSpec {
+            name: "CL",
+            unit: "-",
+            doc: "Newtonian lift coefficient 2 sin^2(alpha) cos(alpha).",
+        },
+        cf: OutputSpec {
+            doc: "Skin friction at the peak.",
+            ..spec::CF
+        },
+        St: OutputSpec {
+            doc: "Stanton number (2-D, edge based) at the peak.",
+            ..spec::ST
+        },
+    // The flat peak (model.rs, "Flat peak").
+        T_at_V_ref: OutputSpec {
+            name: "T_at_V_ref",
+            unit: "K",
+            doc: "Centreline radiation-equilibrium temperature at V_ref (empty when the station is not fully turbulent there).",
+        },
+        altitude_at_V_ref: OutputSpec {
+            name: "altitude_at_V_ref",
+            unit: "m",
+            doc: "Glide altitude at V_ref.",
+        },
+        dT_peak_ref: OutputSpec {
+            name: "dT_peak_ref",
+            unit: "K",
+            doc: "T_peak - T_at_V_ref, a temperature difference (K interval; x 1.8 for degF).",
+        },
+        V_band_lo: OutputSpec {
+            name: "V_band_lo",
+            unit: "m/s",
+            doc: "Lowest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
+        },
+        V_band_hi: OutputSpec {
+            name: "V_band_hi",
+            unit: "m/s",
+            doc: "Highest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
+        },
+        peak_limited: OutputSpec {
+            name: "peak_limited",
+            unit: "-",
+            doc: "1 when the peak is pinned where the station first becomes fully turbulent (a speed 1 m/s beyond it has none), else 0.",
+        },
+    }
+}
 
 /// Series of T_w,max(V): one point per evaluated speed with turbulent flow.
 pub const SERIES: &[&str] = &["Tw_vs_V"];
@@ -346,11 +316,10 @@ impl Solver for GlideSolver {
         let corr3d = num("corr3d_at_50", 0.13)? * alpha / 50f64.to_radians();
         let eq = EquilibriumAir;
         let pg = PerfectGas::air();
-        let (gas, kind): (&dyn GasModel, GasKind) =
-            match inputs.choice("gas").unwrap_or("equilibrium") {
-                "perfect" => (&pg, GasKind::Perfect),
-                _ => (&eq, GasKind::Equilibrium),
-            };
+        let (gas, kind): (&dyn GasModel, GasKind) = match Gas::of(inputs, Gas::Equilibrium)? {
+            Gas::Perfect => (&pg, GasKind::Perfect),
+            Gas::Equilibrium => (&eq, GasKind::Equilibrium),
+        };
         let case = GlideCase {
             gas,
             kind,
@@ -388,32 +357,32 @@ impl Solver for GlideSolver {
         let at_ref = flat.at_ref.as_ref();
         let s = &peak.station;
         let t = s.point.wall.t;
-        let values = vec![
-            Some(t),
-            Some(s.v),
-            Some(s.glide.atm.z),
-            Some(s.x_ft),
-            Some(s.q),
-            Some(s.edge.p),
-            Some(s.edge.t),
-            Some(s.edge.h),
-            Some(s.u_e),
-            Some(s.u_e / s.edge.a),
-            Some(s.edge.rho),
-            Some(s.beta),
-            Some(s.t_aw),
-            Some(corr3d),
-            Some(newtonian_cl(alpha)),
-            Some(s.point.corr.cf),
-            Some(s.point.corr.st),
-            at_ref.map(|r| r.point.wall.t),
-            at_ref.map(|r| r.glide.atm.z),
-            at_ref.map(|r| t - r.point.wall.t),
-            Some(flat.band_lo),
-            Some(flat.band_hi),
-            Some(if flat.limited { 1.0 } else { 0.0 }),
-        ];
-        debug_assert_eq!(values.len(), OUTPUTS.len());
+        let values = Outputs {
+            T_peak: Some(t),
+            V_peak: Some(s.v),
+            altitude_peak: Some(s.glide.atm.z),
+            x_peak: Some(s.x_ft),
+            q_peak: Some(s.q),
+            p_e: Some(s.edge.p),
+            T_e: Some(s.edge.t),
+            h_e: Some(s.edge.h),
+            u_e: Some(s.u_e),
+            M_e: Some(s.u_e / s.edge.a),
+            rho_e: Some(s.edge.rho),
+            beta: Some(s.beta),
+            T_aw: Some(s.t_aw),
+            corr3d: Some(corr3d),
+            CL: Some(newtonian_cl(alpha)),
+            cf: Some(s.point.corr.cf),
+            St: Some(s.point.corr.st),
+            T_at_V_ref: at_ref.map(|r| r.point.wall.t),
+            altitude_at_V_ref: at_ref.map(|r| r.glide.atm.z),
+            dT_peak_ref: at_ref.map(|r| t - r.point.wall.t),
+            V_band_lo: Some(flat.band_lo),
+            V_band_hi: Some(flat.band_hi),
+            peak_limited: Some(if flat.limited { 1.0 } else { 0.0 }),
+        }
+        .values();
         if let Some(bad) = values.iter().flatten().find(|v| !v.is_finite()) {
             return Err(CaseError::new(format!(
                 "internal: a non-finite output ({bad}) — please report this case"

@@ -1,6 +1,6 @@
 //! `heating.flat_plate` — one turbulent flat-plate station by a named method
 //! (the heating Note's comparison of methods for fully turbulent flow). The
-//! physics lives in [`super::methods`] and [`super::flat_plate_model`]; this
+//! physics lives in [`super::methods`] and [`model`]; this
 //! file maps matrix columns to it.
 //!
 //! Verification (tests below and in the model files): the M → 0 limit of every
@@ -11,32 +11,28 @@
 //! the plate as a property test over random edge states; bad input as case
 //! errors.
 
-use super::analogy::ANALOGY_NAMES;
-use super::flat_plate_model::{Point, Setup, Station, Wall};
-use super::incompressible::LAW_NAMES;
-use super::methods::METHOD_NAMES;
+pub mod model;
+
+use super::spec;
 use crate::physics::gas::{AIR_GAS_CONSTANT, GasModel, PerfectGas};
 use crate::solver::{
-    Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
-    Value,
+    Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
+    Solver, Value,
 };
+use crate::solvers::gas::Gas;
 use crate::units::dims;
+use model::{Point, Setup, Station, Wall};
 
 /// The `heating.flat_plate` solver.
 pub struct FlatPlateSolver;
 
-/// Gas models by matrix name. Adding a model is one name here and one arm in
-/// [`build_gas`].
-pub const GAS_NAMES: &[&str] = &["perfect", "equilibrium"];
-
 /// The gas model of a case.
-pub fn build_gas(name: &str, gamma: f64, r: f64, pr: f64) -> Result<Box<dyn GasModel>, CaseError> {
-    match name {
-        "perfect" => Ok(Box::new(
+pub fn build_gas(gas: Gas, gamma: f64, r: f64, pr: f64) -> Result<Box<dyn GasModel>, CaseError> {
+    match gas {
+        Gas::Perfect => Ok(Box::new(
             PerfectGas::new(gamma, r, pr).map_err(|e| CaseError::new(e.to_string()))?,
         )),
-        "equilibrium" => Ok(Box::new(crate::physics::equilibrium_air::EquilibriumAir)),
-        other => Err(CaseError::new(format!("unknown gas model `{other}`"))),
+        Gas::Equilibrium => Ok(Box::new(crate::physics::equilibrium_air::EquilibriumAir)),
     }
 }
 
@@ -46,34 +42,13 @@ const RE_X_RANGE: Range = Range {
 };
 
 static PARAMS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "method",
-        kind: ParamKind::Choice(METHOD_NAMES),
-        presence: Presence::Required,
-        range: Range::ANY,
-        doc: "Turbulent heating method: eckert (reference enthalpy, 1955), sommer_short (T', 1955), van_driest_ii (1956), spalding_chi (1964), white_christoph (1972).",
-    },
-    ParamSpec {
-        name: "incomp_law",
-        kind: ParamKind::Choice(LAW_NAMES),
-        presence: Presence::Optional,
-        range: Range::ANY,
-        doc: "Incompressible local c_f law: karman_schoenherr, schultz_grunow, spalding (wall-law integration), white. Empty: the method's own (eckert: schultz_grunow; white_christoph: white; others: karman_schoenherr).",
-    },
-    ParamSpec {
-        name: "analogy",
-        kind: ParamKind::Choice(ANALOGY_NAMES),
-        presence: Presence::Default(Value::Choice(1)),
-        range: Range::ANY,
-        doc: "Reynolds-analogy factor s = 2St/c_f: reynolds (1), colburn (Pr^-2/3; Pr at the reference state for eckert/sommer_short, at the edge otherwise), von_karman.",
-    },
-    ParamSpec {
-        name: "gas",
-        kind: ParamKind::Choice(GAS_NAMES),
-        presence: Presence::Default(Value::Choice(0)),
-        range: Range::ANY,
-        doc: "Gas model: perfect (calorically perfect, gamma, R, Pr constant; Sutherland viscosity) or equilibrium (5-species equilibrium air; gamma, R, Pr ignored).",
-    },
+    spec::METHOD,
+    spec::INCOMP_LAW,
+    spec::ANALOGY,
+    Gas::param(
+        Gas::Perfect,
+        "Gas model: perfect (calorically perfect, gamma, R, Pr constant; Sutherland viscosity) or equilibrium (5-species equilibrium air; gamma, R, Pr ignored).",
+    ),
     ParamSpec {
         name: "M_e",
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
@@ -126,16 +101,7 @@ static PARAMS: &[ParamSpec] = &[
         range: Range::POSITIVE,
         doc: "Wall temperature over recovery temperature, T_w/T_aw (perfect gas: = h_w/h_aw).",
     },
-    ParamSpec {
-        name: "emissivity",
-        kind: ParamKind::Number(&dims::DIMENSIONLESS),
-        presence: Presence::Optional,
-        range: Range {
-            min: Bound::Exclusive(0.0),
-            max: Bound::Inclusive(1.0),
-        },
-        doc: "Surface emissivity: solve radiation equilibrium q_conv(T_w) = eps sigma T_w^4 for T_w.",
-    },
+    spec::EMISSIVITY,
     ParamSpec {
         name: "Pr",
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
@@ -175,93 +141,76 @@ static PARAMS: &[ParamSpec] = &[
     },
 ];
 
-static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "cf",
-        unit: "-",
-        doc: "Local skin friction tau_w/(rho_e u_e^2/2).",
-    },
-    OutputSpec {
-        name: "St",
-        unit: "-",
-        doc: "Stanton number q_w/(rho_e u_e (h_aw - h_w)).",
-    },
-    OutputSpec {
-        name: "s",
-        unit: "-",
-        doc: "Reynolds-analogy factor 2St/cf used.",
-    },
-    OutputSpec {
-        name: "cf_inc",
-        unit: "-",
-        doc: "Incompressible-equivalent skin friction Fc cf = cf_inc(F_Rx Re_x).",
-    },
-    OutputSpec {
-        name: "Fc",
-        unit: "-",
-        doc: "Compressibility transformation Fc (cf Fc = cf_inc(F_Rx Re_x)); rho_e/rho_ref for reference-state methods.",
-    },
-    OutputSpec {
-        name: "F_Rx",
-        unit: "-",
-        doc: "Reynolds-number transformation F_Rx = F_Rth/Fc.",
-    },
-    OutputSpec {
-        name: "F_Rth",
-        unit: "-",
-        doc: "Momentum-thickness Reynolds-number transformation F_Rtheta.",
-    },
-    OutputSpec {
-        name: "T_ref",
-        unit: "K",
-        doc: "Reference temperature T* (eckert) or T' (sommer_short).",
-    },
-    OutputSpec {
-        name: "T_aw",
-        unit: "K",
-        doc: "Adiabatic-wall (recovery) temperature.",
-    },
-    OutputSpec {
-        name: "T_wall",
-        unit: "K",
-        doc: "Wall temperature (given, from Tw_Taw, or radiation equilibrium); named T_wall because T_w is the input column.",
-    },
-    OutputSpec {
-        name: "hw_haw",
-        unit: "-",
-        doc: "Wall-to-recovery enthalpy ratio h_w/h_aw (the Note's table parameter).",
-    },
-    OutputSpec {
-        name: "q_w",
-        unit: "W/m^2",
-        doc: "Convective heat flux into the wall, St rho_e u_e (h_aw - h_w).",
-    },
-    OutputSpec {
-        name: "h",
-        unit: "W/(m^2 K)",
-        doc: "Heat-transfer coefficient q_w/(T_aw - T_w) (empty at an adiabatic wall).",
-    },
-    OutputSpec {
-        name: "Re_x_used",
-        unit: "-",
-        doc: "Edge Reynolds number used (the input Re_x, or rho_e u_e x/mu_e).",
-    },
-    OutputSpec {
-        name: "x_used",
-        unit: "m",
-        doc: "Distance from the virtual origin (the input x, or Re_x mu_e/(rho_e u_e)).",
-    },
-    OutputSpec {
-        name: "u_e",
-        unit: "m/s",
-        doc: "Edge velocity M_e a_e.",
-    },
-    OutputSpec {
-        name: "rho_e",
-        unit: "kg/m^3",
-        doc: "Edge density.",
-    },
-];
+crate::outputs! {
+    /// The outputs of `heating.flat_plate`, in results-column order.
+    struct Outputs in OUTPUTS {
+        cf: spec::CF,
+        St: spec::ST,
+        s: OutputSpec {
+            name: "s",
+            unit: "-",
+            doc: "Reynolds-analogy factor 2St/cf used.",
+        },
+        cf_inc: OutputSpec {
+            name: "cf_inc",
+            unit: "-",
+            doc: "Incompressible-equivalent skin friction Fc cf = cf_inc(F_Rx Re_x).",
+        },
+        Fc: OutputSpec {
+            name: "Fc",
+            unit: "-",
+            doc: "Compressibility transformation Fc (cf Fc = cf_inc(F_Rx Re_x)); rho_e/rho_ref for reference-state methods.",
+        },
+        F_Rx: OutputSpec {
+            name: "F_Rx",
+            unit: "-",
+            doc: "Reynolds-number transformation F_Rx = F_Rth/Fc.",
+        },
+        F_Rth: OutputSpec {
+            name: "F_Rth",
+            unit: "-",
+            doc: "Momentum-thickness Reynolds-number transformation F_Rtheta.",
+        },
+        T_ref: OutputSpec {
+            name: "T_ref",
+            unit: "K",
+            doc: "Reference temperature T* (eckert) or T' (sommer_short).",
+        },
+        T_aw: spec::T_AW,
+        T_wall: OutputSpec {
+            name: "T_wall",
+            unit: "K",
+            doc: "Wall temperature (given, from Tw_Taw, or radiation equilibrium); named T_wall because T_w is the input column.",
+        },
+        hw_haw: OutputSpec {
+            name: "hw_haw",
+            unit: "-",
+            doc: "Wall-to-recovery enthalpy ratio h_w/h_aw (the Note's table parameter).",
+        },
+        q_w: OutputSpec {
+            name: "q_w",
+            unit: "W/m^2",
+            doc: "Convective heat flux into the wall, St rho_e u_e (h_aw - h_w).",
+        },
+        h: OutputSpec {
+            name: "h",
+            unit: "W/(m^2 K)",
+            doc: "Heat-transfer coefficient q_w/(T_aw - T_w) (empty at an adiabatic wall).",
+        },
+        Re_x_used: OutputSpec {
+            name: "Re_x_used",
+            unit: "-",
+            doc: "Edge Reynolds number used (the input Re_x, or rho_e u_e x/mu_e).",
+        },
+        x_used: OutputSpec {
+            name: "x_used",
+            unit: "m",
+            doc: "Distance from the virtual origin (the input x, or Re_x mu_e/(rho_e u_e)).",
+        },
+        u_e: spec::U_E,
+        rho_e: spec::RHO_E,
+    }
+}
 
 impl Solver for FlatPlateSolver {
     fn name(&self) -> &'static str {
@@ -279,9 +228,15 @@ impl Solver for FlatPlateSolver {
     fn outputs(&self) -> &'static [OutputSpec] {
         OUTPUTS
     }
+    fn groups(&self) -> &'static [Group] {
+        &[
+            Group::ExactlyOne(&["Re_x", "x"]),
+            Group::ExactlyOne(&["T_w", "Tw_Taw", "emissivity"]),
+        ]
+    }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
         let (method, law, analogy) = super::correlation_choice(inputs)?;
-        let gas_name = inputs.choice("gas").unwrap_or("perfect");
+        let gas_choice = Gas::of(inputs, Gas::Perfect)?;
         let pr = inputs.finite("Pr")?.unwrap_or(0.72);
         let gamma = inputs.finite("gamma")?.unwrap_or(1.4);
         let r_gas = inputs.finite("R")?.unwrap_or(AIR_GAS_CONSTANT);
@@ -290,7 +245,7 @@ impl Solver for FlatPlateSolver {
                 "`Pr` must be in [0.3, 10] (got {pr})"
             )));
         }
-        let gas = build_gas(gas_name, gamma, r_gas, pr)?;
+        let gas = build_gas(gas_choice, gamma, r_gas, pr)?;
 
         let mach = inputs.require("M_e")?;
         if !(mach.is_finite() && mach >= 0.0) {
@@ -356,26 +311,26 @@ impl Solver for FlatPlateSolver {
             }
         };
         let p: Point = setup.solve(wall).map_err(CaseError::of)?;
-        let values = vec![
-            Some(p.corr.cf),
-            Some(p.corr.st),
-            Some(p.corr.s),
-            Some(p.corr.cf_inc),
-            Some(p.corr.fc),
-            Some(p.corr.f_rx),
-            Some(p.corr.f_rth),
-            p.corr.reference.map(|s| s.t),
-            Some(setup.t_aw),
-            Some(p.wall.t),
-            Some(p.wall.h / setup.cond.h_aw),
-            Some(p.q_w),
-            p.h_coef,
-            Some(setup.cond.re_x),
-            setup.x.is_finite().then_some(setup.x),
-            Some(setup.cond.u_e),
-            Some(setup.cond.edge.rho),
-        ];
-        debug_assert_eq!(values.len(), OUTPUTS.len());
+        let values = Outputs {
+            cf: Some(p.corr.cf),
+            St: Some(p.corr.st),
+            s: Some(p.corr.s),
+            cf_inc: Some(p.corr.cf_inc),
+            Fc: Some(p.corr.fc),
+            F_Rx: Some(p.corr.f_rx),
+            F_Rth: Some(p.corr.f_rth),
+            T_ref: p.corr.reference.map(|s| s.t),
+            T_aw: Some(setup.t_aw),
+            T_wall: Some(p.wall.t),
+            hw_haw: Some(p.wall.h / setup.cond.h_aw),
+            q_w: Some(p.q_w),
+            h: p.h_coef,
+            Re_x_used: Some(setup.cond.re_x),
+            x_used: setup.x.is_finite().then_some(setup.x),
+            u_e: Some(setup.cond.u_e),
+            rho_e: Some(setup.cond.edge.rho),
+        }
+        .values();
         if let Some(bad) = values.iter().flatten().find(|v| !v.is_finite()) {
             return Err(CaseError::new(format!(
                 "internal: a non-finite output ({bad}) — please report this case"

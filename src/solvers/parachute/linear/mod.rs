@@ -1,7 +1,7 @@
 //! `parachute.linear` — the infinite-mass opening load of "Effect of Suspension
 //! Line Elasticity on Parachute Loads": Eq. (2) with `f = (t/t_f)ⁿ`, Eqs. (3),
 //! Table 1 and the load amplification factor M of Fig. 2, exact for any real
-//! `0 < n ≤ 10`. The mathematics lives in [`super::linear_model`]; this file maps
+//! `0 < n ≤ 10`. The mathematics lives in [`model`]; this file maps
 //! matrix columns to it.
 //!
 //! Verification (see the model's tests): closed form (integer n) vs general-n
@@ -10,11 +10,14 @@
 //! maximum by quadrature. The `at_t_tf` input reports E at one instant by both
 //! the solver's path and quadrature, so a report can show the check per case.
 
-use super::linear_model::{self, ModelError, N_MAX, TAU_QUADRATURE_MAX, TF_T_MAX, TF_T_MIN};
+pub mod model;
+
 use crate::solver::{
-    Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
+    Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
+    Solver,
 };
 use crate::units::dims;
+use model::{ModelError, N_MAX, TAU_QUADRATURE_MAX, TF_T_MAX, TF_T_MIN};
 use std::f64::consts::TAU;
 
 /// The `parachute.linear` solver.
@@ -23,7 +26,7 @@ pub struct LinearSolver;
 /// Two `tf_T` values (given, and from `t_f, k, m1, m2`) must agree this closely.
 const TF_T_AGREEMENT: f64 = 1e-9;
 
-/// The range over which the model is verified (see `linear_model`'s tests).
+/// The range over which the model is verified (see the model's tests).
 const N_RANGE: Range = Range {
     min: Bound::Exclusive(0.0),
     max: Bound::Inclusive(N_MAX),
@@ -100,73 +103,76 @@ static PARAMS: &[ParamSpec] = &[
     },
 ];
 
-static OUTPUTS: &[OutputSpec] = &[
-    OutputSpec {
-        name: "M",
-        unit: "-",
-        doc: "Load amplification factor, max over t >= 0 of E = payload force / steady force (Fig. 2).",
-    },
-    OutputSpec {
-        name: "t_max_tf",
-        unit: "-",
-        doc: "Time of the (first) maximum over filling time, t_max/t_f.",
-    },
-    OutputSpec {
-        name: "dt_T",
-        unit: "-",
-        doc: "Delay of the maximum after full inflation, (t_max - t_f)/T, in [0, 1) (the Note: about 1/4).",
-    },
-    OutputSpec {
-        name: "M_approx",
-        unit: "-",
-        doc: "The Note's approximation 1 + nT/(2 pi t_f), only where the Note states it (t_f/T > 2 and n > 1); empty elsewhere.",
-    },
-    OutputSpec {
-        name: "approx_err",
-        unit: "-",
-        doc: "Relative error of the approximation, (M_approx - M)/M, where M_approx applies.",
-    },
-    OutputSpec {
-        name: "M_approx_raw",
-        unit: "-",
-        doc: "1 + nT/(2 pi t_f) for every case, inside the Note's domain or not.",
-    },
-    OutputSpec {
-        name: "approx_err_raw",
-        unit: "-",
-        doc: "(M_approx_raw - M)/M for every case.",
-    },
-    OutputSpec {
-        name: "T",
-        unit: "s",
-        doc: "Natural period 2 pi/omega, omega^2 = k/m1 + k/m2 (when t_f, k, m1, m2 are given).",
-    },
-    OutputSpec {
-        name: "t_max",
-        unit: "s",
-        doc: "Time of the maximum after snatch (when t_f, k, m1, m2 are given).",
-    },
-    OutputSpec {
-        name: "F_max",
-        unit: "N",
-        doc: "Peak payload (suspension-line) force k*xi = M q CdS m2/(m1+m2); M q CdS when masses are not given (m2 >> m1).",
-    },
-    OutputSpec {
-        name: "E_at",
-        unit: "-",
-        doc: "E at t/t_f = at_t_tf by the solver's path (closed form for integer n, general path otherwise).",
-    },
-    OutputSpec {
-        name: "E_at_quad",
-        unit: "-",
-        doc: "E at t/t_f = at_t_tf by direct adaptive quadrature of Duhamel's integral, Eq. (3).",
-    },
-    OutputSpec {
-        name: "E_at_diff",
-        unit: "-",
-        doc: "Absolute difference |E_at - E_at_quad|.",
-    },
-];
+crate::outputs! {
+    /// The outputs of `parachute.linear`, in results-column order.
+    struct Outputs in OUTPUTS {
+        M: OutputSpec {
+            name: "M",
+            unit: "-",
+            doc: "Load amplification factor, max over t >= 0 of E = payload force / steady force (Fig. 2).",
+        },
+        t_max_tf: OutputSpec {
+            name: "t_max_tf",
+            unit: "-",
+            doc: "Time of the (first) maximum over filling time, t_max/t_f.",
+        },
+        dt_T: OutputSpec {
+            name: "dt_T",
+            unit: "-",
+            doc: "Delay of the maximum after full inflation, (t_max - t_f)/T, in [0, 1) (the Note: about 1/4).",
+        },
+        M_approx: OutputSpec {
+            name: "M_approx",
+            unit: "-",
+            doc: "The Note's approximation 1 + nT/(2 pi t_f), only where the Note states it (t_f/T > 2 and n > 1); empty elsewhere.",
+        },
+        approx_err: OutputSpec {
+            name: "approx_err",
+            unit: "-",
+            doc: "Relative error of the approximation, (M_approx - M)/M, where M_approx applies.",
+        },
+        M_approx_raw: OutputSpec {
+            name: "M_approx_raw",
+            unit: "-",
+            doc: "1 + nT/(2 pi t_f) for every case, inside the Note's domain or not.",
+        },
+        approx_err_raw: OutputSpec {
+            name: "approx_err_raw",
+            unit: "-",
+            doc: "(M_approx_raw - M)/M for every case.",
+        },
+        T: OutputSpec {
+            name: "T",
+            unit: "s",
+            doc: "Natural period 2 pi/omega, omega^2 = k/m1 + k/m2 (when t_f, k, m1, m2 are given).",
+        },
+        t_max: OutputSpec {
+            name: "t_max",
+            unit: "s",
+            doc: "Time of the maximum after snatch (when t_f, k, m1, m2 are given).",
+        },
+        F_max: OutputSpec {
+            name: "F_max",
+            unit: "N",
+            doc: "Peak payload (suspension-line) force k*xi = M q CdS m2/(m1+m2); M q CdS when masses are not given (m2 >> m1).",
+        },
+        E_at: OutputSpec {
+            name: "E_at",
+            unit: "-",
+            doc: "E at t/t_f = at_t_tf by the solver's path (closed form for integer n, general path otherwise).",
+        },
+        E_at_quad: OutputSpec {
+            name: "E_at_quad",
+            unit: "-",
+            doc: "E at t/t_f = at_t_tf by direct adaptive quadrature of Duhamel's integral, Eq. (3).",
+        },
+        E_at_diff: OutputSpec {
+            name: "E_at_diff",
+            unit: "-",
+            doc: "Absolute difference |E_at - E_at_quad|.",
+        },
+    }
+}
 
 /// Physical parameters, when all of `t_f, k, m1, m2` are given.
 struct Physical {
@@ -261,6 +267,13 @@ impl Solver for LinearSolver {
     fn outputs(&self) -> &'static [OutputSpec] {
         OUTPUTS
     }
+    fn groups(&self) -> &'static [Group] {
+        &[
+            Group::AtLeastOne(&["tf_T", "t_f"]),
+            Group::AllOrNone(&["t_f", "k", "m1", "m2"]),
+            Group::AllOrNone(&["q", "CdS"]),
+        ]
+    }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
         let n = inputs.require("n")?;
         if !(n.is_finite() && n > 0.0 && n <= N_MAX) {
@@ -283,9 +296,9 @@ impl Solver for LinearSolver {
         let cds = inputs.finite("CdS")?;
         let at = inputs.finite("at_t_tf")?;
 
-        let peak = linear_model::amplification(n, tf_t).map_err(model_error)?;
+        let peak = model::amplification(n, tf_t).map_err(model_error)?;
         let m = peak.m;
-        let m_approx = linear_model::m_approx(n, tf_t);
+        let m_approx = model::m_approx(n, tf_t);
         // The Note claims the approximation "for t_f/T > 2 and n > 1" only.
         let in_domain = approx_applies(n, tf_t);
 
@@ -317,30 +330,30 @@ impl Solver for LinearSolver {
                         "`at_t_tf` = {x} gives omega*t = {tau:e}, beyond the direct-quadrature limit {TAU_QUADRATURE_MAX:e}"
                     )));
                 }
-                let e = linear_model::state(n, tau, peak.a).map_err(model_error)?.e;
-                let eq = linear_model::quadrature_e(n, tau, peak.a)
+                let e = model::state(n, tau, peak.a).map_err(model_error)?.e;
+                let eq = model::quadrature_e(n, tau, peak.a)
                     .map_err(model_error)?
                     .value;
                 (Some(e), Some(eq), Some((e - eq).abs()))
             }
         };
 
-        let values = vec![
-            Some(m),
-            Some(peak.t_max_over_tf()),
-            Some(peak.dt_over_period()),
-            in_domain.then_some(m_approx),
-            in_domain.then_some((m_approx - m) / m),
-            Some(m_approx),
-            Some((m_approx - m) / m),
-            physical.as_ref().map(|p| p.period),
-            physical.as_ref().map(|p| p.t_f * peak.t_max_over_tf()),
-            f_max,
-            e_at,
-            e_at_quad,
-            e_at_diff,
-        ];
-        debug_assert_eq!(values.len(), OUTPUTS.len());
+        let values = Outputs {
+            M: Some(m),
+            t_max_tf: Some(peak.t_max_over_tf()),
+            dt_T: Some(peak.dt_over_period()),
+            M_approx: in_domain.then_some(m_approx),
+            approx_err: in_domain.then_some((m_approx - m) / m),
+            M_approx_raw: Some(m_approx),
+            approx_err_raw: Some((m_approx - m) / m),
+            T: physical.as_ref().map(|p| p.period),
+            t_max: physical.as_ref().map(|p| p.t_f * peak.t_max_over_tf()),
+            F_max: f_max,
+            E_at: e_at,
+            E_at_quad: e_at_quad,
+            E_at_diff: e_at_diff,
+        }
+        .values();
         Ok(Outcome {
             values,
             series: Vec::new(),
@@ -424,7 +437,7 @@ mod tests {
             ("at_t_tf", 0.8),
         ])
         .unwrap();
-        let p = linear_model::amplification(2.0, t_f / period).unwrap();
+        let p = model::amplification(2.0, t_f / period).unwrap();
         assert!((out(&o, "T").unwrap() - period).abs() < 1e-15);
         assert_eq!(out(&o, "M").unwrap(), p.m);
         assert!((out(&o, "t_max").unwrap() - t_f * p.t_max_over_tf()).abs() < 1e-15);
