@@ -692,6 +692,36 @@ mod tests {
         }
     }
 
+    /// A restart re-evaluates the right-hand side once at the new point (the
+    /// FSAL stage), counts it, and continues from the given state: after a
+    /// restart of y' = −y at t = 1 from y = 2e⁻¹, y(3) = 2e⁻³.
+    #[test]
+    fn restart_counts_its_evaluation_and_continues_from_the_new_state() {
+        let calls = std::cell::Cell::new(0usize);
+        let mut s = Dopri5::new(
+            |_, y: &Vector<1>| {
+                calls.set(calls.get() + 1);
+                -y
+            },
+            0.0,
+            Vector::<1>::new(1.0),
+            3.0,
+            opts(1e-10),
+        )
+        .unwrap();
+        while s.t() < 1.0 {
+            s.step().unwrap();
+        }
+        let before = s.stats().evaluations;
+        assert_eq!(before, calls.get());
+        let t = s.t();
+        s.restart(t, Vector::<1>::new(2.0 * (-t).exp())).unwrap();
+        assert_eq!(s.stats().evaluations, before + 1);
+        assert_eq!(s.stats().evaluations, calls.get());
+        s.run(|_| {}).unwrap();
+        assert!((s.y()[0] - 2.0 * (-3.0f64).exp()).abs() < 1e-8);
+    }
+
     /// Zeros of sin t (y = (sin t, cos t)) located on the dense output:
     /// every multiple of π in (0, 20], each to ≤ 1e-9 at tol 1e-10 (the
     /// interpolant's error is of the order of the tolerance).

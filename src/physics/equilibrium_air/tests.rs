@@ -250,3 +250,29 @@ fn warm_started_ph_does_not_cycle() {
         assert!((t / want - 1.0).abs() < 1e-11);
     }
 }
+
+/// Wilke's rule (Wilke 1950, J. Chem. Phys. 18, 517, Eq. 14): a pure species
+/// is its own mixture (φ_ii = 1), and a binary N₂/O₂ mixture equals the
+/// rule worked out by hand, φ_ij = [1 + (μ_i/μ_j)^½ (M_j/M_i)^¼]² /
+/// √(8 (1 + M_i/M_j)), here with equal μ so that only the masses enter.
+#[test]
+fn wilke_mixing_limits() {
+    let mu = [1.8e-5, 2.1e-5, 4.0e-5, 3.0e-5, 2.6e-5];
+    let k = [0.026, 0.027, 0.05, 0.04, 0.03];
+    for i in 0..5 {
+        let mut x = [0.0; 5];
+        x[i] = 1.0;
+        let (m, c) = wilke(&x, &mu, &k);
+        assert!((m / mu[i] - 1.0).abs() < 1e-15, "species {i}: {m}");
+        assert!((c / k[i] - 1.0).abs() < 1e-15, "species {i}: {c}");
+    }
+    let x = [0.79, 0.21, 0.0, 0.0, 0.0];
+    let (m_n2, m_o2) = (DATA[0].m, DATA[1].m);
+    let phi =
+        |mi: f64, mj: f64| (1.0 + (mj / mi).powf(0.25)).powi(2) / (8.0 * (1.0 + mi / mj)).sqrt();
+    let (p12, p21) = (phi(m_n2, m_o2), phi(m_o2, m_n2));
+    let same = [2.0e-5; 5];
+    let hand = 0.79 * 2.0e-5 / (0.79 + 0.21 * p12) + 0.21 * 2.0e-5 / (0.21 + 0.79 * p21);
+    let (m, _) = wilke(&x, &same, &k);
+    assert!((m / hand - 1.0).abs() < 1e-14, "{m} vs {hand}");
+}

@@ -177,3 +177,20 @@ fn bad_input_is_an_error() {
     assert!(perfect_oblique(0.9, 0.1, 1.4).is_err());
     assert!(normal_shock(&g, &up, f64::NAN).is_err());
 }
+
+/// A gas behind `&dyn GasModel` (as the shock.oblique solver passes it)
+/// gives the same shock as the concrete type and as the closed form.
+#[test]
+fn trait_object_gas_gives_the_same_shock() {
+    let g = PerfectGas::air();
+    let up = upstream(&g, 30_000.0);
+    let dyn_g: &dyn GasModel = &g;
+    let v = 3.0 * up.a;
+    let a = oblique(dyn_g, &up, v, deg(20.0)).unwrap();
+    let b = oblique(&g, &up, v, deg(20.0)).unwrap();
+    let c = perfect_oblique(3.0, deg(20.0), 1.4).unwrap();
+    assert!((a.beta - b.beta).abs() < 1e-12 * b.beta);
+    assert!((a.state.rho / up.rho / c.ratios.rho - 1.0).abs() < 1e-9);
+    let n = normal_shock(dyn_g, &up, v).unwrap();
+    assert!((1.0 / n.eps / perfect_normal(3.0, 1.4).rho - 1.0).abs() < 1e-9);
+}

@@ -503,6 +503,34 @@ fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> Result<(), FvError> {
 
 #[cfg(test)]
 mod tests {
+    /// Gaussian elimination with a row swap below the first row: the
+    /// finite-volume matrices are diagonally dominant and never pivot, so
+    /// this system is built to. Step 1 needs no swap (4 is the largest in
+    /// column 0); after it the rows read [0, 0.1, 5] and [0, 2.75, 2.5], so
+    /// step 2 swaps rows 2 and 3. Solution checked by substitution.
+    #[test]
+    fn lu_solve_pivots_below_the_first_row() {
+        let a0 = [4.0, 1.0, 2.0, 2.0, 0.6, 6.0, 1.0, 3.0, 3.0];
+        let x = [1.0, -2.0, 3.0];
+        let b0: Vec<f64> = (0..3)
+            .map(|i| (0..3).map(|j| a0[i * 3 + j] * x[j]).sum())
+            .collect();
+        let (mut a, mut b) = (a0.to_vec(), b0.clone());
+        super::lu_solve(&mut a, &mut b, 3).unwrap();
+        for i in 0..3 {
+            assert!(
+                (b[i] - x[i]).abs() < 1e-12,
+                "x{i} = {} (want {})",
+                b[i],
+                x[i]
+            );
+        }
+        // Singular: an error, not a division by zero.
+        let mut a = vec![1.0, 2.0, 2.0, 4.0];
+        let mut b = vec![1.0, 2.0];
+        assert!(super::lu_solve(&mut a, &mut b, 2).is_err());
+    }
+
     use super::*;
     use crate::physics::constants::{STEFAN_BOLTZMANN as SIGMA, STEFAN_BOLTZMANN_HANDBOOK_1960S};
     use crate::units::{conversion, dims};

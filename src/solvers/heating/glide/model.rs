@@ -327,8 +327,8 @@ impl GlideCase<'_> {
             .fold(f64::INFINITY, f64::min)
             .min(hi_in + dv)
             .min(self.v_max);
-        let band_lo = self.band_edge(lo_in, below, &inside)?;
-        let band_hi = self.band_edge(hi_in, above, &inside)?;
+        let band_lo = Self::band_edge(lo_in, below, &inside)?;
+        let band_hi = Self::band_edge(hi_in, above, &inside)?;
         // Pinned: a speed 1 m/s (≈ 3 ft/s, far above the 1e-4 m/s search
         // tolerance) to either side, within the searched range, has no
         // turbulent heating at the station.
@@ -351,7 +351,6 @@ impl GlideCase<'_> {
     /// that is inside too (the end of the searched range), else bisection to
     /// 0.01 m/s (at most 60 halvings).
     fn band_edge(
-        &self,
         inner: f64,
         outer: f64,
         inside: &dyn Fn(f64) -> Result<bool, GlideCaseError>,
@@ -473,5 +472,34 @@ impl GlideCase<'_> {
             curve,
             evaluations,
         })
+    }
+}
+
+#[cfg(test)]
+mod band_tests {
+    use super::GlideCase;
+    use std::cell::Cell;
+
+    /// Bisection stops at 0.01 m/s: over a 3,000 m/s bracket that is
+    /// ⌈log₂(3000/0.01)⌉ = 19 halvings (plus the check of the outer end), not
+    /// the 60 the loop allows; the edge found is inside the band and within
+    /// 0.01 m/s of the true edge.
+    #[test]
+    fn band_edge_bisects_to_a_hundredth_of_a_metre_per_second() {
+        let edge = 5_432.109_876;
+        let calls = Cell::new(0);
+        let inside = |v: f64| {
+            calls.set(calls.get() + 1);
+            Ok(v <= edge)
+        };
+        let found = GlideCase::band_edge(4_000.0, 7_000.0, &inside).unwrap();
+        assert!(found <= edge && edge - found <= 0.01, "edge {found}");
+        assert!(calls.get() <= 21, "{} evaluations", calls.get());
+        // The outer end inside the band is the edge itself.
+        let all_inside = |_: f64| Ok(true);
+        assert_eq!(
+            GlideCase::band_edge(4_000.0, 7_000.0, &all_inside).unwrap(),
+            7_000.0
+        );
     }
 }

@@ -471,6 +471,23 @@ mod tests {
         assert!(oa.series[0].points.len() >= SAMPLES_MIN);
     }
 
+    /// `tf_over_T` is t_f over the natural period 2π/√(k/m1 + k/m2), and
+    /// `M_linear` is parachute.linear's M at that ratio (the infinite-mass
+    /// reference the page compares E_max with).
+    #[test]
+    fn m_linear_is_the_linear_solvers_m_at_tf_over_t() {
+        let mut a = BASE.to_vec();
+        a.push(("rho", 0.5));
+        let o = run(&a).unwrap();
+        let period = std::f64::consts::TAU / (7000.0f64 / 2.0 + 7000.0 / 500.0).sqrt();
+        let tf_t = out(&o, "tf_over_T").unwrap();
+        assert!((tf_t - 0.1 / period).abs() < 1e-12 * tf_t, "t_f/T = {tf_t}");
+        let m = crate::solvers::parachute::linear::model::amplification(2.0, 0.1 / period)
+            .unwrap()
+            .m;
+        assert_eq!(out(&o, "M_linear"), Some(m));
+    }
+
     #[test]
     fn rule_errors_name_the_problem() {
         let e = run(&BASE).unwrap_err();
