@@ -352,7 +352,7 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
         keep_going: args.keep_going,
         units: args.units.into(),
     };
-    let result = run::solve_all(matrices, errors, options, &tick);
+    let result = run::solve_all(matrices, errors, options, &tick, report::figure_errors);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }

@@ -30,16 +30,24 @@ pub struct Run {
     pub figure_errors: Vec<(usize, String)>,
 }
 
+/// Finds the `# chart:` figures of solved matrices that cannot be drawn:
+/// (matrix index, message). Drawing is the report layer's job, so the run
+/// takes the check as a parameter rather than importing it
+/// ([`crate::report::figure_errors`] is the one casebook uses).
+pub type FigureCheck = fn(&[MatrixResults], crate::units::UnitSystem) -> Vec<(usize, String)>;
+
 impl Run {
     /// A run from its solved matrices: checks the claims and finds the
-    /// figures that cannot be drawn, once, for every writer to read.
+    /// figures that cannot be drawn (with `check`, which the report layer
+    /// provides: this layer does not draw), once, for every writer to read.
     pub fn new(
         matrices: Vec<MatrixResults>,
         failed_files: Vec<FileError>,
         options: RunOptions,
+        check: FigureCheck,
     ) -> Run {
         let claims = claims::evaluate(&matrices);
-        let figure_errors = figure_errors(&matrices, options.units);
+        let figure_errors = check(&matrices, options.units);
         Run {
             matrices,
             claims,
@@ -166,42 +174,28 @@ pub fn solve_all(
     failed_files: Vec<FileError>,
     options: RunOptions,
     tick: &(dyn Fn(u64) + Sync),
+    check: FigureCheck,
 ) -> Run {
     let results: Vec<MatrixResults> = matrices
         .into_iter()
         .map(|m| batch::solve(m, tick))
         .collect();
-    Run::new(results, failed_files, options)
+    Run::new(results, failed_files, options, check)
 }
 
-/// The charts of `matrices` that cannot be drawn (see [`Run::figure_errors`]).
-fn figure_errors(
-    matrices: &[MatrixResults],
-    units: crate::units::UnitSystem,
-) -> Vec<(usize, String)> {
-    let mut out = Vec::new();
-    for (k, m) in matrices.iter().enumerate() {
-        if m.matrix.directives.charts.is_empty() {
-            continue;
-        }
-        let units = crate::report::display::DisplayUnits::resolve(m, units);
-        for spec in &m.matrix.directives.charts {
-            if let Err(e) = crate::report::charts::prepare(m, spec, &units) {
-                out.push((k, e));
-            }
-        }
-    }
-    out
-}
-
-/// Convenience for tests and library users: discover, load, solve.
-pub fn run_paths(paths: &[PathBuf], options: RunOptions) -> Result<Run, Vec<FileError>> {
+/// Convenience for tests and library users: discover, load, solve (with
+/// the report layer's figure check, e.g. [`crate::report::figure_errors`]).
+pub fn run_paths(
+    paths: &[PathBuf],
+    options: RunOptions,
+    check: FigureCheck,
+) -> Result<Run, Vec<FileError>> {
     let files = discover(paths).map_err(|e| vec![e])?;
     let (matrices, errors) = load_all(&files, &Limits::default());
     if !errors.is_empty() && !options.keep_going {
         return Err(errors);
     }
-    Ok(solve_all(matrices, errors, options, &|_| {}))
+    Ok(solve_all(matrices, errors, options, &|_| {}, check))
 }
 
 /// Display a path with forward slashes (stable across platforms in reports).

@@ -578,6 +578,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
             keep_going: first.keep_going,
             units: first.units,
         },
+        crate::report::figure_errors,
     ))
 }
 

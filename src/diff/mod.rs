@@ -14,6 +14,7 @@ pub mod read;
 pub mod render;
 pub mod stats;
 pub mod stream;
+pub mod value;
 
 use crate::format::results::Role;
 use read::{MatrixData, ReadError, ReportData, Value};

@@ -4,73 +4,12 @@
 //! themselves (`results.csv`) are streamed by [`super::stream`], never held.
 
 use crate::format::manifest::ManifestMatrix;
-use crate::format::results::{ResultsSchema, Role};
+use crate::format::results::ResultsSchema;
 use crate::format::{self, FormatError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
-/// Why a report folder cannot be compared.
-#[derive(Debug, thiserror::Error)]
-pub enum ReadError {
-    #[error("{0} is not a folder")]
-    NotAFolder(PathBuf),
-    #[error(transparent)]
-    Format(#[from] FormatError),
-}
-
-impl ReadError {
-    pub fn corrupt(path: &Path, what: &'static str, message: impl Into<String>) -> Self {
-        ReadError::Format(FormatError::corrupt(path, what, message))
-    }
-}
-
-/// One cell of a results table as read back.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
-pub enum Value {
-    Null,
-    Bool(bool),
-    Number(f64),
-    Text(String),
-}
-
-impl Value {
-    pub fn as_text(&self) -> String {
-        match self {
-            Value::Null => String::new(),
-            Value::Bool(b) => b.to_string(),
-            Value::Number(v) => {
-                let mut b = ryu::Buffer::new();
-                b.format(*v).to_string()
-            }
-            Value::Text(t) => t.clone(),
-        }
-    }
-
-    /// A `results.csv` field as a value: the `meta` columns are text; in the
-    /// others an empty field is `Null`, `true`/`false` a boolean, a finite
-    /// decimal number a number, and anything else (a choice) text.
-    pub fn parse(field: &[u8], role: Role) -> Value {
-        if role == Role::Meta {
-            return Value::Text(String::from_utf8_lossy(field).into_owned());
-        }
-        match field {
-            b"" => Value::Null,
-            b"true" => Value::Bool(true),
-            b"false" => Value::Bool(false),
-            [c, ..] if c.is_ascii_digit() || matches!(c, b'-' | b'+' | b'.') => {
-                match std::str::from_utf8(field)
-                    .ok()
-                    .and_then(|t| t.parse::<f64>().ok())
-                {
-                    Some(v) if v.is_finite() => Value::Number(v),
-                    _ => Value::Text(String::from_utf8_lossy(field).into_owned()),
-                }
-            }
-            _ => Value::Text(String::from_utf8_lossy(field).into_owned()),
-        }
-    }
-}
+pub use super::value::{ReadError, Value};
 
 /// One matrix of a report folder: where its table is and what it holds.
 #[derive(Debug, Clone)]

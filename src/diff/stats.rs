@@ -3,7 +3,7 @@
 //! output (`--tol OUTPUT=…` applies to its statistics too). With the same seed
 //! and version the samples are bit-identical, so the default tolerances apply.
 
-use super::read::{ReadError, Value};
+use super::value::{ReadError, Value};
 use super::{Change, Tolerances, cell_change};
 use std::collections::HashMap;
 use std::path::Path;

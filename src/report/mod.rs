@@ -355,3 +355,24 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
     write_file(&dir.join("summary.md"), artifacts::summary(run).as_bytes())?;
     Ok(())
 }
+
+/// The charts of `matrices` that cannot be drawn (see
+/// [`crate::run::Run::figure_errors`]); the run's [`crate::run::FigureCheck`].
+pub fn figure_errors(
+    matrices: &[crate::batch::MatrixResults],
+    units: crate::units::UnitSystem,
+) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for (k, m) in matrices.iter().enumerate() {
+        if m.matrix.directives.charts.is_empty() {
+            continue;
+        }
+        let units = display::DisplayUnits::resolve(m, units);
+        for spec in &m.matrix.directives.charts {
+            if let Err(e) = charts::prepare(m, spec, &units) {
+                out.push((k, e));
+            }
+        }
+    }
+    out
+}
