@@ -2,6 +2,7 @@
 //! the infinite-mass solution (Eq. 2, Table 1, Fig. 2).
 
 use super::table;
+use super::view::cases_of;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
 use crate::format::number::fmt_num;
@@ -19,38 +20,29 @@ struct Point<'a> {
 }
 
 fn points(results: &[MatrixResults]) -> Vec<Point<'_>> {
-    let mut out = Vec::new();
-    for r in results {
-        let cols = ["n", "M", "dt_T", "M_approx_raw", "approx_err_raw"].map(|c| r.column(c));
-        let [Some(n_c), Some(m_c), Some(dt_c), Some(ma_c), Some(err_c)] = cols else {
-            continue;
-        };
-        for (i, case) in r.matrix.cases.iter().enumerate() {
-            if r.matrix.solvers[case.solver].name() != "parachute.linear" || r.outcomes[i].is_err()
-            {
-                continue;
-            }
-            let v = |c| r.value_at(i, c);
-            let (Some(n), Some(m), Some(dt), Some(ma), Some(err)) =
-                (v(&n_c), v(&m_c), v(&dt_c), v(&ma_c), v(&err_c))
-            else {
-                continue;
-            };
+    cases_of(results, "parachute.linear")
+        .filter_map(|c| {
+            let n = c.number("n")?;
+            let (m, dt, ma, err) = (
+                c.output("M")?,
+                c.output("dt_T")?,
+                c.output("M_approx_raw")?,
+                c.output("approx_err_raw")?,
+            );
             // tf_T may be an input or follow from t_f, k, m1, m2; recover it
             // from M_approx_raw = 1 + n/(2π tf_T), which the solver always reports.
             let tf_t = n / (2.0 * std::f64::consts::PI * (ma - 1.0));
-            out.push(Point {
-                matrix: &r.matrix.name,
-                case: &case.id,
+            Some(Point {
+                matrix: c.matrix,
+                case: c.id,
                 tf_t,
                 n,
                 m,
                 dt_t: dt,
                 approx_err: err,
-            });
-        }
-    }
-    out
+            })
+        })
+        .collect()
 }
 
 fn not_evaluated(id: &'static str, statement: &'static str, check: &'static str) -> Claim {

@@ -13,6 +13,7 @@
 //! statements do not address.
 
 use super::table::{self, Text};
+use super::view::cases_of;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
 use crate::format::number::fmt_num;
@@ -49,85 +50,53 @@ struct Group<'a> {
 }
 
 fn groups(results: &[MatrixResults]) -> Vec<Group<'_>> {
-    let mut out = Vec::new();
-    for r in results {
-        let cols = [
-            "E_max",
-            "rho_s",
-            "V_snatch",
-            "log_decrement",
-            "extrema_after_tf",
-            "V_end",
-        ]
-        .map(|c| r.column(c));
-        let [
-            Some(e_c),
-            Some(rho_c),
-            Some(v_c),
-            Some(d_c),
-            Some(x_c),
-            Some(ve_c),
-        ] = cols
+    // Key: the matrix, every input except altitude/rho, and q_s (rounded to
+    // 1e-9). Groups keep the order in which their first case appears.
+    let mut gs: Vec<(&str, Vec<Point>)> = Vec::new();
+    // Indexed by key: a sampled matrix has as many keys as cases.
+    let mut index: std::collections::HashMap<(&str, String), usize> =
+        std::collections::HashMap::new();
+    for c in cases_of(results, "parachute.two_body") {
+        let (Some(e_max), Some(rho), Some(vs)) =
+            (c.output("E_max"), c.output("rho_s"), c.output("V_snatch"))
         else {
             continue;
         };
-        let alt_c = r.column("altitude");
-        // Key: every input except altitude/rho, and q_s (rounded to 1e-9).
-        let mut keyed: Vec<(String, Point)> = Vec::new();
-        for (i, case) in r.matrix.cases.iter().enumerate() {
-            let solver = r.matrix.solvers[case.solver];
-            if solver.name() != "parachute.two_body" || r.outcomes[i].is_err() {
-                continue;
+        let heavy = c
+            .output("V_end")
+            .is_some_and(|ve| ve >= NEARLY_INFINITE_MASS * vs)
+            && matches!((c.number("m1"), c.number("m2")), (Some(a), Some(b)) if b >= MASS_RATIO_MIN * a);
+        let q = 0.5 * rho * vs * vs;
+        let mut key = format!("q={:.9e}", q);
+        for (name, val) in c.inputs() {
+            if !matches!(name, "altitude" | "rho" | "V_s" | "q") {
+                key.push_str(&format!(";{name}={val:?}"));
             }
-            let v = |c| r.value_at(i, c);
-            let (Some(e_max), Some(rho), Some(vs)) = (v(&e_c), v(&rho_c), v(&v_c)) else {
-                continue;
-            };
-            let heavy = v(&ve_c).is_some_and(|ve| ve >= NEARLY_INFINITE_MASS * vs)
-                && matches!((r.value(i, "m1"), r.value(i, "m2")), (Some(a), Some(b)) if b >= MASS_RATIO_MIN * a);
-            let q = 0.5 * rho * vs * vs;
-            let mut key = format!("q={:.9e}", q);
-            for (p, val) in solver.params().iter().zip(&case.values) {
-                if !matches!(p.name, "altitude" | "rho" | "V_s" | "q") {
-                    key.push_str(&format!(";{}={:?}", p.name, val));
-                }
-            }
-            keyed.push((
-                key,
-                Point {
-                    case: &case.id,
-                    rho,
-                    altitude: alt_c.as_ref().and_then(&v),
-                    e_max,
-                    decrement: v(&d_c),
-                    extrema: v(&x_c),
-                    heavy,
-                },
-            ));
         }
-        let mut gs: Vec<(String, Vec<Point>)> = Vec::new();
-        // Indexed by key: a sampled matrix has as many keys as cases.
-        let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
-        for (k, p) in keyed {
-            let g = match index.get(&k) {
-                Some(&g) => g,
-                None => {
-                    index.insert(k.clone(), gs.len());
-                    gs.push((k, Vec::new()));
-                    gs.len() - 1
-                }
-            };
-            gs[g].1.push(p);
-        }
-        for (_, mut pts) in gs {
-            pts.sort_by(|a, b| b.rho.total_cmp(&a.rho));
-            pts.dedup_by(|a, b| a.rho == b.rho);
-            if pts.len() >= 2 && pts.iter().all(|p| p.heavy) {
-                out.push(Group {
-                    matrix: &r.matrix.name,
-                    points: pts,
-                });
-            }
+        let point = Point {
+            case: c.id,
+            rho,
+            altitude: c.number("altitude"),
+            e_max,
+            decrement: c.output("log_decrement"),
+            extrema: c.output("extrema_after_tf"),
+            heavy,
+        };
+        let g = *index.entry((c.matrix, key)).or_insert_with(|| {
+            gs.push((c.matrix, Vec::new()));
+            gs.len() - 1
+        });
+        gs[g].1.push(point);
+    }
+    let mut out = Vec::new();
+    for (matrix, mut pts) in gs {
+        pts.sort_by(|a, b| b.rho.total_cmp(&a.rho));
+        pts.dedup_by(|a, b| a.rho == b.rho);
+        if pts.len() >= 2 && pts.iter().all(|p| p.heavy) {
+            out.push(Group {
+                matrix,
+                points: pts,
+            });
         }
     }
     out

@@ -71,6 +71,16 @@ impl<'a> CaseView<'a> {
         }
     }
 
+    /// Every parameter of the solver with this case's value (SI), in the
+    /// solver's order: for claims that group cases by "all inputs equal but…".
+    pub fn inputs(&self) -> impl Iterator<Item = (&'static str, Option<Value>)> + '_ {
+        self.solver
+            .params()
+            .iter()
+            .zip(self.inputs)
+            .map(|(p, v)| (p.name, *v))
+    }
+
     /// An output (SI), `None` where it does not apply to this case.
     pub fn output(&self, name: &str) -> Option<f64> {
         let k = self
