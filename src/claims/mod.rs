@@ -32,6 +32,7 @@ impl Status {
         if ok { Status::Pass } else { Status::Fail }
     }
 
+    /// The status as the README, the pages, summary.md and junit.xml name it.
     pub fn as_str(self) -> &'static str {
         match self {
             Status::Pass => "pass",
@@ -214,5 +215,28 @@ pub(crate) mod testing {
             .iter()
             .find(|c| c.id == id)
             .unwrap_or_else(|| panic!("no claim {id}"))
+    }
+}
+
+#[cfg(test)]
+mod status_tests {
+    use super::Status;
+
+    /// The names the README's status list documents, one per status (the
+    /// pages and junit.xml key their styling and `<skipped>` on them).
+    #[test]
+    fn statuses_have_their_documented_names() {
+        let all = [
+            (Status::Pass, "pass"),
+            (Status::Fail, "fail"),
+            (Status::Info, "info"),
+            (Status::NotEvaluated, "not evaluated"),
+            (Status::Differs, "differs"),
+        ];
+        for (s, name) in all {
+            assert_eq!(s.as_str(), name);
+        }
+        assert_eq!(Status::passed_if(true), Status::Pass);
+        assert_eq!(Status::passed_if(false), Status::Fail);
     }
 }
