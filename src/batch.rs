@@ -1,10 +1,12 @@
 //! Solving: every case of every matrix, in parallel, order preserved.
 
 use crate::matrix::Matrix;
-use crate::solver::{Inputs, Outcome, Solver, Value};
+use crate::solver::{Inputs, Outcome, Series, Solver, Value};
 use crate::units::{self, Conversion};
-use rayon::prelude::*;
 use std::panic::{AssertUnwindSafe, catch_unwind};
+
+mod outcomes;
+pub use outcomes::{ChunkFill, OutcomeTable, TableBuilder};
 
 /// One output column of a matrix's results (union over its solvers).
 #[derive(Debug, Clone)]
@@ -38,16 +40,36 @@ pub struct MatrixResults {
     pub matrix: Matrix,
     pub outputs: Vec<OutputColumn>,
     /// Aligned with `matrix.cases`; the error text for failed cases.
-    pub outcomes: Vec<Result<Outcome, String>>,
+    pub outcomes: OutcomeTable,
 }
 
 impl MatrixResults {
     pub fn ok_count(&self) -> usize {
-        self.outcomes.iter().filter(|o| o.is_ok()).count()
+        self.outcomes.len() - self.error_count()
     }
 
     pub fn error_count(&self) -> usize {
-        self.outcomes.len() - self.ok_count()
+        self.outcomes.error_count()
+    }
+
+    /// Whether case `i` solved.
+    pub fn is_ok(&self, i: usize) -> bool {
+        self.outcomes.is_ok(i)
+    }
+
+    /// The error text of case `i`, `None` when it solved.
+    pub fn error(&self, i: usize) -> Option<&str> {
+        self.outcomes.error(i)
+    }
+
+    /// Output `k` of case `i`'s solver, in SI; `None` when absent or failed.
+    pub fn output(&self, i: usize, k: usize) -> Option<f64> {
+        self.outcomes.output(i, k)
+    }
+
+    /// The series case `i` returned (none when it failed).
+    pub fn series(&self, i: usize) -> &[Series] {
+        self.outcomes.series(i)
     }
 
     /// Resolve a column name once, for fast repeated [`MatrixResults::value_at`].
@@ -89,14 +111,7 @@ impl MatrixResults {
                 per_solver,
                 conversion,
             } => {
-                let k = per_solver[case.solver]?;
-                let v = self.outcomes[i]
-                    .as_ref()
-                    .ok()?
-                    .values
-                    .get(k)
-                    .copied()
-                    .flatten()?;
+                let v = self.output(i, per_solver[case.solver]?)?;
                 Some(conversion.from_si(v))
             }
         }
@@ -184,33 +199,35 @@ pub fn solve_case(matrix: &Matrix, i: usize) -> Result<Outcome, String> {
 /// with the number of cases finished in each chunk (for a progress bar).
 pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
     const CHUNK: usize = 256;
-    let n = matrix.cases.len();
-    // Filled in place, chunk by chunk: collecting a flattened parallel
-    // iterator would hold every chunk's Vec and then copy them all into the
-    // final table, twice the table's size at the peak. (`Err(String::new())`
-    // does not allocate.)
-    let mut outcomes: Vec<Result<Outcome, String>> = Vec::new();
-    outcomes.resize_with(n, || Err(String::new()));
-    outcomes
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .for_each(|(c, chunk)| {
+    let outcomes = OutcomeTable::fill_parallel(
+        matrix.cases.len(),
+        output_width(&matrix.solvers),
+        CHUNK,
+        |part| {
             // After Ctrl-C the remaining chunks are skipped; the run is then
             // abandoned without writing a report.
             let stop = crate::interrupt::requested();
-            for (k, slot) in chunk.iter_mut().enumerate() {
-                *slot = if stop {
+            for k in 0..part.len() {
+                let outcome = if stop {
                     Err("interrupted".to_string())
                 } else {
-                    solve_case(&matrix, c * CHUNK + k)
+                    solve_case(&matrix, part.case(k))
                 };
+                part.set(k, outcome);
             }
-            tick(chunk.len() as u64);
-        });
+            tick(part.len() as u64);
+        },
+    );
     let outputs = output_columns(&matrix.solvers);
     MatrixResults {
         matrix,
         outputs,
         outcomes,
     }
+}
+
+/// The most outputs any of `solvers` declares: the width of an
+/// [`OutcomeTable`] of their cases.
+pub fn output_width(solvers: &[&'static dyn Solver]) -> usize {
+    solvers.iter().map(|s| s.outputs().len()).max().unwrap_or(0)
 }

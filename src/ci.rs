@@ -27,8 +27,7 @@ pub fn github_annotations(run: &Run) -> String {
     let total = run.error_count();
     'all: for m in &run.matrices {
         let file = escape_property(&display_path(&m.matrix.path));
-        for (i, o) in m.outcomes.iter().enumerate() {
-            let Err(msg) = o else { continue };
+        for (i, msg) in m.outcomes.errors() {
             if n == MAX_ANNOTATIONS {
                 let _ = writeln!(
                     out,

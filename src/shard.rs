@@ -508,7 +508,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
     let mut results = Vec::new();
     for matrix in matrices {
         let total = matrix.cases.len();
-        let mut slots: Vec<Option<Result<Outcome, String>>> = vec![None; total];
+        let mut table = batch::TableBuilder::new(total, batch::output_width(&matrix.solvers));
         for (d, shard, _) in &manifests {
             let path = d
                 .join(report_name(&matrix.name))
@@ -522,13 +522,13 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
                     .cases
                     .get(c.i)
                     .ok_or_else(|| bad(format!("case index {} out of range", c.i)))?;
-                if !shard.selects(&case.id) || slots[c.i].is_some() {
+                if !shard.selects(&case.id) || !table.is_free(c.i) {
                     return Err(bad(format!(
                         "case `{}` does not belong to shard {shard}",
                         case.id
                     )));
                 }
-                slots[c.i] = Some(match (c.values, c.error) {
+                let outcome = match (c.values, c.error) {
                     (Some(values), None) => Ok(Outcome {
                         values,
                         series: c
@@ -549,11 +549,12 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
                             case.id
                         )));
                     }
-                });
+                };
+                table.set(c.i, outcome);
                 Ok(())
             })?;
         }
-        let missing = slots.iter().filter(|s| s.is_none()).count();
+        let missing = table.missing();
         if missing > 0 {
             return Err(MergeError::Inputs(format!(
                 "{missing} cases of matrix `{}` are in no shard",
@@ -564,10 +565,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
         results.push(MatrixResults {
             matrix,
             outputs,
-            outcomes: slots
-                .into_iter()
-                .map(|s| s.unwrap_or_else(|| Err(String::new())))
-                .collect(),
+            outcomes: table.finish(),
         });
     }
     Ok(Run::new(

@@ -33,8 +33,9 @@ proptest! {
         let body = format!("case,solver,n,tf_T\nc,parachute.linear,{n},{}\n", 10f64.powf(log_tf_t));
         let m = matrix::parse(Path::new("p.csv"), body.as_bytes(), &Limits::default()).unwrap();
         let r = batch::solve(m, &|_| {});
-        let o = r.outcomes[0].as_ref().expect("case solves");
-        prop_assert!(o.values.iter().flatten().all(|v| v.is_finite()));
+        prop_assert!(r.is_ok(0), "case solves: {:?}", r.error(0));
+        let k = r.matrix.solvers[0].outputs().len();
+        prop_assert!((0..k).filter_map(|j| r.output(0, j)).all(|v| v.is_finite()));
         let mm = r.value(0, "M").unwrap();
         prop_assert!((1.0..=2.0).contains(&mm), "M = {}", mm);
     }

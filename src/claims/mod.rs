@@ -203,8 +203,8 @@ pub(crate) mod testing {
             .collect();
         MatrixResults {
             outputs: batch::output_columns(&m.solvers),
+            outcomes: batch::OutcomeTable::from_outcomes(batch::output_width(&m.solvers), outcomes),
             matrix: m,
-            outcomes,
         }
     }
 

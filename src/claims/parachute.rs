@@ -26,8 +26,7 @@ fn points(results: &[MatrixResults]) -> Vec<Point<'_>> {
             continue;
         };
         for (i, case) in r.matrix.cases.iter().enumerate() {
-            if r.matrix.solvers[case.solver].name() != "parachute.linear" || r.outcomes[i].is_err()
-            {
+            if r.matrix.solvers[case.solver].name() != "parachute.linear" || !r.is_ok(i) {
                 continue;
             }
             let v = |c| r.value_at(i, c);

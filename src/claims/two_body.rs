@@ -76,7 +76,7 @@ fn groups(results: &[MatrixResults]) -> Vec<Group<'_>> {
         let mut keyed: Vec<(String, Point)> = Vec::new();
         for (i, case) in r.matrix.cases.iter().enumerate() {
             let solver = r.matrix.solvers[case.solver];
-            if solver.name() != "parachute.two_body" || r.outcomes[i].is_err() {
+            if solver.name() != "parachute.two_body" || !r.is_ok(i) {
                 continue;
             }
             let v = |c| r.value_at(i, c);

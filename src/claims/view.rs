@@ -16,7 +16,8 @@ pub struct CaseView<'a> {
     pub id: &'a str,
     solver: &'static dyn Solver,
     inputs: &'a [Option<Value>],
-    outputs: &'a [Option<f64>],
+    /// SI, NaN where absent (see [`crate::batch::OutcomeTable`]).
+    outputs: &'a [f64],
 }
 
 /// The ok cases of the solver named `solver`, in run order (matrices, then rows).
@@ -28,16 +29,15 @@ pub fn cases_of<'a>(
         r.matrix
             .cases
             .iter()
-            .zip(&r.outcomes)
-            .filter_map(move |(case, outcome)| {
+            .enumerate()
+            .filter_map(move |(i, case)| {
                 let s = r.matrix.solvers[case.solver];
-                let o = outcome.as_ref().ok()?;
-                (s.name() == solver).then_some(CaseView {
+                (s.name() == solver && r.is_ok(i)).then(|| CaseView {
                     matrix: &r.matrix.name,
                     id: &case.id,
                     solver: s,
                     inputs: &case.values,
-                    outputs: &o.values,
+                    outputs: r.outcomes.outputs(i),
                 })
             })
     })
@@ -79,7 +79,7 @@ impl<'a> CaseView<'a> {
             .iter()
             .position(|o| o.name == name)
             .unwrap_or_else(|| panic!("{} declares no output `{name}`", self.solver.name()));
-        self.outputs.get(k).copied().flatten()
+        self.outputs.get(k).copied().filter(|v| !v.is_nan())
     }
 }
 

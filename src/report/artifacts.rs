@@ -148,8 +148,8 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
         totals.1 += failures;
         let (mut more_ok, mut more_err) = (0usize, 0usize);
         for (i, case) in m.matrix.cases.iter().enumerate() {
-            match &m.outcomes[i] {
-                Ok(_) if listed_ok < MAX_JUNIT_CASES => {
+            match m.error(i) {
+                None if listed_ok < MAX_JUNIT_CASES => {
                     listed_ok += 1;
                     let _ = writeln!(
                         body,
@@ -158,8 +158,8 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
                         case.line
                     );
                 }
-                Ok(_) => more_ok += 1,
-                Err(msg) if listed_err < MAX_JUNIT_CASES => {
+                None => more_ok += 1,
+                Some(msg) if listed_err < MAX_JUNIT_CASES => {
                     listed_err += 1;
                     let _ = writeln!(
                         body,
@@ -171,7 +171,7 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
                         xml(msg)
                     );
                 }
-                Err(_) => more_err += 1,
+                Some(_) => more_err += 1,
             }
         }
         tests += listed_ok + listed_err;
@@ -279,15 +279,9 @@ pub fn summary(run: &Run) -> String {
         .matrices
         .iter()
         .flat_map(|m| {
-            m.outcomes.iter().enumerate().filter_map(move |(i, o)| {
-                o.as_ref().err().map(|e| {
-                    (
-                        m.matrix.name.as_str(),
-                        m.matrix.cases[i].id.as_str(),
-                        e.as_str(),
-                    )
-                })
-            })
+            m.outcomes
+                .errors()
+                .map(move |(i, e)| (m.matrix.name.as_str(), m.matrix.cases[i].id.as_str(), e))
         })
         .take(MAX_SUMMARY_ERRORS + 1)
         .collect();

@@ -72,7 +72,7 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
         .map(|g| {
             let solver = r.matrix.solvers[g.solver];
             let cases = g.first..g.first + g.count;
-            let n_failed = cases.clone().filter(|&i| r.outcomes[i].is_err()).count();
+            let n_failed = cases.clone().filter(|&i| !r.is_ok(i)).count();
             let specs = solver.params();
             let mut outputs = Vec::new();
             let mut sensitivity = Vec::new();
@@ -91,10 +91,7 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 let mut used = Vec::with_capacity(g.count);
                 let mut y = Vec::with_capacity(g.count);
                 for i in cases.clone() {
-                    let Ok(out) = &r.outcomes[i] else { continue };
-                    let Some(v) = out.values.get(k).copied().flatten() else {
-                        continue;
-                    };
+                    let Some(v) = r.output(i, k) else { continue };
                     used.push(i);
                     y.push(unit.from_si(v));
                 }
@@ -298,8 +295,8 @@ mod tests {
             m.n,
             m.n_failed
         );
-        let i = r.outcomes.iter().position(|o| o.is_err()).unwrap();
-        assert!(r.outcomes[i].as_ref().unwrap_err().contains("out of range"));
+        let (i, e) = r.outcomes.errors().next().unwrap();
+        assert!(e.contains("out of range"));
         assert_eq!(r.matrix.cases[i].id.len(), "d.s00001".len());
     }
 }

@@ -586,7 +586,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
                 context! { text => text, num => num }
             })
             .collect();
-        context! { label => label, cells => cs, error => r.outcomes[i].is_err() }
+        context! { label => label, cells => cs, error => !r.is_ok(i) }
     };
     if n <= MAX_FULL_ROWS {
         let rows: Vec<Value> = (0..n).map(|i| row_value(i, None, &mut cells)).collect();
@@ -643,7 +643,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
         let g = &mut groups[g];
         g.last = i;
         g.count += 1;
-        if r.outcomes[i].is_err() {
+        if !r.is_ok(i) {
             g.failed += 1;
             continue;
         }
@@ -719,7 +719,7 @@ pub fn matrix_page(
     let r = &run.matrices[mi];
     let n = r.matrix.cases.len();
     let homes = claim_homes(run).swap_remove(mi);
-    let failed: Vec<usize> = (0..n).filter(|&i| r.outcomes[i].is_err()).collect();
+    let failed: Vec<usize> = r.outcomes.errors().map(|(i, _)| i).collect();
     let errors: Vec<Value> = failed
         .iter()
         .take(MAX_ERROR_ROWS)
@@ -727,7 +727,7 @@ pub fn matrix_page(
             context! {
                 case => r.matrix.cases[i].id.clone(),
                 line => r.matrix.cases[i].line,
-                message => r.outcomes[i].as_ref().err().cloned().unwrap_or_default(),
+                message => r.error(i).unwrap_or_default(),
             }
         })
         .collect();

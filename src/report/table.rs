@@ -72,19 +72,19 @@ impl<'r> RowMaker<'r> {
         let r = self.r;
         let case = &r.matrix.cases[i];
         let solver = r.matrix.solvers[case.solver];
-        let outcome = &r.outcomes[i];
         out.push(Cell::Text(&case.id));
         out.push(Cell::Text(solver.name()));
-        match outcome {
-            Ok(_) => {
+        match r.error(i) {
+            None => {
                 out.push(Cell::Text("ok"));
                 out.push(Cell::Empty);
             }
-            Err(e) => {
+            Some(e) => {
                 out.push(Cell::Text("error"));
                 out.push(Cell::Text(e));
             }
         }
+        let outputs = r.outcomes.outputs(i);
         for (c, col) in r.matrix.columns.iter().enumerate() {
             let v = self.inputs[case.solver][c].and_then(|p| case.values[p]);
             out.push(match (v, col.kind) {
@@ -99,10 +99,9 @@ impl<'r> RowMaker<'r> {
             });
         }
         for o in &r.outputs {
-            let v = match (outcome, o.per_solver[case.solver]) {
-                (Ok(oc), Some(k)) => oc.values.get(k).copied().flatten(),
-                _ => None,
-            };
+            let v = o.per_solver[case.solver]
+                .and_then(|k| outputs.get(k).copied())
+                .filter(|v| !v.is_nan());
             out.push(v.map_or(Cell::Empty, |x| Cell::Number(o.conversion.from_si(x))));
         }
     }

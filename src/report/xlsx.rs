@@ -80,7 +80,7 @@ pub fn workbook(run: &Run) -> Result<Vec<u8>, XlsxError> {
         for i in 0..n {
             maker.row(i, &mut cells);
             let row = (i + 1) as u32;
-            let failed = r.outcomes[i].is_err();
+            let failed = !r.is_ok(i);
             for (c, cell) in cells.iter().enumerate() {
                 let c = c as u16;
                 match (*cell, failed) {

@@ -159,9 +159,8 @@ fn prepare_series(
 ) -> ChartData {
     let mut curves = Vec::new();
     let (mut x_label, mut y_label) = (String::new(), String::new());
-    for (i, outcome) in r.outcomes.iter().enumerate() {
-        let Ok(o) = outcome else { continue };
-        let Some(s) = o.series.iter().find(|s| s.name == name) else {
+    for i in 0..r.matrix.cases.len() {
+        let Some(s) = r.series(i).iter().find(|s| s.name == name) else {
             continue;
         };
         if x_label.is_empty() {
@@ -253,7 +252,7 @@ fn prepare_columns(r: &MatrixResults, spec: &ChartSpec, units: &DisplayUnits) ->
     // the label text is made once per group.
     let mut groups: Vec<(Option<u64>, String, Vec<usize>)> = Vec::new();
     for i in 0..n {
-        if r.outcomes[i].is_err() {
+        if !r.is_ok(i) {
             continue;
         }
         let key = by_col
@@ -577,7 +576,10 @@ mod tests {
                 sample_groups: vec![],
             },
             outputs: vec![],
-            outcomes: vec![Ok(outcome(1.0)), Ok(outcome(2.0)), Err("failed".into())],
+            outcomes: crate::batch::OutcomeTable::from_outcomes(
+                0,
+                vec![Ok(outcome(1.0)), Ok(outcome(2.0)), Err("failed".into())],
+            ),
         }
     }
 

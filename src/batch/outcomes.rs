@@ -1,0 +1,366 @@
+//! The outcomes of one matrix as one compact table: every case's outputs in
+//! one flat array (NaN where an output is absent), and the few error texts
+//! and series beside it, keyed by case.
+//!
+//! A `Vec<Result<Outcome, String>>` costs one heap allocation per case plus
+//! 16 bytes per output (`Option<f64>`) and a 48-byte slot: about 240 bytes a
+//! case for eleven outputs, most of a 10⁷-case run's memory. Here a case costs
+//! 8 bytes per output and nothing else unless it failed or returned series.
+//! NaN can stand for "absent" because [`solve_case`](super::solve_case)
+//! refuses non-finite outputs, and JSON (the shard files) cannot carry one.
+
+use crate::solver::{Outcome, Series};
+
+/// The outcomes of a matrix's cases, by case index.
+#[derive(Debug, Clone, Default)]
+pub struct OutcomeTable {
+    len: usize,
+    /// Slots per case: the most outputs any of the matrix's solvers declares
+    /// (at least 1, so that a table of output-less solvers still chunks).
+    stride: usize,
+    /// The outputs per case (`stride`, or 0).
+    width: usize,
+    /// `len × stride` outputs in SI, case-major; NaN = absent or failed.
+    values: Box<[f64]>,
+    /// The failed cases and their error text, by ascending case index.
+    errors: Vec<(usize, String)>,
+    /// The ok cases that returned series, by ascending case index.
+    series: Vec<(usize, Vec<Series>)>,
+}
+
+/// The part of an [`OutcomeTable`] that one chunk of cases fills.
+pub struct ChunkFill<'a> {
+    first: usize,
+    stride: usize,
+    width: usize,
+    values: &'a mut [f64],
+    errors: Vec<(usize, String)>,
+    series: Vec<(usize, Vec<Series>)>,
+}
+
+impl ChunkFill<'_> {
+    /// The number of cases in this chunk.
+    pub fn len(&self) -> usize {
+        self.values.len() / self.stride
+    }
+
+    /// Whether the chunk holds no case.
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// The case index of the chunk's `k`-th case.
+    pub fn case(&self, k: usize) -> usize {
+        self.first + k
+    }
+
+    /// Record the outcome of the chunk's `k`-th case.
+    pub fn set(&mut self, k: usize, outcome: Result<Outcome, String>) {
+        let i = self.first + k;
+        match outcome {
+            Ok(o) => {
+                let row = &mut self.values[k * self.stride..k * self.stride + self.width];
+                for (slot, v) in row.iter_mut().zip(&o.values) {
+                    *slot = v.unwrap_or(f64::NAN);
+                }
+                if !o.series.is_empty() {
+                    self.series.push((i, o.series));
+                }
+            }
+            Err(e) => self.errors.push((i, e)),
+        }
+    }
+}
+
+/// An [`OutcomeTable`] filled case by case in any order (as `merge` reads
+/// the shards), remembering which cases it has.
+pub struct TableBuilder {
+    stride: usize,
+    width: usize,
+    values: Box<[f64]>,
+    seen: Vec<bool>,
+    errors: Vec<(usize, String)>,
+    series: Vec<(usize, Vec<Series>)>,
+}
+
+impl TableBuilder {
+    /// Room for `len` cases of up to `width` outputs, none set yet.
+    pub fn new(len: usize, width: usize) -> Self {
+        let stride = width.max(1);
+        TableBuilder {
+            stride,
+            width,
+            values: vec![f64::NAN; len * stride].into_boxed_slice(),
+            seen: vec![false; len],
+            errors: Vec::new(),
+            series: Vec::new(),
+        }
+    }
+
+    /// Whether case `i` is in range and not set yet.
+    pub fn is_free(&self, i: usize) -> bool {
+        self.seen.get(i) == Some(&false)
+    }
+
+    /// Record the outcome of case `i`; `false` (and nothing recorded) when
+    /// `i` is out of range or already set.
+    pub fn set(&mut self, i: usize, outcome: Result<Outcome, String>) -> bool {
+        match self.seen.get_mut(i) {
+            Some(seen) if !*seen => *seen = true,
+            _ => return false,
+        }
+        let mut part = ChunkFill {
+            first: i,
+            stride: self.stride,
+            width: self.width,
+            values: &mut self.values[i * self.stride..(i + 1) * self.stride],
+            errors: std::mem::take(&mut self.errors),
+            series: std::mem::take(&mut self.series),
+        };
+        part.set(0, outcome);
+        (self.errors, self.series) = (part.errors, part.series);
+        true
+    }
+
+    /// The number of cases not set.
+    pub fn missing(&self) -> usize {
+        self.seen.iter().filter(|s| !**s).count()
+    }
+
+    /// The table; cases never set count as solved with no outputs.
+    pub fn finish(mut self) -> OutcomeTable {
+        self.errors.sort_by_key(|(i, _)| *i);
+        self.series.sort_by_key(|(i, _)| *i);
+        OutcomeTable {
+            len: self.seen.len(),
+            stride: self.stride,
+            width: self.width,
+            values: self.values,
+            errors: self.errors,
+            series: self.series,
+        }
+    }
+}
+
+impl OutcomeTable {
+    /// A table of `len` cases with room for `width` outputs each, filled in
+    /// parallel chunks of `chunk` cases by `fill` (each case exactly once, in
+    /// any order within its chunk), on the current rayon pool.
+    pub fn fill_parallel(
+        len: usize,
+        width: usize,
+        chunk: usize,
+        fill: impl Fn(&mut ChunkFill<'_>) + Sync,
+    ) -> Self {
+        use rayon::prelude::*;
+        let stride = width.max(1);
+        let mut values = vec![f64::NAN; len * stride].into_boxed_slice();
+        let parts: Vec<_> = values
+            .par_chunks_mut(chunk * stride)
+            .enumerate()
+            .map(|(c, values)| {
+                let mut part = ChunkFill {
+                    first: c * chunk,
+                    stride,
+                    width,
+                    values,
+                    errors: Vec::new(),
+                    series: Vec::new(),
+                };
+                fill(&mut part);
+                // Within a chunk cases may be set in any order.
+                part.errors.sort_unstable_by_key(|(i, _)| *i);
+                part.series.sort_unstable_by_key(|(i, _)| *i);
+                (part.errors, part.series)
+            })
+            .collect();
+        let (mut errors, mut series) = (Vec::new(), Vec::new());
+        for (e, s) in parts {
+            errors.extend(e);
+            series.extend(s);
+        }
+        OutcomeTable {
+            len,
+            stride,
+            width,
+            values,
+            errors,
+            series,
+        }
+    }
+
+    /// A table from one outcome per case, in case order.
+    pub fn from_outcomes(width: usize, outcomes: Vec<Result<Outcome, String>>) -> Self {
+        let mut b = TableBuilder::new(outcomes.len(), width);
+        for (i, o) in outcomes.into_iter().enumerate() {
+            b.set(i, o);
+        }
+        b.finish()
+    }
+
+    /// The number of cases.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether the table holds no case.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The error text of case `i`, `None` when it solved.
+    pub fn error(&self, i: usize) -> Option<&str> {
+        let k = self.errors.binary_search_by_key(&i, |(c, _)| *c).ok()?;
+        Some(&self.errors[k].1)
+    }
+
+    /// Whether case `i` solved.
+    pub fn is_ok(&self, i: usize) -> bool {
+        i < self.len && self.error(i).is_none()
+    }
+
+    /// The failed cases and their error texts, in case order.
+    pub fn errors(&self) -> impl Iterator<Item = (usize, &str)> {
+        self.errors.iter().map(|(i, e)| (*i, e.as_str()))
+    }
+
+    /// The number of failed cases.
+    pub fn error_count(&self) -> usize {
+        self.errors.len()
+    }
+
+    /// Case `i`'s outputs in SI, aligned with its solver's outputs (and
+    /// padded to the widest solver of the matrix); NaN = absent or failed.
+    pub fn outputs(&self, i: usize) -> &[f64] {
+        self.values
+            .get(i * self.stride..i * self.stride + self.width)
+            .unwrap_or(&[])
+    }
+
+    /// Output `k` (in its solver's outputs) of case `i` in SI; `None` when
+    /// absent or when the case failed.
+    pub fn output(&self, i: usize, k: usize) -> Option<f64> {
+        self.outputs(i).get(k).copied().filter(|v| !v.is_nan())
+    }
+
+    /// The series case `i` returned (none when it failed).
+    pub fn series(&self, i: usize) -> &[Series] {
+        match self.series.binary_search_by_key(&i, |(c, _)| *c) {
+            Ok(k) => &self.series[k].1,
+            Err(_) => &[],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ok(values: &[Option<f64>]) -> Result<Outcome, String> {
+        Ok(Outcome {
+            values: values.to_vec(),
+            series: vec![],
+        })
+    }
+
+    fn with_series(name: &'static str) -> Result<Outcome, String> {
+        Ok(Outcome {
+            values: vec![Some(1.0)],
+            series: vec![Series {
+                name,
+                x_label: "x",
+                y_label: "y",
+                points: vec![(0.0, 1.0)],
+            }],
+        })
+    }
+
+    #[test]
+    fn reads_back_outputs_errors_and_series_by_case() {
+        let t = OutcomeTable::from_outcomes(
+            2,
+            vec![
+                ok(&[Some(1.5), None]),
+                Err("bad".into()),
+                with_series("s"),
+                ok(&[Some(-0.0), Some(2.0)]),
+            ],
+        );
+        assert_eq!(t.len(), 4);
+        assert_eq!((t.output(0, 0), t.output(0, 1)), (Some(1.5), None));
+        assert!(t.is_ok(0) && !t.is_ok(1) && t.is_ok(3));
+        assert_eq!((t.error(0), t.error(1)), (None, Some("bad")));
+        assert_eq!(t.output(1, 0), None, "a failed case has no outputs");
+        assert_eq!(
+            t.output(2, 1),
+            None,
+            "a shorter outcome leaves the rest absent"
+        );
+        assert_eq!(t.output(3, 0).map(f64::to_bits), Some((-0.0f64).to_bits()));
+        assert_eq!(t.output(3, 2), None, "beyond the width");
+        assert_eq!(t.series(2)[0].name, "s");
+        assert!(t.series(0).is_empty() && t.series(1).is_empty());
+        assert_eq!(t.errors().collect::<Vec<_>>(), vec![(1, "bad")]);
+        assert_eq!(t.error_count(), 1);
+        assert!(!t.is_ok(4), "out of range is not ok");
+        assert!(t.outputs(4).is_empty());
+    }
+
+    #[test]
+    fn parallel_fill_matches_sequential_fill_whatever_the_chunking() {
+        let outcome = |i: usize| match i % 7 {
+            0 => Err(format!("e{i}")),
+            3 => with_series(if i.is_multiple_of(2) { "even" } else { "odd" }),
+            _ => ok(&[Some(i as f64), i.is_multiple_of(2).then_some(0.5)]),
+        };
+        let n = 1000;
+        let seq = OutcomeTable::from_outcomes(2, (0..n).map(outcome).collect());
+        for chunk in [1, 3, 256, 5000] {
+            // Cases set in reverse order within each chunk.
+            let par = OutcomeTable::fill_parallel(n, 2, chunk, |part| {
+                for k in (0..part.len()).rev() {
+                    part.set(k, outcome(part.case(k)));
+                }
+            });
+            for i in 0..n {
+                assert_eq!(par.error(i), seq.error(i), "chunk {chunk}, case {i}");
+                assert_eq!(par.outputs(i).len(), 2);
+                for k in 0..2 {
+                    assert_eq!(par.output(i, k), seq.output(i, k));
+                }
+                assert_eq!(par.series(i), seq.series(i));
+            }
+            assert_eq!(par.error_count(), seq.error_count());
+        }
+    }
+
+    #[test]
+    fn output_less_solvers_still_fill() {
+        let t = OutcomeTable::fill_parallel(3, 0, 2, |part| {
+            for k in 0..part.len() {
+                part.set(k, with_series("h"));
+            }
+        });
+        assert_eq!(t.len(), 3);
+        assert!((0..3).all(|i| t.is_ok(i) && t.series(i).len() == 1));
+        assert_eq!(t.output(0, 0), None);
+    }
+
+    #[test]
+    fn builder_takes_cases_in_any_order_once() {
+        let mut b = TableBuilder::new(3, 1);
+        assert!(b.set(2, Err("late".into())));
+        assert!(b.set(0, ok(&[Some(4.0)])));
+        assert!(!b.is_free(0) && b.is_free(1) && !b.is_free(3));
+        assert!(!b.set(0, Err("again".into())), "a case is set once");
+        assert!(!b.set(3, ok(&[])), "out of range");
+        assert_eq!(b.missing(), 1);
+        assert!(b.set(1, Err("early".into())));
+        let t = b.finish();
+        assert_eq!(t.output(0, 0), Some(4.0));
+        assert_eq!(
+            t.errors().collect::<Vec<_>>(),
+            vec![(1, "early"), (2, "late")]
+        );
+    }
+}
