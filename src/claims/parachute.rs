@@ -18,38 +18,55 @@ struct Point<'a> {
     approx_err: f64,
 }
 
-fn points(results: &[MatrixResults]) -> Vec<Point<'_>> {
-    let mut out = Vec::new();
-    for r in results {
+/// Read afresh by each claim rather than collected: at 10⁷ cases a table of
+/// points would be most of a run's memory.
+fn points(results: &[MatrixResults]) -> impl Iterator<Item = Point<'_>> + '_ {
+    results.iter().flat_map(|r| {
         let cols = ["n", "M", "dt_T", "M_approx_raw", "approx_err_raw"].map(|c| r.column(c));
-        let [Some(n_c), Some(m_c), Some(dt_c), Some(ma_c), Some(err_c)] = cols else {
-            continue;
+        let cols = match cols {
+            [Some(n), Some(m), Some(dt), Some(ma), Some(err)] => Some([n, m, dt, ma, err]),
+            _ => None,
         };
-        for (i, case) in r.matrix.cases.iter().enumerate() {
-            if r.matrix.solvers[case.solver].name() != "parachute.linear" || !r.is_ok(i) {
-                continue;
-            }
-            let v = |c| r.value_at(i, c);
-            let (Some(n), Some(m), Some(dt), Some(ma), Some(err)) =
-                (v(&n_c), v(&m_c), v(&dt_c), v(&ma_c), v(&err_c))
-            else {
-                continue;
-            };
-            // tf_T may be an input or follow from t_f, k, m1, m2; recover it
-            // from M_approx_raw = 1 + n/(2π tf_T), which the solver always reports.
-            let tf_t = n / (2.0 * std::f64::consts::PI * (ma - 1.0));
-            out.push(Point {
-                matrix: &r.matrix.name,
-                case: &case.id,
-                tf_t,
-                n,
-                m,
-                dt_t: dt,
-                approx_err: err,
-            });
-        }
-    }
-    out
+        cols.into_iter()
+            .flat_map(move |[n_c, m_c, dt_c, ma_c, err_c]| {
+                r.matrix
+                    .cases
+                    .iter()
+                    .enumerate()
+                    .filter_map(move |(i, case)| {
+                        if r.matrix.solvers[case.solver].name() != "parachute.linear" || !r.is_ok(i)
+                        {
+                            return None;
+                        }
+                        let v = |c| r.value_at(i, c);
+                        let (n, m, dt, ma, err) =
+                            (v(&n_c)?, v(&m_c)?, v(&dt_c)?, v(&ma_c)?, v(&err_c)?);
+                        // tf_T may be an input or follow from t_f, k, m1, m2; recover it
+                        // from M_approx_raw = 1 + n/(2π tf_T), which the solver always reports.
+                        let tf_t = n / (2.0 * std::f64::consts::PI * (ma - 1.0));
+                        Some(Point {
+                            matrix: &r.matrix.name,
+                            case: &case.id,
+                            tf_t,
+                            n,
+                            m,
+                            dt_t: dt,
+                            approx_err: err,
+                        })
+                    })
+            })
+    })
+}
+
+/// The number of `items` and the last greatest of them by `cmp` (as
+/// [`Iterator::max_by`]), in one pass.
+fn count_and_max_by<T>(
+    items: impl Iterator<Item = T>,
+    mut cmp: impl FnMut(&T, &T) -> std::cmp::Ordering,
+) -> (usize, Option<T>) {
+    let mut count = 0;
+    let max = items.inspect(|_| count += 1).max_by(&mut cmp);
+    (count, max)
 }
 
 fn not_evaluated(id: &'static str, statement: &'static str, check: &'static str) -> Claim {
@@ -76,17 +93,14 @@ fn kendall_tau(xy: &[(f64, f64)]) -> f64 {
 }
 
 pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
-    let pts = points(results);
     let mut claims = Vec::new();
 
     // 1. "M varies between 1 and 2".
     {
         let (id, st, ck) = table::text("parachute.M_between_1_and_2");
-        if pts.is_empty() {
-            claims.push(not_evaluated(id, st, ck));
-        } else {
-            let lo = pts.iter().min_by(|a, b| a.m.total_cmp(&b.m)).unwrap();
-            let hi = pts.iter().max_by(|a, b| a.m.total_cmp(&b.m)).unwrap();
+        let (count, hi) = count_and_max_by(points(results), |a, b| a.m.total_cmp(&b.m));
+        if let Some(hi) = hi {
+            let lo = points(results).min_by(|a, b| a.m.total_cmp(&b.m)).unwrap();
             let ok = lo.m >= 1.0 && hi.m <= 2.0;
             claims.push(Claim {
                 id,
@@ -97,7 +111,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 reason: None,
                 detail: format!(
                     "{} cases: min M = {} ({}/{}), max M = {} ({}/{})",
-                    pts.len(),
+                    count,
                     fmt_num(lo.m),
                     lo.matrix,
                     lo.case,
@@ -106,35 +120,46 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                     hi.case
                 ),
             });
+        } else {
+            claims.push(not_evaluated(id, st, ck));
         }
     }
 
     // 2. "M ... is generally decreasing with increasing t_f/T".
     {
         let (id, st, ck) = table::text("parachute.M_decreases_with_tf_T");
-        type Group<'a> = ((&'a str, u64), Vec<(f64, f64)>);
+        // (key, cases, every `step`-th (tf_T, M) of them, at most 2000 or so):
+        // counted in a first pass, sampled in a second.
+        type Group<'a> = ((&'a str, u64), usize, Vec<(f64, f64)>);
         let mut groups: Vec<Group> = Vec::new();
         // Indexed by key: a sampled matrix has as many distinct n as cases.
         let mut index: std::collections::HashMap<(&str, u64), usize> =
             std::collections::HashMap::new();
-        for p in &pts {
+        for p in points(results) {
             let key = (p.matrix, p.n.to_bits());
             let g = *index.entry(key).or_insert_with(|| {
-                groups.push((key, Vec::new()));
+                groups.push((key, 0, Vec::new()));
                 groups.len() - 1
             });
-            groups[g].1.push((p.tf_t, p.m));
+            groups[g].1 += 1;
         }
-        groups.retain(|(_, v)| v.len() >= 10);
+        let mut seen = vec![0usize; groups.len()];
+        for p in points(results) {
+            let g = index[&(p.matrix, p.n.to_bits())];
+            let step = groups[g].1.div_ceil(2000);
+            if seen[g].is_multiple_of(step) {
+                groups[g].2.push((p.tf_t, p.m));
+            }
+            seen[g] += 1;
+        }
+        groups.retain(|(_, count, _)| *count >= 10);
         if groups.is_empty() {
             claims.push(not_evaluated(id, st, ck));
         } else {
             let mut worst = 1.0f64;
             let mut parts = Vec::new();
-            for ((matrix, n), v) in &groups {
-                let step = v.len().div_ceil(2000);
-                let sample: Vec<(f64, f64)> = v.iter().copied().step_by(step).collect();
-                let tau = kendall_tau(&sample);
+            for ((matrix, n), _, sample) in &groups {
+                let tau = kendall_tau(sample);
                 worst = worst.min(-tau);
                 parts.push(format!(
                     "{matrix} n={}: τ = {:.3}",
@@ -157,14 +182,11 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     // 3. "M occurs shortly after full inflation (at approximately t_f + T/4)".
     {
         let (id, st, ck) = table::text("parachute.t_max_near_tf_plus_T_over_4");
-        let scope: Vec<&Point> = pts.iter().filter(|p| p.tf_t > 2.0 && p.n > 1.0).collect();
-        if scope.is_empty() {
-            claims.push(not_evaluated(id, st, ck));
-        } else {
-            let w = scope
-                .iter()
-                .max_by(|a, b| (a.dt_t - 0.25).abs().total_cmp(&(b.dt_t - 0.25).abs()))
-                .unwrap();
+        let (count, w) = count_and_max_by(
+            points(results).filter(|p| p.tf_t > 2.0 && p.n > 1.0),
+            |a, b| (a.dt_t - 0.25).abs().total_cmp(&(b.dt_t - 0.25).abs()),
+        );
+        if let Some(w) = w {
             let dev = (w.dt_t - 0.25).abs();
             claims.push(Claim {
                 id,
@@ -175,7 +197,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 reason: None,
                 detail: format!(
                     "{} cases; worst (t_max − t_f)/T = {} at {}/{} (n = {}, t_f/T = {})",
-                    scope.len(),
+                    count,
                     fmt_num(w.dt_t),
                     w.matrix,
                     w.case,
@@ -183,11 +205,17 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                     format_args!("{:.4}", w.tf_t)
                 ),
             });
+        } else {
+            claims.push(not_evaluated(id, st, ck));
         }
         // The Note states it for every case of Table 1; for n = 1 it does not hold.
-        let n1: Vec<&Point> = pts.iter().filter(|p| p.tf_t > 2.0 && p.n == 1.0).collect();
+        let (n1_count, lo, hi) = points(results)
+            .filter(|p| p.tf_t > 2.0 && p.n == 1.0)
+            .fold((0, f64::INFINITY, f64::NEG_INFINITY), |(k, lo, hi), p| {
+                (k + 1, lo.min(p.dt_t), hi.max(p.dt_t))
+            });
         let (n1_id, n1_st, n1_ck) = table::text("parachute.t_max_n1");
-        if n1.is_empty() {
+        if n1_count == 0 {
             claims.push(Claim::not_evaluated(
                 n1_id,
                 table::source(n1_id),
@@ -196,11 +224,6 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 "no parachute.linear case with n = 1 and t_f/T > 2",
             ));
         } else {
-            let (lo, hi) = n1
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                    (lo.min(p.dt_t), hi.max(p.dt_t))
-                });
             claims.push(Claim {
                 id: n1_id,
                 source: table::source(n1_id),
@@ -210,9 +233,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 reason: None,
                 detail: format!(
                     "{} cases with t_f/T > 2: (t_max − t_f)/T ranges from {:.3} to {:.3}",
-                    n1.len(),
-                    lo,
-                    hi
+                    n1_count, lo, hi
                 ),
             });
         }
@@ -221,14 +242,11 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
     // 4. "For t_f/T > 2 and n > 1, M varies approximately as 1 + nT/(2π t_f)".
     {
         let (id, st, ck) = table::text("parachute.M_approx_large_tf_T");
-        let scope: Vec<&Point> = pts.iter().filter(|p| p.tf_t > 2.0 && p.n > 1.0).collect();
-        if scope.is_empty() {
-            claims.push(not_evaluated(id, st, ck));
-        } else {
-            let w = scope
-                .iter()
-                .max_by(|a, b| a.approx_err.abs().total_cmp(&b.approx_err.abs()))
-                .unwrap();
+        let (count, w) = count_and_max_by(
+            points(results).filter(|p| p.tf_t > 2.0 && p.n > 1.0),
+            |a, b| a.approx_err.abs().total_cmp(&b.approx_err.abs()),
+        );
+        if let Some(w) = w {
             claims.push(Claim {
                 id,
                 source: table::source(id),
@@ -238,7 +256,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 reason: None,
                 detail: format!(
                     "{} cases; worst relative error {:.3e} at {}/{} (n = {}, t_f/T = {:.4})",
-                    scope.len(),
+                    count,
                     w.approx_err,
                     w.matrix,
                     w.case,
@@ -246,6 +264,8 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                     w.tf_t
                 ),
             });
+        } else {
+            claims.push(not_evaluated(id, st, ck));
         }
     }
     claims
