@@ -453,7 +453,11 @@ mod tests {
                 _ => 2100.0,
             })
         };
-        assert_eq!(find(&run(&spread(200.01)), id).status, Status::Pass);
+        let pass = run(&spread(200.01));
+        assert_eq!(find(&pass, id).status, Status::Pass);
+        // At 20° the spread is 200.01 °F, at 10° it is 100 °F: one of two.
+        let detail = &find(&pass, id).detail;
+        assert!(detail.contains("> 200 °F at 1 of 2 angles"), "{detail}");
         assert_eq!(find(&run(&spread(199.99)), id).status, Status::Fail);
     }
 
