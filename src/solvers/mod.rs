@@ -32,3 +32,16 @@ pub fn registry() -> &'static Registry {
 pub fn find(name: &str) -> Option<&'static dyn Solver> {
     REGISTRY.iter().copied().find(|s| s.name() == name)
 }
+
+#[cfg(test)]
+mod registry_tests {
+    /// Every registered solver is found by its name, and only by it.
+    #[test]
+    fn find_by_registry_name() {
+        for s in super::REGISTRY {
+            assert_eq!(super::find(s.name()).map(|f| f.name()), Some(s.name()));
+        }
+        assert!(super::find("parachute.nonesuch").is_none());
+        assert!(super::find("").is_none());
+    }
+}

@@ -196,3 +196,22 @@ fn peak_limited_at_the_start_of_turbulent_flow() {
         assert_eq!(fixed.is_some(), start.is_some_and(|x| x <= 10.0), "V {v}");
     }
 }
+
+/// The angle of attack is accepted from 2° to 60° inclusive, and no
+/// further (the spec's range, in radians).
+#[test]
+fn alpha_range_is_2_to_60_degrees() {
+    let alpha = super::PARAMS
+        .iter()
+        .find(|p| p.name == "alpha")
+        .expect("glide declares alpha");
+    for (deg, ok) in [
+        (1.99f64, false),
+        (2.0, true),
+        (45.0, true),
+        (60.0, true),
+        (60.01, false),
+    ] {
+        assert_eq!(alpha.range.contains(deg.to_radians()), ok, "{deg} deg");
+    }
+}

@@ -262,6 +262,30 @@ mod tests {
         })
     }
 
+    /// The tangential velocity is continuous across an oblique shock
+    /// (Anderson, *Modern Compressible Flow*, Eq. 4.4 with w₁ = w₂):
+    /// u₂ cos(β − θ) = V₁ cos β, for both gases; and u₂ = M₂ a₂ is below V₁.
+    #[test]
+    fn tangential_velocity_is_continuous() {
+        let out = |o: &Outcome, name| crate::solver::testing::output(&ObliqueShockSolver, o, name);
+        for gas in [0, 1] {
+            let theta = 15f64.to_radians();
+            let o = run(
+                &[("M1", 6.0), ("altitude", 20_000.0), ("theta", theta)],
+                gas,
+            )
+            .unwrap();
+            let (beta, u2, v1) = (
+                out(&o, "beta").unwrap(),
+                out(&o, "u2").unwrap(),
+                out(&o, "V1_out").unwrap(),
+            );
+            let (w2, w1) = (u2 * (beta - theta).cos(), v1 * beta.cos());
+            assert!((w2 / w1 - 1.0).abs() < 1e-9, "gas {gas}: {w2} vs {w1}");
+            assert!(u2 < v1);
+        }
+    }
+
     /// Through the solver interface: the textbook perfect-gas case (M = 3,
     /// θ = 20°: β = 37.76°, p₂/p₁ = 3.771, 3 figures) and detachment as a
     /// case error naming the maximum.
