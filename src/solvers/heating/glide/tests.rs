@@ -215,3 +215,17 @@ fn alpha_range_is_2_to_60_degrees() {
         assert_eq!(alpha.range.contains(deg.to_radians()), ok, "{deg} deg");
     }
 }
+
+/// The Note's emissivity, 0.85, is the glide's default (in the shared heating
+/// spec it is optional, with no default).
+#[test]
+fn emissivity_defaults_to_the_notes_0_85() {
+    let eps = super::PARAMS
+        .iter()
+        .find(|p| p.name == "emissivity")
+        .expect("glide declares emissivity");
+    assert!(matches!(
+        eps.presence,
+        crate::solver::Presence::Default(crate::solver::Value::Number(v)) if v == 0.85
+    ));
+}
