@@ -692,6 +692,23 @@ mod tests {
         }
     }
 
+    /// Hairer et al. §II.4's starting step for a zero derivative: h₀ = 1e-6
+    /// (span ≥ 1), then h₁ = max(1e-6, 1e-3 h₀), so the first step is 1e-6,
+    /// not a guess from ‖y‖/‖f‖ = ∞.
+    #[test]
+    fn starting_step_for_a_zero_derivative_is_one_micro_unit() {
+        let mut s = Dopri5::new(
+            |_, _: &Vector<1>| Vector::<1>::zeros(),
+            0.0,
+            Vector::<1>::new(1.0),
+            10.0,
+            opts(1e-8),
+        )
+        .unwrap();
+        s.step().unwrap();
+        assert!((s.t() - 1e-6).abs() < 1e-18, "first step to t = {}", s.t());
+    }
+
     /// A restart re-evaluates the right-hand side once at the new point (the
     /// FSAL stage), counts it, and continues from the given state: after a
     /// restart of y' = −y at t = 1 from y = 2e⁻¹, y(3) = 2e⁻³.
