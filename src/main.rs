@@ -204,7 +204,7 @@ enum UnitsArg {
     Us,
 }
 
-impl From<UnitsArg> for casebook::report::display::UnitSystem {
+impl From<UnitsArg> for casebook::units::UnitSystem {
     fn from(u: UnitsArg) -> Self {
         match u {
             UnitsArg::Si => Self::Si,

@@ -145,7 +145,7 @@ pub fn load_all(files: &[PathBuf], limits: &Limits) -> (Vec<matrix::Matrix>, Vec
     let mut seen: Vec<(String, String, PathBuf)> = Vec::new();
     let mut kept = Vec::new();
     for m in ok {
-        let key = report_name(&m.name).to_ascii_lowercase();
+        let key = crate::format::folder_name(&m.name).to_ascii_lowercase();
         if let Some((_, name, first)) = seen.iter().find(|(k, _, _)| *k == key) {
             let mut e = FileError::new(
                 &m.path,
@@ -165,8 +165,6 @@ pub fn load_all(files: &[PathBuf], limits: &Limits) -> (Vec<matrix::Matrix>, Vec
     }
     (kept, errors)
 }
-
-pub use crate::format::folder_name as report_name;
 
 /// Solve loaded matrices and check claims.
 pub fn solve_all(

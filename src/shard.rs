@@ -11,6 +11,7 @@
 //! writer as `run`: byte for byte what an unsharded run writes.
 
 use crate::batch::{self, MatrixResults};
+use crate::format::folder_name;
 use crate::format::manifest::InputFile;
 use crate::format::shard::{
     CaseOutcome, MatrixOutcomes, OUTCOMES_FORMAT, SHARD_FORMAT, SeriesData, ShardManifest,
@@ -18,7 +19,7 @@ use crate::format::shard::{
 use crate::format::{self, FormatError};
 use crate::matrix::{FileError, Limits, Matrix};
 use crate::report::{self, ReportError, io_err, write_file};
-use crate::run::{Run, RunOptions, display_path, report_name};
+use crate::run::{Run, RunOptions, display_path};
 use crate::solver::{Outcome, Series};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -231,7 +232,7 @@ pub fn write_shard(
         let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
         write_file(&dir.join(format::MANIFEST), text.as_bytes())?;
         for p in parts {
-            let sub = dir.join(report_name(&p.matrix.name));
+            let sub = dir.join(folder_name(&p.matrix.name));
             std::fs::create_dir(&sub).map_err(io_err(&sub))?;
             let data = MatrixOutcomes {
                 format: OUTCOMES_FORMAT.into(),
@@ -511,7 +512,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
         let mut table = batch::TableBuilder::new(total, batch::output_width(&matrix.solvers));
         for (d, shard, _) in &manifests {
             let path = d
-                .join(report_name(&matrix.name))
+                .join(folder_name(&matrix.name))
                 .join(format::SHARD_OUTCOMES);
             let bad = |message: String| MergeError::Shard {
                 path: path.clone(),

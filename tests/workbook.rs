@@ -61,7 +61,7 @@ fn csv_to_sheet(ws: &mut Worksheet, text: &str) {
     for (i, rec) in reader.records().enumerate() {
         for (c, cell) in rec.unwrap().iter().enumerate() {
             let c = c as u16;
-            match matrix::parse_number(cell) {
+            match casebook::format::number::parse_number(cell) {
                 Some(v) if i > 0 && v.is_finite() => ws.write_number(row, c, v).unwrap(),
                 _ if cell.is_empty() => ws,
                 _ => ws.write_string(row, c, cell).unwrap(),

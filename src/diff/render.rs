@@ -14,7 +14,7 @@ pub const MARKDOWN_LIMIT: usize = 1 << 20;
 
 fn fmt_value(v: &Value) -> String {
     match v {
-        Value::Number(x) => crate::report::pages::fmt_sig(*x),
+        Value::Number(x) => crate::format::number::fmt_sig(*x),
         other => other.as_text(),
     }
 }
@@ -378,7 +378,7 @@ pub fn html(d: &Diff, dir: &Path) -> Result<(), String> {
         let mut chart_files = Vec::new();
         for (stem, old, new) in &m.charts {
             let svg = charts::render(&overlay(old, new))?;
-            let file = format!("{}-{stem}.svg", crate::run::report_name(&m.name));
+            let file = format!("{}-{stem}.svg", crate::format::folder_name(&m.name));
             std::fs::write(dir.join(&file), svg)
                 .map_err(|e| format!("cannot write {file}: {e}"))?;
             chart_files.push(minijinja::context! { file => file, title => new.title.clone() });

@@ -47,7 +47,7 @@ pub mod references;
 pub mod sweep;
 pub mod workbook;
 
-pub use crate::format::number::{fmt_num, parse_number};
+use crate::format::number::{fmt_num, parse_number};
 use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, Registry, Solver, Value};
 use crate::units::{self, Conversion};
 pub use cells::{describe_range, describe_range_in};

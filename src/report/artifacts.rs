@@ -2,7 +2,8 @@
 
 use super::escape::{markdown_cell, xml};
 use crate::claims::Status;
-use crate::run::{Run, display_path, report_name};
+use crate::format::folder_name;
+use crate::run::{Run, display_path};
 use std::fmt::Write;
 
 /// `manifest.json`: version, inputs with SHA-256, options, per-matrix counts
@@ -33,7 +34,7 @@ pub fn manifest(run: &Run, generated: Option<&str>) -> String {
             .iter()
             .map(|m| ManifestMatrix {
                 name: m.matrix.name.clone(),
-                folder: report_name(&m.matrix.name),
+                folder: folder_name(&m.matrix.name),
                 cases: m.matrix.cases.len() as u64,
                 ok: m.ok_count() as u64,
                 error: m.error_count() as u64,

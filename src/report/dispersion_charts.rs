@@ -11,9 +11,9 @@
 use super::charts::{self, ChartData, Curve};
 use super::dispersion::{CI_PERCENTILES, GroupStats, OutputStats, PERCENTILES};
 use super::display::DisplayUnits;
-use super::pages::fmt_sig;
 use super::{ReportError, stats, write_file};
 use crate::batch::MatrixResults;
+use crate::format::number::fmt_sig;
 use crate::matrix::distribution::Sampling;
 use minijinja::{Value, context};
 use plotters::prelude::*;
@@ -418,7 +418,7 @@ pub fn write_section(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::display::UnitSystem;
+    use crate::units::UnitSystem;
 
     /// T_peak [K] shown in °F (`# units: T_peak:degF`): the mean converts
     /// with the offset, the SD with the scale 1.8 alone.

@@ -33,7 +33,7 @@ use crate::format::number::superscript_char;
 use crate::solver::ParamKind;
 use crate::units::{self, Conversion, dims};
 
-pub use crate::units::UnitSystem;
+use crate::units::UnitSystem;
 
 /// US customary unit per dimension (exponents of length, mass, time,
 /// temperature, angle), as the Notes write them. Dimensions without a US unit

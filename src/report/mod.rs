@@ -11,7 +11,6 @@ pub mod dispersion_charts;
 pub mod display;
 pub mod escape;
 /// Page numbers live with the other number formats ([`crate::format::number`]).
-pub use crate::format::number as page_number;
 pub mod pages;
 pub mod results;
 pub mod stats;
@@ -19,7 +18,8 @@ pub mod table;
 pub mod xlsx;
 
 use crate::format;
-use crate::run::{Run, report_name};
+use crate::format::folder_name;
+use crate::run::Run;
 use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -300,7 +300,7 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
         if crate::interrupt::requested() {
             return Err(ReportError::Interrupted);
         }
-        let sub = dir.join(report_name(&r.matrix.name));
+        let sub = dir.join(folder_name(&r.matrix.name));
         fs::create_dir(&sub).map_err(io_err(&sub))?;
         // The data files and the page are independent: write them on
         // separate cores (formatting a million rows of floats dominates).

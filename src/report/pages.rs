@@ -3,11 +3,11 @@
 //! is on for every `.html` template, so text from CSV files is always escaped.
 
 use super::display::{Display, DisplayUnits};
-use super::page_number;
-use super::table::{self, Cell, Role, RowMaker};
+use super::table::{self, Cell, RowMaker};
 use crate::batch::MatrixResults;
 use crate::claims::{self, Claim, Status};
-pub use crate::format::number::fmt_sig;
+use crate::format::number as page_number;
+use crate::format::results::{META, Role};
 use crate::format::templates;
 use crate::matrix::directives::ChartSpec;
 use crate::run::{Run, display_path};
@@ -55,7 +55,7 @@ pub fn stylesheet(env: &Environment<'_>) -> Result<String, String> {
 }
 
 /// One cell as the page shows it (`scale`: the column's largest magnitude,
-/// for the round-off rule of [`display::page_number`]).
+/// for the round-off rule of [`page_number::page_number`]).
 fn cell_text(c: &Cell<'_>, scale: f64) -> (String, bool) {
     match *c {
         Cell::Empty => (String::new(), false),
@@ -173,7 +173,7 @@ fn claim_value(c: &Claim, href: Option<String>) -> Value {
     context! {
         id => c.id, source => c.source, statement => c.statement, check => c.check,
         status => c.status.as_str(), status_class => status_class(c.status),
-        detail => super::page_number::numbers_in_text(&c.detail),
+        detail => page_number::numbers_in_text(&c.detail),
         reason => c.reason, href => href,
     }
 }
@@ -199,7 +199,7 @@ pub fn index(
     let homes = claim_homes(run);
     let mut groups: Vec<(String, Vec<Value>)> = Vec::new();
     for (mi, m) in run.matrices.iter().enumerate() {
-        let href = format!("{}/", crate::run::report_name(&m.matrix.name));
+        let href = format!("{}/", crate::format::folder_name(&m.matrix.name));
         let fig = figures.get(mi);
         let thumb = fig
             .and_then(|f| f.charts.first())
@@ -246,7 +246,7 @@ pub fn index(
             home_page[h.claim].get_or_insert_with(|| {
                 format!(
                     "{}/index.html#claim-{}",
-                    crate::run::report_name(&run.matrices[mi].matrix.name),
+                    crate::format::folder_name(&run.matrices[mi].matrix.name),
                     run.claims[h.claim].id
                 )
             });
@@ -351,7 +351,7 @@ fn input_summaries(r: &MatrixResults, units: &DisplayUnits) -> Vec<String> {
         maker.row(i, &mut cells);
         to_display(&mut cells, &displays);
         for c in 0..ncols {
-            match cells[table::META.len() + c] {
+            match cells[META.len() + c] {
                 Cell::Number(v) => nums[c].push(v),
                 Cell::Integer(v) => nums[c].push(v as f64),
                 Cell::Text(t) => {
@@ -811,7 +811,7 @@ pub fn matrix_page(
 
 #[cfg(test)]
 mod tests {
-    use super::fmt_sig;
+    use crate::format::number::fmt_sig;
 
     #[test]
     fn significant_digits() {

@@ -14,7 +14,7 @@ pub enum Cell<'a> {
     Bool(bool),
 }
 
-pub use crate::format::results::{META, Role};
+use crate::format::results::{META, Role};
 
 /// A column header as the writer sees it: the solvers' own names and units.
 pub type Column = crate::format::results::Column<&'static str>;
