@@ -231,3 +231,20 @@ pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
 pub fn output_width(solvers: &[&'static dyn Solver]) -> usize {
     solvers.iter().map(|s| s.outputs().len()).max().unwrap_or(0)
 }
+
+/// Test helper for the layers above: a matrix parsed from CSV text (as the
+/// file `file`, whose stem names the matrix) and solved.
+#[cfg(test)]
+pub(crate) mod testing {
+    use super::MatrixResults;
+
+    pub fn solve_csv(file: &str, body: &str) -> MatrixResults {
+        let m = crate::matrix::parse(
+            std::path::Path::new(file),
+            body.as_bytes(),
+            &Default::default(),
+        )
+        .expect("test matrix parses");
+        super::solve(m, &|_| {})
+    }
+}

@@ -239,13 +239,7 @@ mod tests {
     use super::*;
 
     fn run(body: &str) -> MatrixResults {
-        let m = crate::matrix::parse(
-            std::path::Path::new("d.csv"),
-            body.as_bytes(),
-            &Default::default(),
-        )
-        .unwrap();
-        crate::batch::solve(m, &|_| {})
+        crate::batch::testing::solve_csv("d.csv", body)
     }
 
     #[test]

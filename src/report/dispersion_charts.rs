@@ -424,13 +424,10 @@ mod tests {
     /// with the offset, the SD with the scale 1.8 alone.
     #[test]
     fn an_affine_display_unit_keeps_the_sd_an_interval() {
-        let m = crate::matrix::parse(
-            Path::new("d.csv"),
-            b"# samples: 12\n# units: T_peak:degF\ncase,solver,method,alpha [deg],emissivity\ng,heating.glide,eckert,30,uniform:0.8:0.9\n",
-            &Default::default(),
-        )
-        .unwrap();
-        let r = crate::batch::solve(m, &|_| {});
+        let r = crate::batch::testing::solve_csv(
+            "d.csv",
+            "# samples: 12\n# units: T_peak:degF\ncase,solver,method,alpha [deg],emissivity\ng,heating.glide,eckert,30,uniform:0.8:0.9\n",
+        );
         let groups = super::super::dispersion::analyse(&r);
         let k = groups[0]
             .outputs

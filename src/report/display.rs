@@ -286,13 +286,7 @@ mod tests {
     use super::*;
 
     fn solved(body: &str) -> MatrixResults {
-        let m = crate::matrix::parse(
-            std::path::Path::new("d.csv"),
-            body.as_bytes(),
-            &Default::default(),
-        )
-        .unwrap();
-        crate::batch::solve(m, &|_| {})
+        crate::batch::testing::solve_csv("d.csv", body)
     }
 
     const ATMOSPHERE: &str = "case,solver,altitude [km]\na,atmosphere.us1976,11\n";

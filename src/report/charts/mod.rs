@@ -602,13 +602,7 @@ mod tests {
     fn chart_units_convert_and_are_checked() {
         let body =
             "case,solver,n,t_f [ms],k,m1,m2\nc,parachute.linear,2,lin:100:400:4,1000,1,100\n";
-        let m = crate::matrix::parse(
-            std::path::Path::new("u.csv"),
-            body.as_bytes(),
-            &Default::default(),
-        )
-        .unwrap();
-        let r = crate::batch::solve(m, &|_| {});
+        let r = crate::batch::testing::solve_csv("u.csv", body);
         let spec = ChartSpec {
             x: "t_f".into(),
             y: vec!["t_max".into()],
@@ -660,13 +654,7 @@ mod tests {
     #[test]
     fn missing_values_break_the_curve_and_empty_charts_are_errors() {
         let body = "case,solver,n,tf_T\nc,parachute.linear,2,0.5;1;3;4;5\n";
-        let m = crate::matrix::parse(
-            std::path::Path::new("g.csv"),
-            body.as_bytes(),
-            &Default::default(),
-        )
-        .unwrap();
-        let r = crate::batch::solve(m, &|_| {});
+        let r = crate::batch::testing::solve_csv("g.csv", body);
         let units = DisplayUnits::resolve(&r, Default::default());
         let spec = ChartSpec {
             x: "tf_T".into(),
@@ -690,13 +678,7 @@ mod tests {
     #[test]
     fn legend_names_groups_and_line_styles() {
         let body = "case,solver,n,tf_T\nc,parachute.linear,1;2,lin:0.5:5:10\n";
-        let m = crate::matrix::parse(
-            std::path::Path::new("g.csv"),
-            body.as_bytes(),
-            &Default::default(),
-        )
-        .unwrap();
-        let r = crate::batch::solve(m, &|_| {});
+        let r = crate::batch::testing::solve_csv("g.csv", body);
         let units = DisplayUnits::resolve(&r, Default::default());
         let spec = ChartSpec {
             x: "tf_T".into(),
