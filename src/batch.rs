@@ -96,12 +96,12 @@ impl MatrixResults {
     /// The value of a column for case `i`, in the column's reporting unit;
     /// `None` when absent, failed or not numeric (choices give their index).
     pub fn value_at(&self, i: usize, column: &ColumnRef) -> Option<f64> {
-        let case = &self.matrix.cases[i];
+        let cases = &self.matrix.cases;
         match column {
             ColumnRef::Input {
                 per_solver,
                 conversion,
-            } => match case.values[per_solver[case.solver]?]? {
+            } => match cases.value(i, per_solver[cases.solver(i)]?)? {
                 Value::Number(v) => Some(conversion.from_si(v)),
                 Value::Integer(v) => Some(v as f64),
                 Value::Bool(b) => Some(f64::from(u8::from(b))),
@@ -111,7 +111,7 @@ impl MatrixResults {
                 per_solver,
                 conversion,
             } => {
-                let v = self.output(i, per_solver[case.solver]?)?;
+                let v = self.output(i, per_solver[cases.solver(i)]?)?;
                 Some(conversion.from_si(v))
             }
         }
@@ -159,14 +159,25 @@ pub fn output_columns(solvers: &[&'static dyn Solver]) -> Vec<OutputColumn> {
 /// as an internal error rather than killing the batch) or a non-finite output
 /// all become the case's error text.
 pub fn solve_case(matrix: &Matrix, i: usize) -> Result<Outcome, String> {
-    let case = &matrix.cases[i];
-    if let Some(e) = &case.error {
-        return Err(e.clone());
+    solve_case_with(matrix, i, &mut Vec::new())
+}
+
+/// [`solve_case`] with a scratch buffer for the case's inputs, reused across
+/// the cases of a chunk so that solving allocates nothing per case for them.
+pub fn solve_case_with(
+    matrix: &Matrix,
+    i: usize,
+    inputs: &mut Vec<Option<Value>>,
+) -> Result<Outcome, String> {
+    let cases = &matrix.cases;
+    if let Some(e) = cases.error(i) {
+        return Err(e.to_string());
     }
-    let solver = matrix.solvers[case.solver];
+    let solver = matrix.solvers[cases.solver(i)];
+    cases.values_into(i, inputs);
     let inputs = Inputs {
         specs: solver.params(),
-        values: &case.values,
+        values: inputs,
     };
     let outcome = catch_unwind(AssertUnwindSafe(|| solver.solve(&inputs)))
         .map_err(|p| {
@@ -207,11 +218,12 @@ pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
             // After Ctrl-C the remaining chunks are skipped; the run is then
             // abandoned without writing a report.
             let stop = crate::interrupt::requested();
+            let mut inputs = Vec::new();
             for k in 0..part.len() {
                 let outcome = if stop {
                     Err("interrupted".to_string())
                 } else {
-                    solve_case(&matrix, part.case(k))
+                    solve_case_with(&matrix, part.case(k), &mut inputs)
                 };
                 part.set(k, outcome);
             }

@@ -36,14 +36,14 @@ pub fn github_annotations(run: &Run) -> String {
                 );
                 break 'all;
             }
-            let case = &m.matrix.cases[i];
+            let cases = &m.matrix.cases;
             let _ = writeln!(
                 out,
                 "::error file={file},line={},title={}::{}",
-                case.line,
+                cases.line(i),
                 escape_property(&format!(
                     "case {} failed",
-                    crate::report::escape::terminal(&case.id)
+                    crate::report::escape::terminal(cases.id(i))
                 )),
                 escape_data(&crate::report::escape::terminal(msg))
             );

@@ -499,7 +499,7 @@ fn check_command(paths: &[PathBuf], limits: &Limits) -> u8 {
     };
     let mut case_errors = 0;
     for m in &matrices {
-        let bad = m.cases.iter().filter(|c| c.error.is_some()).count();
+        let bad = m.cases.errors().count();
         case_errors += bad;
         println!(
             "{}: {} cases{}",
@@ -511,11 +511,11 @@ fn check_command(paths: &[PathBuf], limits: &Limits) -> u8 {
                 String::new()
             }
         );
-        for c in m.cases.iter().filter(|c| c.error.is_some()).take(20) {
+        for (i, error) in m.cases.errors().take(20) {
             println!(
                 "  {}: {}",
-                casebook::report::escape::terminal(&c.id),
-                casebook::report::escape::terminal(c.error.as_deref().unwrap_or(""))
+                casebook::report::escape::terminal(m.cases.id(i)),
+                casebook::report::escape::terminal(error)
             );
         }
     }

@@ -185,14 +185,15 @@ pub fn solve_shard(
         .into_iter()
         .map(|matrix| {
             let picked: Vec<usize> = (0..matrix.cases.len())
-                .filter(|&i| shard.selects(&matrix.cases[i].id))
+                .filter(|&i| shard.selects(matrix.cases.id(i)))
                 .collect();
             let outcomes = picked
                 .par_chunks(256)
                 .flat_map_iter(|chunk| {
+                    let mut inputs = Vec::new();
                     let v: Vec<_> = chunk
                         .iter()
-                        .map(|&i| (i, batch::solve_case(&matrix, i)))
+                        .map(|&i| (i, batch::solve_case_with(&matrix, i, &mut inputs)))
                         .collect();
                     tick(chunk.len() as u64);
                     v
@@ -519,15 +520,12 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
                 message,
             };
             read_outcomes(&path, total, |c| {
-                let case = matrix
-                    .cases
-                    .get(c.i)
-                    .ok_or_else(|| bad(format!("case index {} out of range", c.i)))?;
-                if !shard.selects(&case.id) || !table.is_free(c.i) {
-                    return Err(bad(format!(
-                        "case `{}` does not belong to shard {shard}",
-                        case.id
-                    )));
+                if c.i >= matrix.cases.len() {
+                    return Err(bad(format!("case index {} out of range", c.i)));
+                }
+                let id = matrix.cases.id(c.i);
+                if !shard.selects(id) || !table.is_free(c.i) {
+                    return Err(bad(format!("case `{id}` does not belong to shard {shard}")));
                 }
                 let outcome = match (c.values, c.error) {
                     (Some(values), None) => Ok(Outcome {
@@ -545,10 +543,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
                     }),
                     (None, Some(e)) => Err(e),
                     _ => {
-                        return Err(bad(format!(
-                            "case `{}` has neither values nor an error",
-                            case.id
-                        )));
+                        return Err(bad(format!("case `{id}` has neither values nor an error")));
                     }
                 };
                 table.set(c.i, outcome);

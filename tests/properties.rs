@@ -20,7 +20,7 @@ proptest! {
         );
         let m = matrix::parse(Path::new("p.csv"), body.as_bytes(), &Limits::default()).unwrap();
         prop_assert_eq!(m.cases.len(), a * b * c);
-        let mut ids: Vec<&str> = m.cases.iter().map(|c| c.id.as_str()).collect();
+        let mut ids: Vec<&str> = (0..m.cases.len()).map(|i| m.cases.id(i)).collect();
         ids.sort_unstable();
         ids.dedup();
         prop_assert_eq!(ids.len(), a * b * c);

@@ -76,7 +76,7 @@ fn bundled_cases_keep_the_groups_and_breaking_one_is_a_case_error() {
     let mut checked = 0;
     for m in bundled() {
         let mut seen = vec![false; m.solvers.len()];
-        for case in &m.cases {
+        for case in m.cases.iter() {
             let solver = m.solvers[case.solver];
             if case.error.is_some() {
                 continue;

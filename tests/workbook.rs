@@ -207,9 +207,9 @@ fn every_cell_type(wb: &mut Workbook) {
 }
 
 fn number(m: &Matrix, case: usize, param: &str) -> Option<f64> {
-    let s = m.cases[case].solver;
+    let s = m.cases.solver(case);
     let k = m.solvers[s].params().iter().position(|p| p.name == param)?;
-    match m.cases[case].values[k]? {
+    match m.cases.value(case, k)? {
         Value::Number(v) => Some(v),
         Value::Integer(v) => Some(v as f64),
         _ => None,
@@ -224,7 +224,7 @@ fn every_cell_type_is_read_as_its_csv_equivalent() {
     assert_eq!(m.name, "cells.Cells");
     assert_eq!(m.origin.sheet.as_deref(), Some("Cells"));
     assert_eq!(m.directives.title.as_deref(), Some("every cell type"));
-    let ids: Vec<&str> = m.cases.iter().map(|c| c.id.as_str()).collect();
+    let ids: Vec<&str> = (0..m.cases.len()).map(|i| m.cases.id(i)).collect();
     assert_eq!(ids, ["num", "text.1", "text.2", "7", "empty"]);
     // Rows are numbered as the sheet numbers them.
     let lines: Vec<u64> = m.cases.iter().map(|c| c.line).collect();
@@ -248,7 +248,7 @@ fn every_cell_type_is_read_as_its_csv_equivalent() {
         .iter()
         .position(|p| p.name == "slack")
         .unwrap();
-    assert_eq!(b.cases[0].values[k], Some(Value::Bool(true)));
+    assert_eq!(b.cases.value(0, k), Some(Value::Bool(true)));
 }
 
 #[test]
@@ -283,7 +283,7 @@ fn units_in_headers_convert_worksheet_numbers() {
     )
     .unwrap();
     assert_eq!(number(book, 0, "t_f"), Some(0.25));
-    assert_eq!(book.cases[0].values, csv.cases[0].values);
+    assert_eq!(book.cases.get(0).values, csv.cases.get(0).values);
 }
 
 /// The error for a one-sheet workbook `S` whose row 2 holds `cell` in column C (`n`).
@@ -365,7 +365,7 @@ fn dates_booleans_and_formula_errors_are_file_errors_at_their_cell() {
         ws.write_number(1, 3, 1.0).unwrap();
     });
     let m = &parse_book("book.xlsx", bytes).unwrap()[0];
-    let e = m.cases[0].error.as_deref().unwrap();
+    let e = m.cases.error(0).unwrap();
     assert!(e.contains("cell C2 `n`: -1 is out of range"), "{e}");
 }
 
@@ -428,7 +428,9 @@ fn a_table_right_of_column_a_reads_by_its_own_columns() {
     let bytes = book_bytes(|wb| table(wb.add_worksheet().set_name("S").unwrap(), "# title: t"));
     let m = &parse_book("b.xlsx", bytes).unwrap()[0];
     assert_eq!(m.directives.title.as_deref(), Some("t"));
-    let lines: Vec<(&str, u64)> = m.cases.iter().map(|c| (c.id.as_str(), c.line)).collect();
+    let lines: Vec<(&str, u64)> = (0..m.cases.len())
+        .map(|i| (m.cases.id(i), m.cases.line(i)))
+        .collect();
     assert_eq!(lines, [("a", 4), ("b", 6)]);
     // A bad directive is an error at its column-A cell, quoted.
     let bytes = book_bytes(|wb| {
@@ -722,7 +724,7 @@ fn workbooks_saved_by_libreoffice_read_like_the_original() {
             assert_eq!(a.directives, b.directives, "{name}");
             let ids = |m: &Matrix| m.cases.iter().map(|c| c.id.clone()).collect::<Vec<_>>();
             assert_eq!(ids(a), ids(b), "{name}");
-            for (x, y) in a.cases.iter().zip(&b.cases) {
+            for (x, y) in a.cases.iter().zip(b.cases.iter()) {
                 assert_eq!(x.line, y.line, "{name}: {}", x.id);
                 assert_eq!(x.values.len(), y.values.len());
                 for (u, v) in x.values.iter().zip(&y.values) {

@@ -11,7 +11,7 @@ fuzz_target!(|data: &[u8]| {
     };
     if let Ok(m) = matrix::parse(std::path::Path::new("fuzz.csv"), data, &limits) {
         // Every case a solver would see has values aligned with its parameters.
-        for c in &m.cases {
+        for c in m.cases.iter() {
             assert_eq!(c.values.len(), m.solvers[c.solver].params().len());
         }
         assert!(m.cases.len() <= limits.max_cases);

@@ -195,7 +195,7 @@ pub(crate) mod testing {
         .expect("test matrix parses");
         let outcomes = (0..m.cases.len())
             .map(|i| {
-                let solver = m.solvers[m.cases[i].solver];
+                let solver = m.solvers[m.cases.solver(i)];
                 Ok(Outcome {
                     values: solver.outputs().iter().map(|o| output(i, o.name)).collect(),
                     series: vec![],

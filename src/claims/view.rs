@@ -5,6 +5,7 @@
 //! into "not evaluated".
 
 use crate::batch::MatrixResults;
+use crate::matrix::Cases;
 use crate::solver::{ParamKind, Solver, Value};
 
 /// One successfully solved case.
@@ -15,7 +16,9 @@ pub struct CaseView<'a> {
     /// The case id.
     pub id: &'a str,
     solver: &'static dyn Solver,
-    inputs: &'a [Option<Value>],
+    /// The matrix's cases and this one's index in them.
+    cases: &'a Cases,
+    i: usize,
     /// SI, NaN where absent (see [`crate::batch::OutcomeTable`]).
     outputs: &'a [f64],
 }
@@ -26,20 +29,18 @@ pub fn cases_of<'a>(
     solver: &'a str,
 ) -> impl Iterator<Item = CaseView<'a>> + 'a {
     results.iter().flat_map(move |r| {
-        r.matrix
-            .cases
-            .iter()
-            .enumerate()
-            .filter_map(move |(i, case)| {
-                let s = r.matrix.solvers[case.solver];
-                (s.name() == solver && r.is_ok(i)).then(|| CaseView {
-                    matrix: &r.matrix.name,
-                    id: &case.id,
-                    solver: s,
-                    inputs: &case.values,
-                    outputs: r.outcomes.outputs(i),
-                })
+        let cases = &r.matrix.cases;
+        (0..cases.len()).filter_map(move |i| {
+            let s = r.matrix.solvers[cases.solver(i)];
+            (s.name() == solver && r.is_ok(i)).then(|| CaseView {
+                matrix: &r.matrix.name,
+                id: cases.id(i),
+                solver: s,
+                cases,
+                i,
+                outputs: r.outcomes.outputs(i),
             })
+        })
     })
 }
 
@@ -51,7 +52,7 @@ impl<'a> CaseView<'a> {
             .iter()
             .position(|p| p.name == name)
             .unwrap_or_else(|| panic!("{} declares no parameter `{name}`", self.solver.name()));
-        (self.inputs[k], self.solver.params()[k].kind)
+        (self.cases.value(self.i, k), self.solver.params()[k].kind)
     }
 
     /// A numeric input (SI), `None` when empty.
@@ -77,8 +78,8 @@ impl<'a> CaseView<'a> {
         self.solver
             .params()
             .iter()
-            .zip(self.inputs)
-            .map(|(p, v)| (p.name, *v))
+            .enumerate()
+            .map(|(k, p)| (p.name, self.cases.value(self.i, k)))
     }
 
     /// An output (SI), `None` where it does not apply to this case.

@@ -25,7 +25,7 @@
 //!
 //! Two kinds of problems: a [`FileError`] (the file does not parse — stop, exit 2)
 //! and a case error (a value parses but is not allowed — kept in
-//! [`Case::error`], the run goes on).
+//! [`Cases::error`], the run goes on).
 //!
 //! The parser's jobs, one file each: `decode` (bytes to text), `header`
 //! (columns, units, solver bindings), `rows` (directives, records, expansion
@@ -33,6 +33,7 @@
 //! [`distribution`] (what a cell may expand to), [`directives`], [`dialect`]
 //! (delimiter and decimal comma) and [`workbook`] (xlsx sheets as matrices).
 
+mod cases;
 mod cells;
 mod decode;
 mod header;
@@ -50,6 +51,7 @@ pub mod workbook;
 use crate::format::number::{fmt_num, parse_number};
 use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, Registry, Solver, Value};
 use crate::units::{self, Conversion};
+pub use cases::{Case, Cases};
 pub use cells::{describe_range, describe_range_in};
 use decode::*;
 use dialect::Dialect;
@@ -89,20 +91,6 @@ pub struct InputColumn {
     /// Unit values are reported in (the dimension's default unit).
     pub unit: &'static str,
     pub conversion: Conversion,
-}
-
-/// One case: a row of the matrix, or one point of an expanded sweep row.
-#[derive(Debug, Clone)]
-pub struct Case {
-    pub id: String,
-    /// 1-based line of the row in the file.
-    pub line: u64,
-    /// Index into [`Matrix::solvers`].
-    pub solver: usize,
-    /// Aligned with the solver's parameters (SI).
-    pub values: Vec<Option<Value>>,
-    /// A value problem found while reading (out of range, NaN, missing).
-    pub error: Option<String>,
 }
 
 /// Where a matrix came from, beyond its file.
@@ -152,7 +140,7 @@ pub struct Matrix {
     pub solvers: Vec<&'static dyn Solver>,
     /// Input columns of the results table (union over `solvers`).
     pub columns: Vec<InputColumn>,
-    pub cases: Vec<Case>,
+    pub cases: Cases,
     pub origin: Origin,
     /// Rows with distribution cells, one group per sweep point (empty for
     /// matrices without samples).
@@ -337,7 +325,7 @@ struct Parser<'a> {
     /// Per solver (aligned with `solvers`), per header column.
     bindings: Vec<Vec<Binding>>,
     header: Vec<HeaderColumn>,
-    cases: Vec<Case>,
+    cases: Cases,
     sample_groups: Vec<SampleGroup>,
     /// Duplicate detection without copying ids: FNV-1a hash of an id → the
     /// first case with that hash; cases whose hash collides with a different
@@ -375,7 +363,7 @@ impl<'a> Parser<'a> {
             solvers: Vec::new(),
             bindings: Vec::new(),
             header: Vec::new(),
-            cases: Vec::new(),
+            cases: Cases::default(),
             sample_groups: Vec::new(),
             ids: HashMap::new(),
             id_collisions: Vec::new(),
@@ -392,6 +380,8 @@ impl<'a> Parser<'a> {
         origin: Origin,
     ) -> Result<Matrix, FileError> {
         let (path, source) = (self.path, self.source);
+        let mut cases = self.cases;
+        cases.shrink_to_fit();
         let matrix = Matrix {
             name,
             path: path.to_path_buf(),
@@ -400,7 +390,7 @@ impl<'a> Parser<'a> {
             warnings: self.warnings,
             solvers: self.solvers,
             columns,
-            cases: self.cases,
+            cases,
             origin,
             sample_groups: self.sample_groups,
         };

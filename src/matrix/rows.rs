@@ -305,7 +305,7 @@ impl<'a> Parser<'a> {
         }
         self.given = given;
         if sweeps.is_empty() && dispersed.is_empty() {
-            self.push_case(id.to_string(), line, s, values, error, r)?;
+            self.push_case(id, line, s, &values, error, r)?;
             return Ok(());
         }
         let samples = if dispersed.is_empty() {
@@ -337,8 +337,10 @@ impl<'a> Parser<'a> {
         let mut idx = vec![0usize; sweeps.len()];
         let mut point_id = String::with_capacity(id.len() + 16);
         let mut case_id = String::with_capacity(id.len() + 24);
+        // Scratch reused for every point and sample (no allocation per case).
+        let mut vals = values.clone();
+        let mut sample = values.clone();
         for _ in 0..points {
-            let mut vals = values.clone();
             let mut err = error.clone();
             point_id.clear();
             point_id.push_str(id);
@@ -351,7 +353,7 @@ impl<'a> Parser<'a> {
                 let _ = write!(point_id, ".{:0w$}", idx[k] + 1, w = widths[k]);
             }
             if dispersed.is_empty() {
-                self.push_case(point_id.clone(), line, s, vals, err, r)?;
+                self.push_case(&point_id, line, s, &vals, err, r)?;
             } else {
                 self.sample_groups.push(SampleGroup {
                     row: point_id.clone(),
@@ -362,7 +364,7 @@ impl<'a> Parser<'a> {
                     inputs: dispersed.iter().map(|d| d.index).collect(),
                 });
                 for j in 0..samples {
-                    let mut sample = vals.clone();
+                    sample.copy_from_slice(&vals);
                     let mut sample_err = err.clone();
                     for d in &dispersed {
                         sample[d.index] = d.values[j];
@@ -374,7 +376,7 @@ impl<'a> Parser<'a> {
                     case_id.push_str(&point_id);
                     use std::fmt::Write;
                     let _ = write!(case_id, ".s{:0w$}", j + 1, w = sample_width);
-                    self.push_case(case_id.clone(), line, s, sample, sample_err, r)?;
+                    self.push_case(&case_id, line, s, &sample, sample_err, r)?;
                 }
             }
             for k in (0..idx.len()).rev() {
@@ -479,33 +481,27 @@ impl<'a> Parser<'a> {
 
     pub(super) fn push_case(
         &mut self,
-        id: String,
+        id: &str,
         line: u64,
         solver: usize,
-        values: Vec<Option<Value>>,
+        values: &[Option<Value>],
         error: Option<String>,
         r: &Reserved,
     ) -> Result<(), FileError> {
-        if let Some(first) = self.duplicate_of(&id) {
-            let first = self.cases[first as usize].line;
+        if let Some(first) = self.duplicate_of(id) {
+            let first = self.cases.line(first as usize);
             return Err(self
                 .cell_error(
                     line,
                     r.case,
                     format!(
                         "duplicate case id {} (first used on line {first})",
-                        error::quote(&id)
+                        error::quote(id)
                     ),
                 )
                 .help("case ids must be unique within a matrix (sweep rows add `.i.j` suffixes)"));
         }
-        self.cases.push(Case {
-            id,
-            line,
-            solver,
-            values,
-            error,
-        });
+        self.cases.push(id, line, solver, values, error);
         Ok(())
     }
 
@@ -520,14 +516,14 @@ impl<'a> Parser<'a> {
             }
             std::collections::hash_map::Entry::Occupied(e) => {
                 let first = *e.get();
-                if self.cases[first as usize].id == id {
+                if self.cases.id(first as usize) == id {
                     return Some(first);
                 }
                 let earlier = self
                     .id_collisions
                     .iter()
                     .copied()
-                    .find(|&c| self.cases[c as usize].id == id);
+                    .find(|&c| self.cases.id(c as usize) == id);
                 if earlier.is_none() {
                     self.id_collisions.push(next);
                 }

@@ -148,15 +148,17 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
         }
         totals.1 += failures;
         let (mut more_ok, mut more_err) = (0usize, 0usize);
-        for (i, case) in m.matrix.cases.iter().enumerate() {
+        let cases = &m.matrix.cases;
+        for i in 0..cases.len() {
+            let (id, line) = (cases.id(i), cases.line(i));
             match m.error(i) {
                 None if listed_ok < MAX_JUNIT_CASES => {
                     listed_ok += 1;
                     let _ = writeln!(
                         body,
                         "    <testcase classname=\"{name}\" name=\"{}\" file=\"{file}\" line=\"{}\"/>",
-                        xml(&case.id),
-                        case.line
+                        xml(id),
+                        line
                     );
                 }
                 None => more_ok += 1,
@@ -165,10 +167,10 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
                     let _ = writeln!(
                         body,
                         "    <testcase classname=\"{name}\" name=\"{}\" file=\"{file}\" line=\"{}\"><error message=\"{}\" type=\"case error\">{file}:{}: {}</error></testcase>",
-                        xml(&case.id),
-                        case.line,
+                        xml(id),
+                        line,
                         xml(msg),
-                        case.line,
+                        line,
                         xml(msg)
                     );
                 }
@@ -282,7 +284,7 @@ pub fn summary(run: &Run) -> String {
         .flat_map(|m| {
             m.outcomes
                 .errors()
-                .map(move |(i, e)| (m.matrix.name.as_str(), m.matrix.cases[i].id.as_str(), e))
+                .map(move |(i, e)| (m.matrix.name.as_str(), m.matrix.cases.id(i), e))
         })
         .take(MAX_SUMMARY_ERRORS + 1)
         .collect();

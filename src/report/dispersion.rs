@@ -102,7 +102,7 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                         .map(|&p| {
                             let col: Vec<f64> = used
                                 .iter()
-                                .map(|&i| match r.matrix.cases[i].values[p] {
+                                .map(|&i| match r.matrix.cases.value(i, p) {
                                     Some(Value::Number(v)) => v,
                                     _ => f64::NAN,
                                 })
@@ -291,6 +291,6 @@ mod tests {
         );
         let (i, e) = r.outcomes.errors().next().unwrap();
         assert!(e.contains("out of range"));
-        assert_eq!(r.matrix.cases[i].id.len(), "d.s00001".len());
+        assert_eq!(r.matrix.cases.id(i).len(), "d.s00001".len());
     }
 }

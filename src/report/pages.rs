@@ -355,7 +355,7 @@ fn input_summaries(r: &MatrixResults, units: &DisplayUnits) -> Vec<String> {
                 Cell::Number(v) => nums[c].push(v),
                 Cell::Integer(v) => nums[c].push(v as f64),
                 Cell::Text(t) => {
-                    let solver = r.matrix.solvers[r.matrix.cases[i].solver];
+                    let solver = r.matrix.solvers[r.matrix.cases.solver(i)];
                     let t = solver
                         .choice_label(r.matrix.columns[c].name, t)
                         .unwrap_or(t);
@@ -565,7 +565,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
     let names = ValueLabels::new(r, &cols);
     let choice_of = |i: usize, k: usize| -> Option<ChoiceOf<'_>> {
         (cols[k].role == Role::Input)
-            .then(|| (r.matrix.solvers[r.matrix.cases[i].solver], cols[k].name))
+            .then(|| (r.matrix.solvers[r.matrix.cases.solver(i)], cols[k].name))
     };
     let n = r.matrix.cases.len();
     let headers: Vec<Value> = shown
@@ -725,8 +725,8 @@ pub fn matrix_page(
         .take(MAX_ERROR_ROWS)
         .map(|&i| {
             context! {
-                case => r.matrix.cases[i].id.clone(),
-                line => r.matrix.cases[i].line,
+                case => r.matrix.cases.id(i),
+                line => r.matrix.cases.line(i),
                 message => r.error(i).unwrap_or_default(),
             }
         })

@@ -70,9 +70,10 @@ impl<'r> RowMaker<'r> {
     pub fn row(&self, i: usize, out: &mut Vec<Cell<'r>>) {
         out.clear();
         let r = self.r;
-        let case = &r.matrix.cases[i];
-        let solver = r.matrix.solvers[case.solver];
-        out.push(Cell::Text(&case.id));
+        let cases = &r.matrix.cases;
+        let s = cases.solver(i);
+        let solver = r.matrix.solvers[s];
+        out.push(Cell::Text(cases.id(i)));
         out.push(Cell::Text(solver.name()));
         match r.error(i) {
             None => {
@@ -86,7 +87,7 @@ impl<'r> RowMaker<'r> {
         }
         let outputs = r.outcomes.outputs(i);
         for (c, col) in r.matrix.columns.iter().enumerate() {
-            let v = self.inputs[case.solver][c].and_then(|p| case.values[p]);
+            let v = self.inputs[s][c].and_then(|p| cases.value(i, p));
             out.push(match (v, col.kind) {
                 (None, _) => Cell::Empty,
                 (Some(Value::Number(x)), _) => Cell::Number(col.conversion.from_si(x)),
@@ -99,7 +100,7 @@ impl<'r> RowMaker<'r> {
             });
         }
         for o in &r.outputs {
-            let v = o.per_solver[case.solver]
+            let v = o.per_solver[s]
                 .and_then(|k| outputs.get(k).copied())
                 .filter(|v| !v.is_nan());
             out.push(v.map_or(Cell::Empty, |x| Cell::Number(o.conversion.from_si(x))));

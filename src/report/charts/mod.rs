@@ -168,9 +168,9 @@ fn prepare_series(
         }
         let key = match &spec.by {
             Some(by) => group_key(r, units, i, by),
-            None => r.matrix.cases[i].id.clone(),
+            None => r.matrix.cases.id(i).to_string(),
         };
-        let label = match spec.labels.iter().find(|(k, _)| *k == r.matrix.cases[i].id) {
+        let label = match spec.labels.iter().find(|(k, _)| *k == r.matrix.cases.id(i)) {
             Some((_, n)) => n.clone(),
             None => legend_name(spec, &key),
         };
@@ -444,12 +444,12 @@ pub fn jump_breaks(points: &[(f64, f64)]) -> Vec<usize> {
 
 fn group_key(r: &MatrixResults, units: &DisplayUnits, i: usize, by: &str) -> String {
     // Choice inputs group by name; numbers by their shortest text.
-    let case = &r.matrix.cases[i];
+    let cases = &r.matrix.cases;
     if let Some(col) = r.matrix.columns.iter().find(|c| c.name == by) {
-        let solver = r.matrix.solvers[case.solver];
+        let solver = r.matrix.solvers[cases.solver(i)];
         if let (Some(p), crate::solver::ParamKind::Choice(names)) =
             (solver.params().iter().position(|p| p.name == by), col.kind)
-            && let Some(crate::solver::Value::Choice(k)) = case.values[p]
+            && let Some(crate::solver::Value::Choice(k)) = cases.value(i, p)
         {
             return names.get(k).copied().unwrap_or("").to_string();
         }
@@ -571,7 +571,9 @@ mod tests {
                 warnings: vec![],
                 solvers: vec![&HistorySolver],
                 columns: vec![],
-                cases: vec![case("low"), case("high"), case("bad")],
+                cases: [case("low"), case("high"), case("bad")]
+                    .into_iter()
+                    .collect(),
                 origin: Default::default(),
                 sample_groups: vec![],
             },
