@@ -7,6 +7,10 @@
 #
 #   benches/scale.sh [ROWS=1000000] [REPS=3]       (env: SCALE_DIR, NICE=10)
 #
+# With SHARDS=N (e.g. 8) it also runs the matrix as N `run --shard K/N` jobs
+# and `merge`s them, printing the largest shard's and the merge's peak RSS and
+# checking the merged results.csv is byte-identical to the unsharded one.
+#
 # Needs /usr/bin/time (GNU); the pandas jobs run when `python3 -c 'import
 # pandas'` works (`pip install pandas numpy`).
 set -euo pipefail
@@ -15,6 +19,7 @@ REPS=${2:-3}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 DIR=${SCALE_DIR:-$ROOT/target/scale-$ROWS}
 NICE=${NICE:-10}
+SHARDS=${SHARDS:-0}
 HERE=$ROOT/benches/scale
 mkdir -p "$DIR"
 cd "$ROOT"
@@ -58,6 +63,18 @@ for j in casebook_run pandas_run casebook_diff pandas_diff; do
   [ -f $j.times ] && printf '%-14s %10s %10s\n' $j $(summary $j)
 done
 echo "casebook diff: $("$BIN" diff A B | tail -n 1 || true)"
+if [ "$SHARDS" -gt 0 ]; then
+  rm -rf shards merged ./*.shard.one
+  for k in $(seq "$SHARDS"); do
+    /usr/bin/time -f '%e %M' -o "$k.shard.one" nice -n "$NICE" \
+      "$BIN" run old/m.csv --shard "$k/$SHARDS" -o "shards/$k" -q
+  done
+  /usr/bin/time -f '%e %M' -o merge.one nice -n "$NICE" "$BIN" merge shards/* -o merged -q
+  shard_rss=$(cat ./*.shard.one | cut -d' ' -f2 | sort -n | tail -n 1)
+  echo "$SHARDS shards: largest shard run $((shard_rss / 1024)) MiB; merge $(cut -d' ' -f1 merge.one) s, $(($(cut -d' ' -f2 merge.one) / 1024)) MiB"
+  cmp -s merged/m/results.csv A/m/results.csv && echo "merged results.csv: byte-identical to the unsharded run" \
+    || { echo "merged results.csv DIFFERS from the unsharded run"; exit 1; }
+fi
 if [ $PANDAS = 1 ]; then
   echo "pandas diff (added removed status cells): $(python3 "$HERE/pandas_diff.py" A/m/results.csv B/m/results.csv)"
   for job in run diff; do
