@@ -182,4 +182,82 @@ mod tests {
             Err(RootError::NoConvergence { .. })
         ));
     }
+
+    /// The same iterates as an independent implementation of Brent's
+    /// algorithm: SciPy's `brentq` (scipy 1.16, `scipy/optimize/Zeros/brentq.c`,
+    /// C. Harris), which takes the same interpolation-or-bisection decisions
+    /// (Brent 1973 §4.2: an interpolated step must fall within ¾ of the
+    /// bracket and be under half the step before last). Its stopping rule
+    /// `|bracket|/2 < (xtol + rtol·|x|)/2` is ours with abs = xtol and
+    /// rel = rtol/4. Reference values from
+    /// `brentq(f, a, b, xtol=1e-12, rtol=16*eps, full_output=True)`: the root
+    /// and `function_calls` (our count includes the two end points, as
+    /// SciPy's does). Each point evaluated also lies in the starting bracket.
+    #[test]
+    fn same_evaluations_as_scipy_brentq() {
+        fn signed_pow(x: f64, k: f64) -> f64 {
+            x.abs().powf(k).copysign(x)
+        }
+        type F = fn(f64) -> f64;
+        let cases: [(&str, F, f64, f64, f64, usize); 6] = [
+            (
+                "x^8",
+                |x| signed_pow(x, 8.0) - 0.37,
+                0.0,
+                5.0,
+                0.8831311742799497,
+                15,
+            ),
+            (
+                "x^0.25",
+                |x| signed_pow(x, 0.25) - 0.37,
+                -0.9,
+                10.0,
+                0.01874161,
+                17,
+            ),
+            ("x^0.5", |x| signed_pow(x, 0.5) - 0.37, -1.0, 3.0, 0.1369, 9),
+            (
+                "tanh",
+                |x| (1.25 * (x - 0.3)).tanh() + 0.1,
+                -0.9,
+                10.0,
+                0.21973172181513645,
+                11,
+            ),
+            ("exp", |x| x.exp() - 1.0e4, 0.0, 20.0, 9.21034037197618, 14),
+            (
+                "1/x",
+                |x| 1.0 / x - 3.0,
+                0.01,
+                100.0,
+                0.33333333333333237,
+                18,
+            ),
+        ];
+        let tol = Tolerance {
+            abs: 1e-12,
+            rel: 4.0 * f64::EPSILON,
+            max_iterations: 200,
+        };
+        for (name, f, a, b, root, calls) in cases {
+            let mut seen = Vec::new();
+            let r = brent(
+                |x| {
+                    seen.push(x);
+                    f(x)
+                },
+                a,
+                b,
+                tol,
+            )
+            .unwrap();
+            assert!((r - root).abs() <= 2e-12, "{name}: {r} vs SciPy {root}");
+            assert_eq!(seen.len(), calls, "{name}: evaluations vs SciPy's");
+            assert!(
+                seen.iter().all(|&x| (a..=b).contains(&x)),
+                "{name}: {seen:?}"
+            );
+        }
+    }
 }
