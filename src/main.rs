@@ -85,6 +85,10 @@ struct ReportArgs {
     /// Also write each matrix's results.json (the results.csv table as JSON).
     #[arg(long)]
     json: bool,
+    /// Also write each matrix's results.parquet (the results.csv table as
+    /// Apache Parquet, for pandas, polars and DuckDB).
+    #[arg(long)]
+    parquet: bool,
 }
 
 impl ReportArgs {
@@ -94,6 +98,7 @@ impl ReportArgs {
             force: self.force,
             xlsx: self.xlsx,
             json: self.json,
+            parquet: self.parquet,
         }
     }
 }

@@ -30,6 +30,8 @@ pub const RESULTS_CSV: &str = "results.csv";
 pub const RESULTS_SCHEMA: &str = "results.schema.json";
 /// The opt-in JSON copy of the table (`--json`).
 pub const RESULTS_JSON: &str = "results.json";
+/// The optional Parquet copy of `results.csv` (`--parquet`).
+pub const RESULTS_PARQUET: &str = "results.parquet";
 /// One matrix's outcomes in a shard folder.
 pub const SHARD_OUTCOMES: &str = "outcomes.json";
 

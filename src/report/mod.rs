@@ -12,6 +12,7 @@ pub mod display;
 pub mod escape;
 /// Page numbers live with the other number formats ([`crate::format::number`]).
 pub mod pages;
+pub mod parquet;
 pub mod results;
 pub mod stats;
 pub mod table;
@@ -35,6 +36,8 @@ pub struct ReportOptions {
     pub xlsx: bool,
     /// Also write each matrix's `results.json`.
     pub json: bool,
+    /// Also write each matrix's `results.parquet`.
+    pub parquet: bool,
 }
 
 /// Why a report could not be written.
@@ -305,17 +308,26 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
         // The data files and the page are independent: write them on
         // separate cores (formatting a million rows of floats dominates).
         let groups = dispersion::analyse(r);
-        let ((csv, json), page) = rayon::join(
+        let ((csv, (json, parquet)), page) = rayon::join(
             || {
                 rayon::join(
                     || write_with(&sub.join(format::RESULTS_CSV), |w| results::write_csv(r, w)),
                     || {
-                        if !opts.json {
-                            return Ok(());
-                        }
-                        write_with(&sub.join(format::RESULTS_JSON), |w| {
-                            results::write_json(r, w)
-                        })
+                        let json = if opts.json {
+                            write_with(&sub.join(format::RESULTS_JSON), |w| {
+                                results::write_json(r, w)
+                            })
+                        } else {
+                            Ok(())
+                        };
+                        let parquet = if opts.parquet {
+                            write_with(&sub.join(format::RESULTS_PARQUET), |w| {
+                                parquet::write_parquet(r, w)
+                            })
+                        } else {
+                            Ok(())
+                        };
+                        (json, parquet)
                     },
                 )
             },
@@ -323,6 +335,7 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
         );
         csv?;
         json?;
+        parquet?;
         figures.push(page?);
         write_with(&sub.join(format::RESULTS_SCHEMA), |w| {
             results::write_schema(r, w)
