@@ -339,11 +339,52 @@ fn unit_text(c: &table::Column, d: &Display) -> String {
     }
 }
 
+/// The values of one column, for their distinct values: at most
+/// [`DistinctNumbers::FEW`] distinct ones are kept as a set, and only a
+/// column with more keeps every value (a swept input), so the constant and
+/// few-valued columns of a 10⁷-row table cost nothing per row.
+#[derive(Default)]
+struct DistinctNumbers {
+    /// Distinct values so far (by `==`: every NaN is its own), unsorted.
+    few: Vec<f64>,
+    /// Every value from the first one past [`DistinctNumbers::FEW`], after
+    /// the `few` found before it.
+    many: Option<Vec<f64>>,
+}
+
+impl DistinctNumbers {
+    const FEW: usize = 16;
+
+    fn push(&mut self, v: f64) {
+        match &mut self.many {
+            Some(all) => all.push(v),
+            None if self.few.contains(&v) => {}
+            None if self.few.len() < Self::FEW => self.few.push(v),
+            None => {
+                let mut all = std::mem::take(&mut self.few);
+                all.push(v);
+                self.many = Some(all);
+            }
+        }
+    }
+
+    /// The distinct values in ascending order (`total_cmp`, then `==`
+    /// duplicates dropped): what sorting and deduplicating every value gives,
+    /// as a repeat dropped early is a duplicate of one kept — up to the sign
+    /// of a zero (`-0 == 0`; either prints as 0).
+    fn into_sorted(self) -> Vec<f64> {
+        let mut v = self.many.unwrap_or(self.few);
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+}
+
 /// A short description of the values each input column takes (one pass).
 fn input_summaries(r: &MatrixResults, units: &DisplayUnits) -> Vec<String> {
     let displays = column_displays(&table::columns(r), units);
     let ncols = r.matrix.columns.len();
-    let mut nums: Vec<Vec<f64>> = vec![Vec::new(); ncols];
+    let mut nums: Vec<DistinctNumbers> = (0..ncols).map(|_| DistinctNumbers::default()).collect();
     let mut texts: Vec<Vec<String>> = vec![Vec::new(); ncols];
     let maker = RowMaker::new(r);
     let mut cells = Vec::new();
@@ -375,15 +416,14 @@ fn input_summaries(r: &MatrixResults, units: &DisplayUnits) -> Vec<String> {
     }
     nums.into_iter()
         .zip(texts)
-        .map(|(mut nums, texts)| {
+        .map(|(nums, texts)| {
             if !texts.is_empty() {
                 return texts.join(", ");
             }
+            let nums = nums.into_sorted();
             if nums.is_empty() {
                 return String::new(); // never given: not listed
             }
-            nums.sort_by(f64::total_cmp);
-            nums.dedup();
             let scale = page_number::scale_of(nums.iter().copied());
             let show = |v: f64| page_number::page_number(v, scale);
             if nums.len() <= 8 {
@@ -612,34 +652,68 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
         min: Vec<f64>,
         max: Vec<f64>,
     }
+    // Only the groups shown are kept whole; the others are only counted, by
+    // a 128-bit hash of their title, so a table whose every row is its own
+    // group (three inputs varying at random) costs 16 B per group, not a
+    // title and two rows of numbers. A group is its title (the key columns
+    // as the page prints them); the title is formatted once per distinct raw
+    // key (the key cells and the row's solver), remembered for the last
+    // RAW_KEYS_KEPT keys, not once per row.
+    const RAW_KEYS_KEPT: usize = 4_096;
     let mut groups: Vec<Group> = Vec::new();
     let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    let mut others: std::collections::HashSet<u128> = std::collections::HashSet::new();
+    let mut raw_keys: std::collections::HashMap<RawKey<'_>, Option<usize>> =
+        std::collections::HashMap::new();
     for i in 0..n {
         maker.row(i, &mut cells);
         to_display(&mut cells, &displays);
-        let title = keys
-            .iter()
-            .map(|&k| {
-                format!(
-                    "{} = {}",
-                    cols[k].name,
-                    names.cell(k, &cells[k], st.scale[k], choice_of(i, k)).0
-                )
-            })
-            .collect::<Vec<_>>()
-            .join(", ");
-        let g = *index.entry(title.clone()).or_insert_with(|| {
-            groups.push(Group {
-                title,
-                first: i,
-                last: i,
-                count: 0,
-                failed: 0,
-                min: vec![f64::INFINITY; shown.len()],
-                max: vec![f64::NEG_INFINITY; shown.len()],
-            });
-            groups.len() - 1
-        });
+        let raw = RawKey::new(r.matrix.cases.solver(i), keys.iter().map(|&k| cells[k]));
+        let known = raw_keys.get(&raw).copied();
+        let g = match known {
+            Some(g) => g,
+            None => {
+                let title = keys
+                    .iter()
+                    .map(|&k| {
+                        format!(
+                            "{} = {}",
+                            cols[k].name,
+                            names.cell(k, &cells[k], st.scale[k], choice_of(i, k)).0
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                let g = match index.get(&title) {
+                    Some(&g) => Some(g),
+                    None if groups.len() < MAX_SUMMARY_GROUPS => {
+                        index.insert(title.clone(), groups.len());
+                        groups.push(Group {
+                            title,
+                            first: i,
+                            last: i,
+                            count: 0,
+                            failed: 0,
+                            min: vec![f64::INFINITY; shown.len()],
+                            max: vec![f64::NEG_INFINITY; shown.len()],
+                        });
+                        Some(groups.len() - 1)
+                    }
+                    None => {
+                        others.insert(hash128(&title));
+                        None
+                    }
+                };
+                if raw_keys.len() == RAW_KEYS_KEPT {
+                    raw_keys.clear();
+                }
+                raw_keys.insert(raw, g);
+                g
+            }
+        };
+        let Some(g) = g else {
+            continue;
+        };
         let g = &mut groups[g];
         g.last = i;
         g.count += 1;
@@ -657,7 +731,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
             g.max[j] = g.max[j].max(v);
         }
     }
-    let group_count = groups.len();
+    let group_count = groups.len() + others.len();
     let sections: Vec<Value> = groups
         .iter()
         .take(MAX_SUMMARY_GROUPS)
@@ -704,6 +778,44 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
         groups => group_count,
         groups_truncated => group_count.saturating_sub(MAX_SUMMARY_GROUPS),
     }
+}
+
+/// The key cells of a summary row as the table holds them, with the row's
+/// solver (a choice's label depends on it): equal raw keys give equal group
+/// titles, so the title is formatted once per raw key.
+#[derive(PartialEq, Eq, Hash)]
+struct RawKey<'r> {
+    solver: usize,
+    /// Per key column: a tag, the number's bits and the text.
+    cells: Vec<(u8, u64, &'r str)>,
+}
+
+impl<'r> RawKey<'r> {
+    fn new(solver: usize, cells: impl Iterator<Item = Cell<'r>>) -> Self {
+        let cells = cells
+            .map(|c| match c {
+                Cell::Empty => (0, 0, ""),
+                Cell::Number(x) => (1, x.to_bits(), ""),
+                Cell::Integer(x) => (2, x as u64, ""),
+                Cell::Bool(b) => (3, u64::from(b), ""),
+                Cell::Text(t) => (4, 0, t),
+            })
+            .collect();
+        RawKey { solver, cells }
+    }
+}
+
+/// A 128-bit hash of `text` (two SipHash-1-3 passes with fixed keys, so the
+/// same in every process): for counting distinct titles without keeping them.
+fn hash128(text: &str) -> u128 {
+    use std::hash::{Hash, Hasher};
+    let half = |salt: u8| {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        salt.hash(&mut h);
+        text.hash(&mut h);
+        h.finish()
+    };
+    (u128::from(half(1)) << 64) | u128::from(half(2))
 }
 
 /// The page of one matrix.
@@ -820,5 +932,41 @@ mod tests {
         assert_eq!(fmt_sig(123456.7), "123457");
         assert_eq!(fmt_sig(1.5e-7), "1.5e-7");
         assert_eq!(fmt_sig(-0.25), "-0.25");
+    }
+
+    /// The few-values set gives what sorting and deduplicating every value
+    /// gives, through the switch to keeping every value, with repeats, NaNs
+    /// and both zeros (compared as the page prints them: ±0 alike).
+    #[test]
+    fn distinct_numbers_match_sort_and_dedup_of_every_value() {
+        let palette = [0.5, -0.0, 0.0, 3.0, f64::NAN, 1e300, -2.0, 7.25];
+        let key = |v: &[f64]| -> Vec<u64> {
+            v.iter()
+                .map(|x| if *x == 0.0 { 0 } else { x.to_bits() })
+                .collect()
+        };
+        let mut state = 7u64;
+        for round in 0..300 {
+            let n = round % 60;
+            let mut all = Vec::new();
+            let mut d = super::DistinctNumbers::default();
+            for j in 0..n {
+                state = state
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1);
+                // Every third round mixes new values (past the few-values
+                // limit) with repeats of the palette, before and after it.
+                let v = if round % 3 == 0 && j % 2 == 0 {
+                    j as f64
+                } else {
+                    palette[(state >> 33) as usize % palette.len()]
+                };
+                all.push(v);
+                d.push(v);
+            }
+            all.sort_by(f64::total_cmp);
+            all.dedup();
+            assert_eq!(key(&d.into_sorted()), key(&all), "round {round}");
+        }
     }
 }
