@@ -37,7 +37,56 @@ fn book_bytes(build: impl FnOnce(&mut Workbook)) -> Vec<u8> {
         &DocProperties::new().set_creation_datetime(&ExcelDateTime::from_timestamp(0).unwrap()),
     );
     build(&mut wb);
-    wb.save_to_buffer().unwrap()
+    let bytes = wb.save_to_buffer().unwrap();
+    assert_cells_as_calamine(&bytes);
+    bytes
+}
+
+/// The fast .xlsx reader (`workbook::xlsx_cells`) gives calamine's cells:
+/// every cell's position, value and type and whether it has a formula, in
+/// the same order, sheet by sheet; and it does not decline the workbook.
+/// Every workbook [`book_bytes`] builds is checked.
+fn assert_cells_as_calamine(bytes: &[u8]) {
+    use calamine::{Reader, SheetType, Xlsx};
+    let fast = workbook::xlsx_cells(bytes).unwrap_or_else(|e| panic!("{e}"));
+    let mut book = Xlsx::new(std::io::Cursor::new(bytes.to_vec())).unwrap();
+    let names: Vec<String> = book
+        .sheets_metadata()
+        .iter()
+        .filter(|s| s.typ == SheetType::WorkSheet)
+        .map(|s| s.name.clone())
+        .collect();
+    assert_eq!(
+        fast.iter().map(|s| &s.0).collect::<Vec<_>>(),
+        names.iter().collect::<Vec<_>>()
+    );
+    for (name, cells) in &fast {
+        let mut reader = book.worksheet_cells_reader(name).unwrap();
+        let mut want = Vec::new();
+        while let Some(c) = reader.next_cell_with_formula_metadata().unwrap() {
+            want.push((c.pos, calamine::Data::from(c.value), c.formula.is_some()));
+        }
+        assert_eq!(cells, &want, "sheet {name}");
+    }
+}
+
+/// Rewrite the parts of an .xlsx for which `edit` gives new content.
+fn with_parts(bytes: &[u8], edit: impl Fn(&str, &str) -> Option<String>) -> Vec<u8> {
+    let mut zin = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
+    let mut out = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    for i in 0..zin.len() {
+        let mut f = zin.by_index(i).unwrap();
+        let name = f.name().unwrap().to_string();
+        let mut data = Vec::new();
+        f.read_to_end(&mut data).unwrap();
+        if let Some(new) = edit(&name, std::str::from_utf8(&data).unwrap_or("")) {
+            data = new.into_bytes();
+        }
+        out.start_file(name, zip::write::SimpleFileOptions::default())
+            .unwrap();
+        out.write_all(&data).unwrap();
+    }
+    out.finish().unwrap().into_inner()
 }
 
 /// Write a CSV matrix into a worksheet as a spreadsheet user would type it:
@@ -575,6 +624,7 @@ fn formulas_without_cached_values_are_an_error_that_says_so() {
     // With its cached value the formula is read.
     let m = &parse_book("f.xlsx", bytes.clone()).unwrap()[0];
     assert_eq!(number(m, 0, "tf_T"), Some(1.0));
+    assert_cells_as_calamine(&without_cached_values(&bytes));
     let e = parse_book("f.xlsx", without_cached_values(&bytes)).unwrap_err();
     assert_eq!(e.position(), "f.xlsx[S]!D2");
     assert!(e.message.contains("saved without calculated values"), "{e}");
@@ -905,4 +955,144 @@ fn shards_of_a_workbook_merge_into_the_report_one_run_makes() {
     std::fs::write(t.path().join(BUNDLED), bytes).unwrap();
     let o = casebook(t.path(), &["merge", "s1", "s2", "-o", "again"]);
     assert_ne!(code(&o), 0);
+}
+
+/// The committed workbooks (the bundled example, the one LibreOffice saved)
+/// read through the fast reader as calamine reads them.
+#[test]
+fn the_fast_xlsx_reader_reads_committed_workbooks_as_calamine() {
+    for path in [
+        bundled_inputs().join(BUNDLED),
+        fixtures().join("libreoffice.xlsx"),
+    ] {
+        assert_cells_as_calamine(&std::fs::read(path).unwrap());
+    }
+}
+
+/// A sheet with what rust_xlsxwriter does not write: inline strings, `str`,
+/// `e`, `d` and `b` cells, cells and rows without `r`, padded values,
+/// entities and `_xHHHH_` escapes, rich and phonetic shared strings, custom
+/// date, duration and number formats, the 1904 date system.
+fn handwritten_book() -> Vec<u8> {
+    let base = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("S").unwrap();
+        ws.write_string(0, 0, "x").unwrap();
+    });
+    let sheet = r#"<?xml version="1.0" encoding="UTF-8" standalone="yes"?>
+<worksheet xmlns="http://schemas.openxmlformats.org/spreadsheetml/2006/main"><dimension ref="A1:F6"/><sheetData>
+<row r="1"><c r="A1" t="s"><v>0</v></c><c r="B1" t="s"><v>1</v></c><c r="C1" t="s"><v> 2 </v></c><c t="s"><v>3</v></c></row>
+<row r="2"><c r="A2" t="inlineStr"><is><t xml:space="preserve"> a&amp;b </t></is></c><c r="B2" t="str"><f>"x"</f><v>line_x000D_two &lt;3</v></c><c r="C2" t="e"><v>#N/A</v></c><c r="D2" t="e"><v>#WHAT?</v></c><c r="E2" t="b"><v>true</v></c><c r="F2" t="d"><v>2024-03-01T00:00:00</v></c></row>
+<row><c><v>1E-3</v></c><c s="1"><v>45000</v></c><c s="2"><v>1.5</v></c><c s="3"><v>0.25</v></c><c s="4"><v>7</v></c><c r="G3" s="1"/></row>
+<row r="5"><c r="A5"><v> -2.5 </v></c><c r="B5" t="n"><v/></c><c r="C5" t="inlineStr"><v>ignored</v><is><r><t>ri</t></r><r><rPr><b/></rPr><t>ch</t></r></is></c><c r="D5"><f>1+1</f><v>2</v></c><c r="E5"><f t="shared" ref="E5:E6" si="0">D5</f><v>2</v></c></row>
+<row r="6"><c r="E6"><f t="shared" si="0"/><v>2</v></c><c r="F6"><f>NOW()</f></c></row>
+</sheetData><pageMargins left="0.7" right="0.7" top="0.75" bottom="0.75" header="0.3" footer="0.3"/></worksheet>"#;
+    let strings = r#"<?xml version="1.0" encoding="UTF-8" standalone="yes"?>
+<sst xmlns="http://schemas.openxmlformats.org/spreadsheetml/2006/main" count="4" uniqueCount="4"><si><t>case</t></si><si><r><t xml:space="preserve">sol</t></r><r><rPr><i/></rPr><t>ver</t></r></si><si><t>  n&#10; </t><rPh sb="0" eb="1"><t>エヌ</t></rPh><phoneticPr fontId="1"/></si><si><t>_x005F_x000D_ &quot;q&quot; _xD83D__xDCF7_</t></si></sst>"#;
+    let styles = r#"<?xml version="1.0" encoding="UTF-8" standalone="yes"?>
+<styleSheet xmlns="http://schemas.openxmlformats.org/spreadsheetml/2006/main"><numFmts count="2"><numFmt numFmtId="164" formatCode="[h]:mm"/><numFmt numFmtId="165" formatCode="0.0&quot;d&quot;"/></numFmts><cellXfs count="5"><xf numFmtId="0"/><xf numFmtId="14"/><xf numFmtId="164"/><xf numFmtId="10"/><xf numFmtId="165"/></cellXfs></styleSheet>"#;
+    with_parts(&base, |name, text| match name {
+        "xl/worksheets/sheet1.xml" => Some(sheet.to_string()),
+        "xl/sharedStrings.xml" => Some(strings.to_string()),
+        "xl/styles.xml" => Some(styles.to_string()),
+        "xl/workbook.xml" => Some(text.replace("<workbookPr", "<workbookPr date1904=\"1\"")),
+        _ => None,
+    })
+}
+
+#[test]
+fn the_fast_xlsx_reader_reads_every_cell_type_as_calamine() {
+    let bytes = handwritten_book();
+    assert!(
+        std::str::from_utf8(&bytes).is_err(),
+        "the parts are compressed"
+    );
+    assert_cells_as_calamine(&bytes);
+    let cells = &workbook::xlsx_cells(&bytes).unwrap()[0].1;
+    // The cells themselves, not only agreement with calamine.
+    use calamine::Data;
+    let at = |r, c| &cells.iter().find(|x| x.0 == (r, c)).unwrap().1;
+    assert_eq!(at(0, 1), &Data::String("solver".into()));
+    assert_eq!(at(0, 2), &Data::String("n".into()));
+    assert_eq!(at(0, 3), &Data::String("_x000D_ \"q\" \u{1f4f7}".into()));
+    assert_eq!(at(1, 0), &Data::String(" a&b ".into()));
+    assert_eq!(at(1, 1), &Data::String("line\rtwo <3".into()));
+    assert_eq!(at(2, 0), &Data::Float(1e-3));
+    assert!(matches!(at(2, 1), Data::DateTime(d) if d.as_f64() == 45000.0));
+    assert!(matches!(at(2, 2), Data::DateTime(d) if d.is_duration()));
+    assert_eq!(at(2, 3), &Data::Float(0.25));
+    assert_eq!(at(2, 4), &Data::Float(7.0));
+    assert_eq!(at(4, 2), &Data::String("rich".into()));
+}
+
+#[test]
+fn what_the_fast_xlsx_reader_declines_calamine_still_reads() {
+    let base = handwritten_book();
+    let cdata = with_parts(&base, |name, text| {
+        (name == "xl/sharedStrings.xml")
+            .then(|| text.replace("<t>case</t>", "<t><![CDATA[case]]></t>"))
+    });
+    assert!(workbook::xlsx_cells(&cdata).is_err());
+    let m = &parse_book("c.xlsx", book_bytes(every_cell_type)).unwrap()[0];
+    let cdata_book = with_parts(&book_bytes(every_cell_type), |name, text| {
+        (name == "xl/sharedStrings.xml")
+            .then(|| text.replace("<t>num</t>", "<t><![CDATA[num]]></t>"))
+    });
+    assert!(workbook::xlsx_cells(&cdata_book).is_err());
+    let declined = &parse_book("c.xlsx", cdata_book).unwrap()[0];
+    assert_eq!(format!("{:?}", declined.cases), format!("{:?}", m.cases));
+}
+
+/// A sheet part cut short, or whose bytes do not match its checksum, is a
+/// file error (calamine's message), not a panic; a cell of an unknown type
+/// is an error naming the cell.
+#[test]
+fn corrupt_sheet_parts_and_unknown_cell_types_are_file_errors() {
+    let bytes = book_bytes(|wb| {
+        let ws = wb.add_worksheet().set_name("S").unwrap();
+        csv_to_sheet(
+            ws,
+            "case,solver,n,tf_T\na,parachute.linear,2,1\nb,parachute.linear,3,1\n",
+        );
+    });
+    let sheet = "xl/worksheets/sheet1.xml";
+    let cut = with_parts(&bytes, |name, text| {
+        (name == sheet).then(|| text[..text.find("<row r=\"3\"").unwrap() + 20].to_string())
+    });
+    assert!(workbook::xlsx_cells(&cut).is_err());
+    let e = parse_book("t.xlsx", cut).unwrap_err();
+    assert!(e.message.starts_with("cannot read the workbook"), "{e}");
+    assert_eq!(e.sheet.as_deref().map(String::as_str), Some("S"), "{e}");
+
+    // A stored (uncompressed) part with one byte changed: its CRC-32 fails.
+    let stored = {
+        let mut zin = zip::ZipArchive::new(std::io::Cursor::new(&bytes[..])).unwrap();
+        let mut out = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+        for i in 0..zin.len() {
+            let mut f = zin.by_index(i).unwrap();
+            let name = f.name().unwrap().to_string();
+            let mut data = Vec::new();
+            f.read_to_end(&mut data).unwrap();
+            let o = zip::write::SimpleFileOptions::default()
+                .compression_method(zip::CompressionMethod::Stored);
+            out.start_file(name, o).unwrap();
+            out.write_all(&data).unwrap();
+        }
+        out.finish().unwrap().into_inner()
+    };
+    let at = memchr::memmem::find(&stored, b"<v>3</v>").unwrap() + 4;
+    let mut corrupt = stored.clone();
+    corrupt[at] = b'4';
+    assert!(parse_book("t.xlsx", stored).is_ok());
+    assert!(workbook::xlsx_cells(&corrupt).is_err());
+    let e = parse_book("t.xlsx", corrupt).unwrap_err();
+    assert!(e.message.starts_with("cannot read the workbook"), "{e}");
+
+    let odd = with_parts(&bytes, |name, text| {
+        (name == sheet).then(|| text.replace("<c r=\"C3\">", "<c r=\"C3\" t=\"x\">"))
+    });
+    assert!(odd != bytes);
+    let e = parse_book("t.xlsx", odd).unwrap_err();
+    assert_eq!(e.position(), "t.xlsx[S]!C3");
+    assert!(e.message.contains("the unknown type `t=\"x\"`"), "{e}");
+    assert!(e.to_string().contains('3'), "{e}");
 }

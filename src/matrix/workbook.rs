@@ -28,6 +28,8 @@ use sha2::{Digest, Sha256};
 use std::io::Cursor;
 use std::path::Path;
 
+mod xlsx;
+
 /// File extensions read as workbooks (case-insensitive).
 pub const EXTENSIONS: &[&str] = &["xlsx", "xlsm", "xls", "ods"];
 
@@ -478,10 +480,18 @@ struct SheetInput<'i> {
 }
 
 /// Parse workbook bytes; `path` names the file in messages and, with each
-/// sheet's name, the matrices.
+/// sheet's name, the matrices. An .xlsx/.xlsm file is first read by
+/// [`xlsx`], which gives calamine's reading faster or declines it.
 pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
     let sha256 = hex(&Sha256::digest(&bytes));
     let format = Format::of(path);
+    if format == Format::Xlsx {
+        match xlsx::parse(path, &bytes, &sha256, limits) {
+            Ok(matrices) => return Ok(matrices),
+            Err(xlsx::Fast::File(e)) => return Err(e),
+            Err(xlsx::Fast::Decline) => {}
+        }
+    }
     let spans = if format == Format::Ods {
         ods_merged_sheets(&bytes)
     } else {
@@ -501,10 +511,67 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
         Format::Xls => Book::Xls(Xls::new(Cursor::new(bytes)).map_err(|e| open(e.to_string()))?),
         Format::Ods => Book::Ods(Ods::new(Cursor::new(bytes)).map_err(|e| open(e.to_string()))?),
     };
+    let entries = book.sheets();
+    assemble(path, entries, &sha256, limits, |input: &SheetInput| {
+        let sheet = input.sheet;
+        let read = book.read_sheet(input, xml.formulas);
+        if matches!(read, Ok(None)) {
+            return Ok(None);
+        }
+        // Merged cells explain a sheet's other problems (blank cells), so
+        // they are reported first.
+        if spans.iter().any(|s| s == sheet) {
+            return Err(FileError::new(path, "the sheet has merged cells")
+                .in_sheet(sheet)
+                .help("unmerge them (Format › Merge and Unmerge Cells › Unmerge) and fill each cell: a merged cell's value belongs to its first cell only"));
+        }
+        if xml.merges {
+            merged_error(path, &mut book, sheet)?;
+        }
+        match read {
+            Ok(Some(m)) => {
+                if let Book::Xlsx(x) = &mut book
+                    && !m.percent_columns.is_empty()
+                {
+                    percent_error(path, x, sheet, &m.percent_columns)?;
+                }
+                Ok(Some(m.matrix))
+            }
+            Ok(None) => unreachable!("returned above"),
+            Err(Stop::NoValue { row, column }) => {
+                let formulas = book
+                    .formulas(sheet)
+                    .map_err(|e| unreadable(path, e).in_sheet(sheet))?;
+                let f = formulas
+                    .get_value((row, column))
+                    .cloned()
+                    .unwrap_or_default();
+                Err(formula_without_value(path, sheet, row, column, &f))
+            }
+            Err(Stop::File(mut e)) => {
+                e.sheet.get_or_insert_with(|| Box::new(sheet.to_string()));
+                Err(e)
+            }
+        }
+    })
+}
+
+/// The matrices of a workbook's sheets, in workbook order: `read` gives a
+/// visible worksheet's matrix (`None`: the sheet holds none, it is listed
+/// as skipped); hidden sheets are listed and warned about, sheets whose
+/// report folders would collide are an error, and so is a workbook without
+/// any matrix. Shared by the calamine and the [`xlsx`] readers.
+fn assemble<E: From<FileError>>(
+    path: &Path,
+    entries: Vec<SheetEntry>,
+    sha256: &str,
+    limits: &Limits,
+    mut read: impl FnMut(&SheetInput) -> Result<Option<Matrix>, E>,
+) -> Result<Vec<Matrix>, E> {
     let stem = file_stem(path);
     let mut matrices: Vec<Matrix> = Vec::new();
     let (mut skipped, mut hidden) = (Vec::new(), Vec::new());
-    for entry in book.sheets() {
+    for entry in entries {
         let sheet = entry.name;
         if !entry.worksheet {
             skipped.push(sheet);
@@ -520,48 +587,12 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
             path,
             stem: &stem,
             sheet: &sheet,
-            sha256: &sha256,
+            sha256,
             limits,
         };
-        let read = book.read_sheet(&input, xml.formulas);
-        if matches!(read, Ok(None)) {
+        let Some(m) = read(&input)? else {
             skipped.push(sheet);
             continue;
-        }
-        // Merged cells explain a sheet's other problems (blank cells), so
-        // they are reported first.
-        if spans.contains(&sheet) {
-            return Err(FileError::new(path, "the sheet has merged cells")
-                .in_sheet(&sheet)
-                .help("unmerge them (Format › Merge and Unmerge Cells › Unmerge) and fill each cell: a merged cell's value belongs to its first cell only"));
-        }
-        if xml.merges {
-            merged_error(path, &mut book, &sheet)?;
-        }
-        let m = match read {
-            Ok(Some(m)) => {
-                if let Book::Xlsx(x) = &mut book
-                    && !m.percent_columns.is_empty()
-                {
-                    percent_error(path, x, &sheet, &m.percent_columns)?;
-                }
-                m.matrix
-            }
-            Ok(None) => unreachable!("skipped above"),
-            Err(Stop::NoValue { row, column }) => {
-                let formulas = book
-                    .formulas(&sheet)
-                    .map_err(|e| unreadable(path, e).in_sheet(&sheet))?;
-                let f = formulas
-                    .get_value((row, column))
-                    .cloned()
-                    .unwrap_or_default();
-                return Err(formula_without_value(path, &sheet, row, column, &f));
-            }
-            Err(Stop::File(mut e)) => {
-                e.sheet.get_or_insert_with(|| Box::new(sheet.clone()));
-                return Err(e);
-            }
         };
         let folder = crate::format::folder_name(&m.name).to_ascii_lowercase();
         if let Some(first) = matrices
@@ -578,7 +609,8 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
                 ),
             )
             .in_sheet(&sheet)
-            .help("rename one of the sheets: report folder names keep letters, digits, `-`, `_` and `.`, and ignore case"));
+            .help("rename one of the sheets: report folder names keep letters, digits, `-`, `_` and `.`, and ignore case")
+            .into());
         }
         matrices.push(m);
     }
@@ -589,7 +621,8 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
             path,
             format!("no sheet holds a matrix (sheets: {})", names.join(", ")),
         )
-        .help("a matrix sheet's first row (after `#` directive cells in column A) names a `case` and a `solver` column; hidden sheets are not read (unhide them to run them)"));
+        .help("a matrix sheet's first row (after `#` directive cells in column A) names a `case` and a `solver` column; hidden sheets are not read (unhide them to run them)")
+        .into());
     };
     for h in &hidden {
         first.warnings.push(format!(
@@ -600,6 +633,14 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
     first.origin.skipped_sheets = skipped;
     first.origin.hidden_sheets = hidden;
     Ok(matrices)
+}
+
+/// The cells of every worksheet of an .xlsx/.xlsm file as the fast reader
+/// gives them, for the differential tests against calamine (`Err`: the
+/// reader declines the file).
+#[doc(hidden)]
+pub fn xlsx_cells(bytes: &[u8]) -> Result<Vec<xlsx::SheetCells>, String> {
+    xlsx::cells(bytes)
 }
 
 /// The error for the first merged region of a sheet, if it has one.

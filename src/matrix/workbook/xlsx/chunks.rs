@@ -1,0 +1,116 @@
+//! A part's XML read in pieces that end at element boundaries, so the whole
+//! decompressed part (ten times the size of the .xlsx) is never held.
+
+use super::Decline;
+use memchr::memmem::FinderRev;
+use std::io::Read;
+
+/// What is read at a time (the buffer grows for a longer element).
+const CHUNK: usize = 1 << 18;
+
+/// A part read region by region: each region ends just after the last
+/// `boundary` (an end tag, `</row>`) read so far, so the elements it closes
+/// are whole; the last region is the rest of the part.
+pub struct Chunks<R> {
+    src: R,
+    buf: Vec<u8>,
+    /// End of the current region in `buf`.
+    end: usize,
+    /// Bytes of `buf` read from `src`.
+    filled: usize,
+    eof: bool,
+    boundary: FinderRev<'static>,
+    /// Why reading the part failed (a corrupt deflate stream, a CRC-32
+    /// that does not match).
+    pub error: Option<std::io::Error>,
+}
+
+impl<R: Read> Chunks<R> {
+    pub fn new(src: R, boundary: &'static [u8]) -> Self {
+        Chunks {
+            src,
+            buf: vec![0; CHUNK],
+            end: 0,
+            filled: 0,
+            eof: false,
+            boundary: FinderRev::new(boundary),
+            error: None,
+        }
+    }
+
+    /// The next region (`None` once the part is read); the previous one is
+    /// dropped. A read error is kept in [`Chunks::error`].
+    pub fn next_region(&mut self) -> Result<Option<&[u8]>, Decline> {
+        self.buf.copy_within(self.end..self.filled, 0);
+        self.filled -= self.end;
+        self.end = 0;
+        loop {
+            let searched = self.filled;
+            self.fill()?;
+            // Only the new bytes (and a boundary's length before them) can
+            // hold a boundary the last search did not find.
+            let from = searched.saturating_sub(self.boundary.needle().len());
+            if let Some(i) = self.boundary.rfind(&self.buf[from..self.filled]) {
+                self.end = from + i + self.boundary.needle().len();
+                return Ok(Some(&self.buf[..self.end]));
+            }
+            if self.eof {
+                if self.filled == 0 {
+                    return Ok(None);
+                }
+                self.end = self.filled;
+                return Ok(Some(&self.buf[..self.end]));
+            }
+            if self.filled == self.buf.len() {
+                self.buf.resize(self.buf.len() * 2, 0);
+            }
+        }
+    }
+
+    /// The current region.
+    pub fn region(&self) -> &[u8] {
+        &self.buf[..self.end]
+    }
+
+    /// Read until the buffer is full or the part ends.
+    fn fill(&mut self) -> Result<(), Decline> {
+        while !self.eof && self.filled < self.buf.len() {
+            match self.src.read(&mut self.buf[self.filled..]) {
+                Ok(0) => self.eof = true,
+                Ok(n) => self.filled += n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => {
+                    self.error = Some(e);
+                    return Err(Decline);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regions_end_at_boundaries_and_cover_the_part() {
+        let mut part = Vec::new();
+        for i in 0..100_000 {
+            part.extend_from_slice(format!("<row r=\"{i}\"></row>").as_bytes());
+        }
+        part.extend_from_slice(b"<tail/>");
+        let mut chunks = Chunks::new(&part[..], b"</row>");
+        let mut all = Vec::new();
+        let mut n = 0;
+        while let Some(r) = chunks.next_region().unwrap() {
+            n += 1;
+            if !r.ends_with(b"<tail/>") {
+                assert!(r.ends_with(b"</row>"));
+            }
+            all.extend_from_slice(r);
+        }
+        assert!(n > 2, "{n} regions");
+        assert_eq!(all, part);
+    }
+}
