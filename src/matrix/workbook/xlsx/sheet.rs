@@ -77,8 +77,29 @@ impl<'c, R: Read> Cells<'c, R> {
         }
     }
 
-    /// The next cell in document order, `None` at `</sheetData>`.
+    /// The next cell in document order, `None` at `</sheetData>`: a plain
+    /// cell ([`plain_cell`]) right here, anything else by [`Self::scan`].
+    #[inline]
     pub fn next_cell(&mut self) -> Result<Option<Cell<'c>>, Decline> {
+        if self.state == State::Data && self.pos < self.len {
+            let rest = &self.chunks.region()[self.pos..];
+            if rest.starts_with(b"<c ")
+                && let Some(c) = plain_cell(rest)
+            {
+                let here = (self.row_index, self.col_index);
+                let cell = plain(&c, here, self.ctx, &mut self.unknown)?;
+                self.pos += c.len;
+                self.col_index = cell.0.1 + 1;
+                return Ok(Some(cell));
+            }
+        }
+        self.scan()
+    }
+
+    /// The next cell, read by the general scanner (rows, the prelude,
+    /// cells of any shape).
+    #[inline(never)]
+    fn scan(&mut self) -> Result<Option<Cell<'c>>, Decline> {
         if self.state == State::After {
             return Ok(None);
         }
@@ -91,6 +112,33 @@ impl<'c, R: Read> Cells<'c, R> {
                 self.pos = 0;
             }
             let xml = self.chunks.region();
+            if self.state == State::Data {
+                // The shapes Excel, LibreOffice and rust_xlsxwriter write for
+                // nearly every cell, read without the general tag scanner.
+                let rest = &xml[self.pos..];
+                if rest.starts_with(b"</row>") {
+                    self.pos += 6;
+                    self.row_index += 1;
+                    self.col_index = 0;
+                    continue;
+                }
+                if rest.starts_with(b"<row ")
+                    && let Some((row, len)) = plain_row(rest)
+                {
+                    self.pos += len;
+                    self.row_index = row;
+                    continue;
+                }
+                if rest.starts_with(b"<c ")
+                    && let Some(c) = plain_cell(rest)
+                {
+                    let here = (self.row_index, self.col_index);
+                    let cell = plain(&c, here, self.ctx, &mut self.unknown)?;
+                    self.pos += c.len;
+                    self.col_index = cell.0.1 + 1;
+                    return Ok(Some(cell));
+                }
+            }
             let Some(t) = next_tag(xml, &mut self.pos)? else {
                 continue;
             };
@@ -197,12 +245,7 @@ fn cell<'c>(
                         _ => match read_v(raw, s, typ, ctx)? {
                             Some(v) => v,
                             None => {
-                                *unknown = Some(UnknownType {
-                                    row: at.0,
-                                    column: at.1,
-                                    typ: String::from_utf8_lossy(typ.unwrap_or_default()).into(),
-                                    value: String::from_utf8_lossy(raw).into(),
-                                });
+                                *unknown = Some(self::unknown(at, typ, raw));
                                 return Err(Decline);
                             }
                         },
@@ -235,7 +278,154 @@ fn cell<'c>(
     Ok((at, value, formula))
 }
 
+/// A plain cell's position and value; the cell's type and format
+/// decide the value as in [`read_v`], which the usual two (a shared
+/// string, an unformatted number) skip.
+#[inline]
+fn plain<'c>(
+    c: &PlainCell,
+    here: (u32, u32),
+    ctx: &'c Context<'c>,
+    unknown: &mut Option<UnknownType>,
+) -> Result<Cell<'c>, Decline> {
+    let at = match c.r {
+        Some(r) => match reference(r)? {
+            (row, Some(col)) => (row, col),
+            (_, None) => return Err(Decline),
+        },
+        None => here,
+    };
+    let value = match (c.v, c.t) {
+        (None, _) | (Some(_), Some(b"inlineStr" | b"is")) => DataRef::Empty,
+        (Some(raw), Some(b"s")) if !raw.is_empty() => match index(raw.trim_ascii()) {
+            Some(i) => DataRef::SharedString(ctx.strings.get(i).ok_or(Decline)?),
+            None => return Err(Decline),
+        },
+        (Some(raw), None | Some(b"n")) if c.s.is_none() && !raw.is_empty() => {
+            DataRef::Float(number(raw.trim_ascii()).ok_or(Decline)?)
+        }
+        (Some(raw), _) => match read_v(raw, c.s, c.t, ctx)? {
+            Some(v) => v,
+            None => {
+                *unknown = Some(self::unknown(at, c.t, raw));
+                return Err(Decline);
+            }
+        },
+    };
+    Ok((at, value, false))
+}
+
+fn unknown(at: (u32, u32), typ: Option<&[u8]>, raw: &[u8]) -> UnknownType {
+    UnknownType {
+        row: at.0,
+        column: at.1,
+        typ: String::from_utf8_lossy(typ.unwrap_or_default()).into(),
+        value: String::from_utf8_lossy(raw).into(),
+    }
+}
+
+/// A cell in its plain shape: `<c` attributes (double-quoted, single
+/// spaces) then `/>`, or `><v>…</v></c>`.
+struct PlainCell<'a> {
+    /// Bytes from `<c` to the end of the element.
+    len: usize,
+    r: Option<&'a [u8]>,
+    s: Option<&'a [u8]>,
+    t: Option<&'a [u8]>,
+    /// The raw text of `v` (`None`: no `v`).
+    v: Option<&'a [u8]>,
+}
+
+/// `xml` at `<c `: the cell if it has the plain shape (`None`: read it with
+/// the general scanner, which reads every shape the same way). Only `r`,
+/// `s` and `t` attributes, double-quoted and one space apart, are plain.
+#[inline]
+fn plain_cell(xml: &[u8]) -> Option<PlainCell<'_>> {
+    let mut c = PlainCell {
+        len: 0,
+        r: None,
+        s: None,
+        t: None,
+        v: None,
+    };
+    let mut i = 3;
+    loop {
+        match *xml.get(i)? {
+            key @ (b'r' | b's' | b't') if xml.get(i + 1..i + 3) == Some(b"=\"") => {
+                let start = i + 3;
+                let mut j = start;
+                while *xml.get(j)? != b'"' {
+                    j += 1;
+                }
+                let value = Some(&xml[start..j]);
+                match key {
+                    b'r' => c.r = value,
+                    b's' => c.s = value,
+                    _ => c.t = value,
+                }
+                i = j + 1;
+                match *xml.get(i)? {
+                    b' ' => i += 1,
+                    b'>' | b'/' => {}
+                    _ => return None,
+                }
+            }
+            b'>' => {
+                i += 1;
+                break;
+            }
+            b'/' if xml.get(i + 1) == Some(&b'>') => {
+                c.len = i + 2;
+                return Some(c);
+            }
+            _ => return None,
+        }
+    }
+    if xml.get(i..i + 3) != Some(b"<v>") {
+        return None;
+    }
+    let start = i + 3;
+    let mut lt = start;
+    while *xml.get(lt)? != b'<' {
+        lt += 1;
+    }
+    if xml.get(lt..lt + 8) != Some(b"</v></c>") {
+        return None;
+    }
+    c.v = Some(&xml[start..lt]);
+    c.len = lt + 8;
+    Some(c)
+}
+
+/// `xml` at `<row `: its `r` (0-based) and length, for a start tag with `r`
+/// first and no `>` inside quotes (`None`: the general scanner reads it).
+#[inline]
+fn plain_row(xml: &[u8]) -> Option<(u32, usize)> {
+    if xml.get(5..8) != Some(b"r=\"") {
+        return None;
+    }
+    let mut row = 0u32;
+    let mut i = 8;
+    while let b @ b'0'..=b'9' = *xml.get(i)? {
+        row = row.checked_mul(10)?.checked_add(u32::from(b - b'0'))?;
+        i += 1;
+    }
+    if xml[i] != b'"' || i == 8 || row == 0 || row > 1_048_576 {
+        return None;
+    }
+    let mut quotes = 0u32;
+    while *xml.get(i)? != b'>' {
+        quotes += u32::from(xml[i] == b'"');
+        i += 1;
+    }
+    if quotes % 2 != 1 || xml[i - 1] == b'/' {
+        return None;
+    }
+    Some((row - 1, i + 1))
+}
+
 /// A `v` value by the cell's type; `None`: the type is unknown.
+#[inline]
 fn read_v<'c>(
     raw: &[u8],
     style: Option<&[u8]>,
@@ -309,6 +499,7 @@ fn read_v<'c>(
 }
 
 /// A non-negative decimal integer.
+#[inline]
 fn index(raw: &[u8]) -> Option<usize> {
     if raw.is_empty() || raw.len() > 18 || !raw.iter().all(u8::is_ascii_digit) {
         return None;
@@ -319,6 +510,7 @@ fn index(raw: &[u8]) -> Option<usize> {
 /// A number as Excel writes one (`-1.5E-3`): optional minus, digits with an
 /// optional fraction, optional exponent. Anything else (`+1`, `inf`, hex) is
 /// declined rather than risk reading it unlike calamine's parser.
+#[inline]
 fn number(raw: &[u8]) -> Option<f64> {
     let mut i = usize::from(raw.first() == Some(&b'-'));
     let digits = |i: &mut usize| {
@@ -355,16 +547,23 @@ fn number(raw: &[u8]) -> Option<f64> {
 /// An A1 reference (`D7`, or a row number alone in `<row r>`): 0-based row
 /// and column, within the sheet grid (§18.18.62 ST_Ref; 1,048,576 rows,
 /// 16,384 columns).
+#[inline]
 fn reference(raw: &[u8]) -> Result<(u32, Option<u32>), Decline> {
-    let letters = raw.iter().take_while(|b| b.is_ascii_alphabetic()).count();
-    let (col, row) = raw.split_at(letters);
-    if letters > 3 || row.is_empty() || row.len() > 7 {
+    let (mut col, mut row, mut i) = (0u32, 0u32, 0);
+    while i < raw.len() && raw[i].is_ascii_alphabetic() {
+        col = col * 26 + u32::from(raw[i].to_ascii_uppercase() - b'A') + 1;
+        i += 1;
+    }
+    let digits = raw.len() - i;
+    if i > 3 || digits == 0 || digits > 7 {
         return Err(Decline);
     }
-    let col = col.iter().fold(0u32, |n, &b| {
-        n * 26 + u32::from(b.to_ascii_uppercase() - b'A') + 1
-    });
-    let row = index(row).ok_or(Decline)? as u32;
+    for &b in &raw[i..] {
+        if !b.is_ascii_digit() {
+            return Err(Decline);
+        }
+        row = row * 10 + u32::from(b - b'0');
+    }
     if row == 0 || row > 1_048_576 || col > 16_384 {
         return Err(Decline);
     }
@@ -442,6 +641,41 @@ mod tests {
         for raw in ["", "-", "+1", "1e", "inf", "NaN", "0x10", "1,5", "1 2", "."] {
             assert_eq!(number(raw.as_bytes()), None, "{raw}");
         }
+    }
+
+    #[test]
+    fn plain_cells_and_rows() {
+        let c = plain_cell(b"<c r=\"B2\" s=\"1\" t=\"s\"><v>4</v></c><c").unwrap();
+        assert_eq!(
+            (c.r, c.s, c.t, c.v),
+            (
+                Some(&b"B2"[..]),
+                Some(&b"1"[..]),
+                Some(&b"s"[..]),
+                Some(&b"4"[..])
+            )
+        );
+        assert_eq!(c.len, 34);
+        let c = plain_cell(b"<c r=\"B2\" s=\"1\"/>").unwrap();
+        assert_eq!((c.v, c.len), (None, 17));
+        for other in [
+            &b"<c r=\"B2\" cm=\"1\"><v>4</v></c>"[..],
+            b"<c r=\"B2\"><f>1</f><v>4</v></c>",
+            b"<c r='B2'><v>4</v></c>",
+            b"<c r=\"B2\"><v>4</v> </c>",
+            b"<c r=\"B2\"><v>4",
+        ] {
+            assert!(
+                plain_cell(other).is_none(),
+                "{}",
+                String::from_utf8_lossy(other)
+            );
+        }
+        assert_eq!(plain_row(b"<row r=\"12\" spans=\"1:4\"><c"), Some((11, 24)));
+        assert_eq!(plain_row(b"<row r=\"12\" x=\">\">"), None);
+        assert_eq!(plain_row(b"<row r=\"12\"/>"), None);
+        assert_eq!(plain_row(b"<row spans=\"1:4\" r=\"12\">"), None);
+        assert_eq!(plain_row(b"<row r=\"0\">"), None);
     }
 
     #[test]

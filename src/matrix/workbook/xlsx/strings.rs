@@ -35,7 +35,26 @@ impl SharedStrings {
         let mut in_sst = false;
         while let Some(region) = chunks.next_region()? {
             let mut pos = 0;
-            while let Some(t) = next_tag(region, &mut pos)? {
+            loop {
+                // The plain item, `<si><t>text</t></si>`, without the general
+                // scanner.
+                let rest = &region[pos..];
+                if in_sst && rest.starts_with(b"<si><t>") {
+                    let lt = 7 + memchr::memchr(b'<', &rest[7..]).ok_or(Decline)?;
+                    let raw = &rest[7..lt];
+                    if rest[lt..].starts_with(b"</t></si>")
+                        && memchr::memchr2(b'&', b'\r', raw).is_none()
+                    {
+                        let text = std::str::from_utf8(raw).map_err(|_| Decline)?;
+                        xml::unescape_x(text.trim_matches([' ', '\t', '\n']), &mut table.text);
+                        table.ends.push(table.text.len());
+                        pos += lt + 9;
+                        continue;
+                    }
+                }
+                let Some(t) = next_tag(region, &mut pos)? else {
+                    break;
+                };
                 match (in_sst, t.local, t.end) {
                     (false, b"sst", false) if t.empty => return Ok(table),
                     (false, b"sst", false) => in_sst = true,

@@ -27,7 +27,12 @@ pub struct Tag<'a> {
 /// the elements that have some with [`text_until_end`].
 pub fn next_tag<'a>(xml: &'a [u8], pos: &mut usize) -> Result<Option<Tag<'a>>, Decline> {
     loop {
-        let Some(lt) = memchr::memchr(b'<', &xml[*pos..]) else {
+        let lt = if xml.get(*pos) == Some(&b'<') {
+            Some(0)
+        } else {
+            memchr::memchr(b'<', &xml[*pos..])
+        };
+        let Some(lt) = lt else {
             *pos = xml.len();
             return Ok(None);
         };
