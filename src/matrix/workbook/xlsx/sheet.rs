@@ -413,15 +413,14 @@ fn plain_row(xml: &[u8]) -> Option<(u32, usize)> {
     if xml[i] != b'"' || i == 8 || row == 0 || row > 1_048_576 {
         return None;
     }
-    let mut quotes = 0u32;
-    while *xml.get(i)? != b'>' {
-        quotes += u32::from(xml[i] == b'"');
-        i += 1;
-    }
-    if quotes % 2 != 1 || xml[i - 1] == b'/' {
+    // `i` is at the closing quote of `r`: the tag ends at the first `>`
+    // after it, unless that `>` is inside a later attribute's quotes.
+    let gt = i + memchr::memchr(b'>', &xml[i..])?;
+    let quotes = xml[i..gt].iter().filter(|&&b| b == b'"').count();
+    if quotes % 2 != 1 || xml[gt - 1] == b'/' {
         return None;
     }
-    Some((row - 1, i + 1))
+    Some((row - 1, gt + 1))
 }
 
 /// A `v` value by the cell's type; `None`: the type is unknown.
@@ -610,7 +609,7 @@ impl<'c, R: Read> SheetRows<'c> for Rows<'c, R> {
                 }
                 Some(_) => {}
             }
-            if formula || value != DataRef::Empty {
+            if formula || !matches!(value, DataRef::Empty) {
                 out.push(SheetCell {
                     column,
                     value,
