@@ -15,7 +15,11 @@
 //!
 //! Reading uses calamine: pure Rust (no LibreOffice or Python at run time),
 //! reads the cached values of formulas, covers xlsx/xlsm/ods with one API, and
-//! is actively maintained.
+//! is actively maintained. An .xlsx/.xlsm file is first read by [`xlsx`], a
+//! byte scanner that gives calamine's cells at a third of its cost (a
+//! 100,000-row sheet then parses in about the CPU time of its CSV) or
+//! declines the file, which calamine then reads: every error, and every
+//! construct the scanner does not know, goes through calamine.
 
 use super::error::{FileError, Location, cell_name, quote};
 use super::record::{Field, Record};

@@ -121,25 +121,28 @@ pub(super) fn parse(
         let mut rows = sheet::Rows::new(sheet::Cells::new(part, &ctx));
         match read_sheet(&mut rows, input) {
             Ok(None) => Ok(None),
-            Ok(Some(m)) if m.percent_columns.is_empty() && !rows.cells.merged()? => {
-                Ok(Some(m.matrix))
-            }
+            Ok(Some(m)) if m.percent_columns.is_empty() => match rows.cells.merged() {
+                Ok(false) => Ok(Some(m.matrix)),
+                Ok(true) => Err(Fast::Decline),
+                Err(Decline) => Err(failure(&mut rows.cells, path, input.sheet)),
+            },
             Ok(Some(_)) => Err(Fast::Decline),
-            Err(_) => {
-                if let Some(u) = rows.cells.unknown.take() {
-                    return Err(Fast::File(unknown_type(path, input.sheet, &u)));
-                }
-                // A part that cannot be read to its end: calamine may stop
-                // reading before the end, where the zip's checksum is checked.
-                match rows.cells.chunks.error.take() {
-                    Some(e) => Err(Fast::File(
-                        super::unreadable(path, e.to_string()).in_sheet(input.sheet),
-                    )),
-                    None => Err(Fast::Decline),
-                }
-            }
+            Err(_) => Err(failure(&mut rows.cells, path, input.sheet)),
         }
     })
+}
+
+/// Why a sheet's reading stopped: an unknown cell type or a part that
+/// cannot be read to its end (calamine may stop reading before the end,
+/// where the zip's checksum is checked) are errors; anything else declines.
+fn failure<R>(cells: &mut sheet::Cells<R>, path: &Path, sheet: &str) -> Fast {
+    if let Some(u) = cells.unknown.take() {
+        return Fast::File(unknown_type(path, sheet, &u));
+    }
+    match cells.chunks.error.take() {
+        Some(e) => Fast::File(super::unreadable(path, e.to_string()).in_sheet(sheet)),
+        None => Fast::Decline,
+    }
 }
 
 /// A cell whose `t` attribute is none of ECMA-376's cell types.
