@@ -511,6 +511,11 @@ fn index(raw: &[u8]) -> Option<usize> {
 /// declined rather than risk reading it unlike calamine's parser.
 #[inline]
 fn number(raw: &[u8]) -> Option<f64> {
+    // A small whole number (the commonest cell) is exact as f64: skip the
+    // general parser.
+    if !raw.is_empty() && raw.len() <= 15 && raw.iter().all(u8::is_ascii_digit) {
+        return Some(raw.iter().fold(0u64, |n, &d| n * 10 + u64::from(d - b'0')) as f64);
+    }
     let mut i = usize::from(raw.first() == Some(&b'-'));
     let digits = |i: &mut usize| {
         let start = *i;
@@ -629,6 +634,9 @@ mod tests {
         for (raw, v) in [
             ("0", 0.0),
             ("-2", -2.0),
+            ("007", 7.0),
+            ("999999999999999", 999_999_999_999_999.0),
+            ("9007199254740993", 9_007_199_254_740_992.0),
             ("0.050100000000000006", 0.050100000000000006),
             ("1E-3", 1e-3),
             ("1.5e+300", 1.5e300),
@@ -636,7 +644,9 @@ mod tests {
             ("5.", 5.0),
         ] {
             assert_eq!(number(raw.as_bytes()), Some(v), "{raw}");
+            assert_eq!(number(raw.as_bytes()), raw.parse().ok(), "{raw}");
         }
+        assert!(number(b"-0").unwrap().is_sign_negative());
         for raw in ["", "-", "+1", "1e", "inf", "NaN", "0x10", "1,5", "1 2", "."] {
             assert_eq!(number(raw.as_bytes()), None, "{raw}");
         }
