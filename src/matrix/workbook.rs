@@ -17,7 +17,7 @@
 //! reads the cached values of formulas, covers xlsx/xlsm/ods with one API, and
 //! is actively maintained. An .xlsx/.xlsm file is first read by [`xlsx`], a
 //! byte scanner that gives calamine's cells at a third of its cost (a
-//! 100,000-row sheet then parses in about the CPU time of its CSV) or
+//! 100,000-row sheet then parses in 1.2 to 1.4 times the CPU of its CSV) or
 //! declines the file, which calamine then reads: every error, and every
 //! construct the scanner does not know, goes through calamine.
 
