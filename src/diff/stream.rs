@@ -128,6 +128,121 @@ fn csv_error(path: &Path, e: csv::Error) -> ReadError {
     }
 }
 
+/// Where the compared rows come from: a [`Table`] read on this thread, or one
+/// read ahead on another ([`ReadAhead`]).
+trait Rows {
+    /// The next row into `rec`; `false` at the end of the table.
+    fn next(&mut self, rec: &mut ByteRecord) -> Result<bool, ReadError>;
+    /// Rows its schema lists that are not read yet.
+    fn remaining(&self) -> u64;
+}
+
+impl<R: Read> Rows for Table<R> {
+    fn next(&mut self, rec: &mut ByteRecord) -> Result<bool, ReadError> {
+        Table::next(self, rec)
+    }
+
+    fn remaining(&self) -> u64 {
+        Table::remaining(self)
+    }
+}
+
+/// Rows per batch handed from the read-ahead thread.
+const READ_AHEAD_ROWS: usize = 1_024;
+/// Batches in flight: bounds the read-ahead's memory (a few MiB).
+const READ_AHEAD_BATCHES: usize = 8;
+
+/// A table parsed on another thread, batch by batch, so that the two tables
+/// of a comparison are parsed on two cores (parsing is two thirds of the
+/// work). Rows, errors and the row-count check arrive in table order, exactly
+/// as [`Table::next`] gives them; spent batches go back for reuse.
+struct ReadAhead {
+    batches: std::sync::mpsc::Receiver<Result<Vec<ByteRecord>, ReadError>>,
+    spent: std::sync::mpsc::Sender<Vec<ByteRecord>>,
+    batch: Vec<ByteRecord>,
+    /// Next row of `batch` to hand out.
+    at: usize,
+    expected: u64,
+    read: u64,
+}
+
+impl ReadAhead {
+    /// Start reading `table` on a thread of `scope`.
+    fn start<'s, R: Read + Send + 's>(
+        scope: &'s std::thread::Scope<'s, '_>,
+        mut table: Table<R>,
+    ) -> ReadAhead {
+        let (send, batches) = std::sync::mpsc::sync_channel(READ_AHEAD_BATCHES);
+        let (spent, reuse) = std::sync::mpsc::channel::<Vec<ByteRecord>>();
+        let expected = table.expected;
+        scope.spawn(move || {
+            loop {
+                let mut batch = reuse.try_recv().unwrap_or_default();
+                batch.resize_with(READ_AHEAD_ROWS, ByteRecord::new);
+                let mut filled = 0;
+                let mut end = false;
+                while filled < READ_AHEAD_ROWS {
+                    match table.next(&mut batch[filled]) {
+                        Ok(true) => filled += 1,
+                        Ok(false) => {
+                            end = true;
+                            break;
+                        }
+                        Err(e) => {
+                            // The rows before the error first, as a plain
+                            // reader would give them.
+                            batch.truncate(filled);
+                            let _ = send.send(Ok(batch));
+                            let _ = send.send(Err(e));
+                            return;
+                        }
+                    }
+                }
+                batch.truncate(filled);
+                // A closed channel means the comparison stopped: so do we.
+                // At the end the channel closes (after the last rows), which
+                // the reader takes as the end of the table; a panic here is
+                // re-raised by the scope, never taken for an end.
+                if (!batch.is_empty() && send.send(Ok(batch)).is_err()) || end {
+                    return;
+                }
+            }
+        });
+        ReadAhead {
+            batches,
+            spent,
+            batch: Vec::new(),
+            at: 0,
+            expected,
+            read: 0,
+        }
+    }
+}
+
+impl Rows for ReadAhead {
+    fn next(&mut self, rec: &mut ByteRecord) -> Result<bool, ReadError> {
+        while self.at == self.batch.len() {
+            let spent = std::mem::take(&mut self.batch);
+            let _ = self.spent.send(spent);
+            self.at = 0;
+            match self.batches.recv() {
+                Ok(Ok(batch)) => self.batch = batch,
+                Ok(Err(e)) => return Err(e),
+                // Closed: the table ended (checked against its schema).
+                Err(_) => return Ok(false),
+            }
+        }
+        std::mem::swap(rec, &mut self.batch[self.at]);
+        self.at += 1;
+        self.read += 1;
+        Ok(true)
+    }
+
+    fn remaining(&self) -> u64 {
+        self.expected.saturating_sub(self.read)
+    }
+}
+
 /// A row's fields by position: a CSV record as read, or a row held in a
 /// partition's arena.
 trait Row {
@@ -407,7 +522,10 @@ fn decode(mut r: impl Read, each: &mut impl FnMut(u64, &ByteRecord)) -> io::Resu
 
 /// Compare the rows of two tables whose columns have been matched; fills the
 /// case and cell differences of `d` (its column lists are left as they are).
-pub fn compare_tables<A: Read, B: Read>(
+///
+/// The old table is parsed on a second thread ([`ReadAhead`]) while this one
+/// parses the new table and compares.
+pub fn compare_tables<A: Read + Send, B: Read>(
     old: Table<A>,
     new: Table<B>,
     old_schema: &ResultsSchema,
@@ -415,14 +533,30 @@ pub fn compare_tables<A: Read, B: Read>(
     tol: &Tolerances,
     d: &mut MatrixDiff,
 ) -> Result<(), ReadError> {
-    compare_in_partitions(old, new, old_schema, new_schema, tol, d, ROWS_PER_PARTITION)
+    compare_read_ahead(old, new, old_schema, new_schema, tol, d, ROWS_PER_PARTITION)
+}
+
+/// [`compare_tables`] with the partition size as a parameter.
+fn compare_read_ahead<A: Read + Send, B: Read>(
+    old: Table<A>,
+    new: Table<B>,
+    old_schema: &ResultsSchema,
+    new_schema: &ResultsSchema,
+    tol: &Tolerances,
+    d: &mut MatrixDiff,
+    rows_per_partition: u64,
+) -> Result<(), ReadError> {
+    std::thread::scope(|scope| {
+        let old = ReadAhead::start(scope, old);
+        compare_in_partitions(old, new, old_schema, new_schema, tol, d, rows_per_partition)
+    })
 }
 
 /// [`compare_tables`] with the partition size as a parameter (tests use tiny
 /// partitions to exercise the spill files).
-fn compare_in_partitions<A: Read, B: Read>(
-    mut old: Table<A>,
-    mut new: Table<B>,
+fn compare_in_partitions(
+    mut old: impl Rows,
+    mut new: impl Rows,
     old_schema: &ResultsSchema,
     new_schema: &ResultsSchema,
     tol: &Tolerances,
@@ -589,21 +723,81 @@ mod tests {
         s.into_bytes()
     }
 
+    /// Compare two tables read on this thread, and again with the old one
+    /// read ahead on another ([`compare_tables`]' way): both must agree,
+    /// errors included.
     fn diff(old: &[u8], new: &[u8], per_partition: u64) -> Result<MatrixDiff, ReadError> {
         let rows = |t: &[u8]| t.iter().filter(|&&b| b == b'\n').count() as u64 - 1;
-        let (os, ns) = (schema(rows(old)), schema(rows(new)));
+        diff_as(old, new, rows(old), rows(new), per_partition)
+    }
+
+    fn diff_as(
+        old: &[u8],
+        new: &[u8],
+        old_rows: u64,
+        new_rows: u64,
+        per_partition: u64,
+    ) -> Result<MatrixDiff, ReadError> {
+        let (os, ns) = (schema(old_rows), schema(new_rows));
         let p = Path::new("results.csv");
-        let mut d = MatrixDiff::default();
-        compare_in_partitions(
+        let (mut plain, mut ahead) = (MatrixDiff::default(), MatrixDiff::default());
+        let tol = Tolerances::default();
+        let a = compare_in_partitions(
             Table::new(p, old, &os)?,
             Table::new(p, new, &ns)?,
             &os,
             &ns,
-            &Tolerances::default(),
-            &mut d,
+            &tol,
+            &mut plain,
             per_partition,
-        )?;
-        Ok(d)
+        );
+        let b = compare_read_ahead(
+            Table::new(p, old, &os)?,
+            Table::new(p, new, &ns)?,
+            &os,
+            &ns,
+            &tol,
+            &mut ahead,
+            per_partition,
+        );
+        match (a, b) {
+            (Ok(()), Ok(())) => {
+                assert_eq!(plain, ahead, "read ahead or not, the same differences");
+                Ok(plain)
+            }
+            (Err(x), Err(y)) => {
+                assert_eq!(x.to_string(), y.to_string());
+                Err(x)
+            }
+            (x, y) => panic!("read ahead {y:?}, plain {x:?}"),
+        }
+    }
+
+    /// Tables around the read-ahead batch size, same order and diverging,
+    /// and a table that is longer or shorter than its schema past the first
+    /// batch: the read-ahead hands over every row and the error in order.
+    #[test]
+    fn read_ahead_keeps_every_row_and_error_across_batches() {
+        for n in [0, 1, 1_023, 1_024, 1_025, 2_048, 3_001] {
+            let old = rows(0..n);
+            let mut new = old.clone();
+            if n > 1_500 {
+                new[1_500].3 += 1.0;
+                new.swap(1_100, 2_000);
+            }
+            assert_eq!(
+                diff(&table(&old), &table(&new), 64).unwrap(),
+                naive(&old, &new),
+                "{n} rows"
+            );
+        }
+        let t = table(&rows(0..2_500));
+        for schema_rows in [2_499, 2_501, 1_024] {
+            let e = diff_as(&t, &t, schema_rows, 2_500, 64)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("results.schema.json"), "{schema_rows}: {e}");
+        }
     }
 
     /// The same comparison done the obvious way, whole tables in memory.
