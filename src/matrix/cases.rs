@@ -83,17 +83,14 @@ impl ParamColumn {
             ParamColumn::Unset => *self = ParamColumn::Constant(value),
             ParamColumn::Constant(c) if same(*c, value) => {}
             ParamColumn::Constant(c) => {
-                let capacity = (i + 1).next_power_of_two();
                 *self = match (as_number(*c), as_number(value)) {
                     (Some(c), Some(v)) => {
-                        let mut numbers = Vec::with_capacity(capacity);
-                        numbers.resize(i, c);
+                        let mut numbers = vec![c; i];
                         numbers.push(v);
                         ParamColumn::Numbers(numbers)
                     }
                     _ => {
-                        let mut dense = Vec::with_capacity(capacity);
-                        dense.resize(i, *c);
+                        let mut dense = vec![*c; i];
                         dense.push(value);
                         ParamColumn::Dense(dense)
                     }
@@ -410,6 +407,40 @@ mod tests {
         );
         assert_eq!(cases.value(9_999, 0), n(2.0));
         assert_eq!(cases.value(9_999, 1), n(9_999.0));
+        // A real column with empty cells stays 8 B per case: "none" is a
+        // number there (ABSENT), not a reason for 16-B values.
+        let mut gappy = Cases::default();
+        for i in 0..10_000 {
+            let v = if i % 3 == 0 { None } else { n(i as f64) };
+            gappy.push("", 2, 0, &[v], None);
+        }
+        gappy.shrink_to_fit();
+        let per_case = gappy.heap_bytes() as f64 / 10_000.0;
+        assert!(
+            per_case < 27.0,
+            "{per_case} B per case: empty cells made the column dense"
+        );
+        assert_eq!(gappy.value(3, 0), None);
+        assert_eq!(gappy.value(4, 0), n(4.0));
+        // A column of other values is 16 B per case, counted, and its growth
+        // slack released: 10,000 values grow a 16,384-slot vector.
+        let mut flags = Cases::default();
+        assert!(flags.is_empty());
+        for i in 0..10_000 {
+            flags.push("", 2, 0, &[Some(Value::Bool(i % 2 == 0))], None);
+        }
+        assert!(!flags.is_empty());
+        let grown = flags.heap_bytes() as f64 / 10_000.0;
+        flags.shrink_to_fit();
+        let per_case = flags.heap_bytes() as f64 / 10_000.0;
+        assert!(
+            (34.0..35.0).contains(&per_case),
+            "{per_case} B per case (8 + 8 + 2 + 16)"
+        );
+        assert!(
+            grown > per_case + 5.0,
+            "{grown} B per case before shrinking"
+        );
     }
 
     /// Every kind of value, in every order, through every column state
