@@ -364,7 +364,7 @@ mod tests {
                 line: 5,
                 solver: 1,
                 values: vec![Some(Value::Bool(true))],
-                error: None,
+                error: Some("missing".into()),
             },
         ];
         let cases: Cases = pushed.iter().cloned().collect();
@@ -377,7 +377,10 @@ mod tests {
         );
         assert_eq!(cases.error(1), Some("out of range"));
         assert_eq!(cases.error(2), None);
-        assert_eq!(cases.errors().map(|(i, _)| i).collect::<Vec<_>>(), vec![1]);
+        assert_eq!(
+            cases.errors().collect::<Vec<_>>(),
+            vec![(1, "out of range"), (4, "missing")]
+        );
         let part = cases.select(&[1, 3]);
         assert_eq!(
             part.iter().collect::<Vec<_>>(),
