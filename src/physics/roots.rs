@@ -184,9 +184,9 @@ mod tests {
     }
 
     /// The same iterates as an independent implementation of Brent's
-    /// algorithm: SciPy's `brentq` (scipy 1.16, `scipy/optimize/Zeros/brentq.c`,
+    /// algorithm: SciPy's `brentq` (SciPy 1.17.1, `scipy/optimize/Zeros/brentq.c`,
     /// C. Harris), which takes the same interpolation-or-bisection decisions
-    /// (Brent 1973 §4.2: an interpolated step must fall within ¾ of the
+    /// (Brent 1973, ch. 4: an interpolated step must fall within ¾ of the
     /// bracket and be under half the step before last). Its stopping rule
     /// `|bracket|/2 < (xtol + rtol·|x|)/2` is ours with abs = xtol and
     /// rel = rtol/4. Reference values from
