@@ -234,51 +234,42 @@ trait SheetRows<'c> {
     fn next_row(&mut self, cells: &mut Vec<SheetCell<'c>>) -> Result<Option<u32>, String>;
 }
 
-/// The cells of an .xlsx/.xlsm worksheet, streamed from its XML.
-struct XlsxRows<'a> {
-    reader: XlsxCellReader<'a, Cursor<Vec<u8>>>,
-    /// The first cell of the next row, read while looking for the row's end.
-    pending: Option<(u32, SheetCell<'a>)>,
-    /// The reader gave its last cell (it must not be asked again).
-    done: bool,
-    /// Read each cell's formula too (calamine's plain cell reading is
-    /// faster, for sheets known to have none).
-    formulas: bool,
+/// A worksheet's cells in document order, each with its 0-based row: what
+/// [`Grouped`] makes rows of.
+trait SheetCells<'c> {
+    fn next_cell(&mut self) -> Result<Option<(u32, SheetCell<'c>)>, String>;
 }
 
-impl<'a> SheetRows<'a> for XlsxRows<'a> {
-    fn next_row(&mut self, cells: &mut Vec<SheetCell<'a>>) -> Result<Option<u32>, String> {
+/// Cells grouped into rows as calamine's readers group them: consecutive
+/// cells of one row make it, empty cells without a formula are dropped.
+/// Shared by calamine's streamed reader and our own ([`xlsx`]).
+struct Grouped<'c, S> {
+    cells: S,
+    /// The first cell of the next row, read while looking for the row's end.
+    pending: Option<(u32, SheetCell<'c>)>,
+    /// The source gave its last cell (it must not be asked again).
+    done: bool,
+}
+
+impl<'c, S> Grouped<'c, S> {
+    fn new(cells: S) -> Self {
+        Grouped {
+            cells,
+            pending: None,
+            done: false,
+        }
+    }
+}
+
+impl<'c, S: SheetCells<'c>> SheetRows<'c> for Grouped<'c, S> {
+    fn next_row(&mut self, cells: &mut Vec<SheetCell<'c>>) -> Result<Option<u32>, String> {
         cells.clear();
         let mut row = None;
         loop {
             let next = match self.pending.take() {
                 Some(p) => Some(p),
                 None if self.done => None,
-                None if self.formulas => self
-                    .reader
-                    .next_cell_with_formula_metadata()
-                    .map_err(|e| e.to_string())?
-                    .map(|c| {
-                        let cell = SheetCell {
-                            column: c.pos.1,
-                            value: c.value,
-                            formula: c.formula.is_some(),
-                        };
-                        (c.pos.0, cell)
-                    }),
-                None => self
-                    .reader
-                    .next_cell()
-                    .map_err(|e| e.to_string())?
-                    .map(|c| {
-                        let (r, column) = c.get_position();
-                        let cell = SheetCell {
-                            column,
-                            value: c.get_value().clone(),
-                            formula: false,
-                        };
-                        (r, cell)
-                    }),
+                None => self.cells.next_cell()?,
             };
             let Some((r, cell)) = next else {
                 self.done = true;
@@ -296,6 +287,43 @@ impl<'a> SheetRows<'a> for XlsxRows<'a> {
                 cells.push(cell);
             }
         }
+    }
+}
+
+/// The cells of an .xlsx/.xlsm worksheet as calamine streams them from its XML.
+struct XlsxCells<'a> {
+    reader: XlsxCellReader<'a, Cursor<Vec<u8>>>,
+    /// Read each cell's formula too (calamine's plain cell reading is
+    /// faster, for sheets known to have none).
+    formulas: bool,
+}
+
+impl<'a> SheetCells<'a> for XlsxCells<'a> {
+    fn next_cell(&mut self) -> Result<Option<(u32, SheetCell<'a>)>, String> {
+        if self.formulas {
+            let c = self
+                .reader
+                .next_cell_with_formula_metadata()
+                .map_err(|e| e.to_string())?;
+            return Ok(c.map(|c| {
+                let cell = SheetCell {
+                    column: c.pos.1,
+                    value: c.value,
+                    formula: c.formula.is_some(),
+                };
+                (c.pos.0, cell)
+            }));
+        }
+        let c = self.reader.next_cell().map_err(|e| e.to_string())?;
+        Ok(c.map(|c| {
+            let (r, column) = c.get_position();
+            let cell = SheetCell {
+                column,
+                value: c.get_value().clone(),
+                formula: false,
+            };
+            (r, cell)
+        }))
     }
 }
 
@@ -442,15 +470,7 @@ impl Book {
                     Err(calamine::XlsxError::NotAWorksheet(_)) => return Ok(None),
                     Err(e) => return Err(unreadable(e.to_string())),
                 };
-                read_sheet(
-                    &mut XlsxRows {
-                        reader,
-                        pending: None,
-                        done: false,
-                        formulas,
-                    },
-                    input,
-                )
+                read_sheet(&mut Grouped::new(XlsxCells { reader, formulas }), input)
             }
             Book::Xls(_) | Book::Ods(_) => {
                 // Read whole: calamine streams only .xlsx sheets.

@@ -118,7 +118,7 @@ pub(super) fn parse(
             .ok_or(Decline)?;
         let i = package::index_of(&zip, &part.path).ok_or(Decline)?;
         let part = zip.by_index(i).map_err(|_| Decline)?;
-        let mut rows = sheet::Rows::new(sheet::Cells::new(part, &ctx));
+        let mut rows = super::Grouped::new(sheet::Cells::new(part, &ctx));
         match read_sheet(&mut rows, input) {
             Ok(None) => Ok(None),
             Ok(Some(m)) if m.percent_columns.is_empty() => match rows.cells.merged() {

@@ -7,7 +7,7 @@
 //! the calamine reader's cells are: the differential tests hold the two
 //! side by side on every test workbook.
 
-use super::super::{SheetCell, SheetRows};
+use super::super::{SheetCell, SheetCells};
 use super::Decline;
 use super::chunks::Chunks;
 use super::strings::{SharedStrings, rich_text};
@@ -574,54 +574,21 @@ fn reference(raw: &[u8]) -> Result<(u32, Option<u32>), Decline> {
     Ok((row - 1, col.checked_sub(1)))
 }
 
-/// A worksheet's rows, grouped from its cells as the calamine reader's are
-/// (consecutive cells of one row; empty cells without a formula dropped).
-pub struct Rows<'c, R> {
-    pub cells: Cells<'c, R>,
-    pending: Option<((u32, u32), DataRef<'c>, bool)>,
-    done: bool,
-}
-
-impl<'c, R> Rows<'c, R> {
-    pub fn new(cells: Cells<'c, R>) -> Self {
-        Rows {
-            cells,
-            pending: None,
-            done: false,
-        }
-    }
-}
-
-impl<'c, R: Read> SheetRows<'c> for Rows<'c, R> {
-    fn next_row(&mut self, out: &mut Vec<SheetCell<'c>>) -> Result<Option<u32>, String> {
-        out.clear();
-        let mut row = None;
-        loop {
-            let next = match self.pending.take() {
-                Some(p) => Some(p),
-                None if self.done => None,
-                None => self.cells.next_cell().map_err(|_| "declined".to_string())?,
-            };
-            let Some(((r, column), value, formula)) = next else {
-                self.done = true;
-                return Ok(row);
-            };
-            match row {
-                None => row = Some(r),
-                Some(current) if current != r => {
-                    self.pending = Some(((r, column), value, formula));
-                    return Ok(row);
-                }
-                Some(_) => {}
-            }
-            if formula || !matches!(value, DataRef::Empty) {
-                out.push(SheetCell {
+/// The cells as the rows' source: [`super::super::Grouped`] makes them rows
+/// exactly as it does calamine's (a decline ends the reading as an error).
+impl<'c, R: Read> SheetCells<'c> for Cells<'c, R> {
+    fn next_cell(&mut self) -> Result<Option<(u32, SheetCell<'c>)>, String> {
+        let cell = Cells::next_cell(self).map_err(|_| "declined".to_string())?;
+        Ok(cell.map(|((row, column), value, formula)| {
+            (
+                row,
+                SheetCell {
                     column,
                     value,
                     formula,
-                });
-            }
-        }
+                },
+            )
+        }))
     }
 }
 
