@@ -157,14 +157,10 @@ pub fn output_columns(solvers: &[&'static dyn Solver]) -> Vec<OutputColumn> {
 
 /// Solve one case: its reading error, the solver's error, a panic (reported
 /// as an internal error rather than killing the batch) or a non-finite output
-/// all become the case's error text.
-pub fn solve_case(matrix: &Matrix, i: usize) -> Result<Outcome, String> {
-    solve_case_with(matrix, i, &mut Vec::new())
-}
-
-/// [`solve_case`] with a scratch buffer for the case's inputs, reused across
-/// the cases of a chunk so that solving allocates nothing per case for them.
-pub fn solve_case_with(
+/// all become the case's error text. `inputs` is scratch for the case's
+/// inputs, reused across the cases of a chunk so that solving allocates
+/// nothing per case for them.
+pub fn solve_case(
     matrix: &Matrix,
     i: usize,
     inputs: &mut Vec<Option<Value>>,
@@ -223,7 +219,7 @@ pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
                 let outcome = if stop {
                     Err("interrupted".to_string())
                 } else {
-                    solve_case_with(&matrix, part.case(k), &mut inputs)
+                    solve_case(&matrix, part.case(k), &mut inputs)
                 };
                 part.set(k, outcome);
             }

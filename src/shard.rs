@@ -193,7 +193,7 @@ pub fn solve_shard(
                     let mut inputs = Vec::new();
                     let v: Vec<_> = chunk
                         .iter()
-                        .map(|&i| (i, batch::solve_case_with(&matrix, i, &mut inputs)))
+                        .map(|&i| (i, batch::solve_case(&matrix, i, &mut inputs)))
                         .collect();
                     tick(chunk.len() as u64);
                     v

@@ -167,11 +167,12 @@ impl Cases {
         self.id_ends.is_empty()
     }
 
-    /// Append a case of `solver`, whose parameters are `values`.
+    /// Append a case of `solver`, whose parameters are `values` (one per
+    /// parameter of the solver, as every case of that solver has).
     ///
     /// # Panics
     /// When `solver` is over 65,535 (a matrix names at most the registry's
-    /// solvers) or `values` is shorter than an earlier case of the same solver.
+    /// solvers).
     pub fn push(
         &mut self,
         id: &str,
@@ -259,23 +260,6 @@ impl Cases {
     /// Every case, owned, in order (allocates per case).
     pub fn iter(&self) -> impl ExactSizeIterator<Item = Case> + '_ {
         (0..self.len()).map(|i| self.get(i))
-    }
-
-    /// The cases `picked` (ascending indices), in that order: a shard's part.
-    pub fn select(&self, picked: &[usize]) -> Cases {
-        let mut out = Cases::default();
-        let mut values = Vec::new();
-        for &i in picked {
-            self.values_into(i, &mut values);
-            out.push(
-                self.id(i),
-                self.line(i),
-                self.solver(i),
-                &values,
-                self.error(i).map(str::to_string),
-            );
-        }
-        out
     }
 
     /// Heap bytes held, for the scale notes and tests.
@@ -380,11 +364,6 @@ mod tests {
         assert_eq!(
             cases.errors().collect::<Vec<_>>(),
             vec![(1, "out of range"), (4, "missing")]
-        );
-        let part = cases.select(&[1, 3]);
-        assert_eq!(
-            part.iter().collect::<Vec<_>>(),
-            vec![pushed[1].clone(), pushed[3].clone()]
         );
     }
 

@@ -19,7 +19,7 @@
 
 use super::table::{self, Cell, RowMaker};
 use crate::batch::MatrixResults;
-use crate::format::results::{ResultsSchema, Role};
+use crate::format::results::{META, ResultsSchema, Role};
 use crate::solver::ParamKind;
 use parquet::basic::{Compression, LogicalType, Repetition, Type as Physical};
 use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
@@ -108,20 +108,19 @@ impl ColumnBuffer {
     }
 }
 
-fn kinds(r: &MatrixResults, cols: &[table::Column]) -> Vec<Kind> {
+/// The stored type of each column, in [`table::columns`] order: the meta
+/// columns, the matrix's inputs, its outputs.
+fn kinds(r: &MatrixResults) -> Vec<Kind> {
     let inputs = r.matrix.columns.iter().map(|c| match c.kind {
         ParamKind::Number(_) => Kind::Double,
         ParamKind::Integer => Kind::Int64,
         ParamKind::Bool => Kind::Boolean,
         ParamKind::Choice(_) => Kind::Text,
     });
-    let mut inputs = inputs.fuse();
-    cols.iter()
-        .map(|c| match c.role {
-            Role::Meta => Kind::Text,
-            Role::Input => inputs.next().unwrap_or(Kind::Double),
-            Role::Output => Kind::Double,
-        })
+    META.iter()
+        .map(|_| Kind::Text)
+        .chain(inputs)
+        .chain(r.outputs.iter().map(|_| Kind::Double))
         .collect()
 }
 
@@ -155,7 +154,7 @@ fn schema(cols: &[table::Column], kinds: &[Kind]) -> parquet::errors::Result<Typ
 /// Write `results.parquet` for one matrix.
 pub fn write_parquet<W: Write + Send>(r: &MatrixResults, w: W) -> io::Result<()> {
     let cols = table::columns(r);
-    let kinds = kinds(r, &cols);
+    let kinds = kinds(r);
     let schema = Arc::new(schema(&cols, &kinds).map_err(parquet_error)?);
     let description = ResultsSchema::new(&r.matrix.name, r.matrix.cases.len() as u64, cols.clone());
     let description = serde_json::to_string(&description).map_err(io::Error::other)?;
