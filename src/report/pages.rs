@@ -663,13 +663,19 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
     let mut groups: Vec<Group> = Vec::new();
     let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     let mut others: std::collections::HashSet<u128> = std::collections::HashSet::new();
-    let mut raw_keys: std::collections::HashMap<RawKey<'_>, Option<usize>> =
+    let mut raw_keys: std::collections::HashMap<Vec<RawCell<'_>>, Option<usize>> =
         std::collections::HashMap::new();
+    // The row's raw key, rebuilt in place for every row (no allocation).
+    let mut raw: Vec<RawCell<'_>> = Vec::with_capacity(keys.len() + 1);
     for i in 0..n {
         maker.row(i, &mut cells);
         to_display(&mut cells, &displays);
-        let raw = RawKey::new(r.matrix.cases.solver(i), keys.iter().map(|&k| cells[k]));
-        let known = raw_keys.get(&raw).copied();
+        raw_key(
+            &mut raw,
+            r.matrix.cases.solver(i),
+            keys.iter().map(|&k| cells[k]),
+        );
+        let known = raw_keys.get(raw.as_slice()).copied();
         let g = match known {
             Some(g) => g,
             None => {
@@ -707,7 +713,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
                 if raw_keys.len() == RAW_KEYS_KEPT {
                     raw_keys.clear();
                 }
-                raw_keys.insert(raw, g);
+                raw_keys.insert(raw.clone(), g);
                 g
             }
         };
@@ -780,29 +786,22 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
     }
 }
 
-/// The key cells of a summary row as the table holds them, with the row's
-/// solver (a choice's label depends on it): equal raw keys give equal group
-/// titles, so the title is formatted once per raw key.
-#[derive(PartialEq, Eq, Hash)]
-struct RawKey<'r> {
-    solver: usize,
-    /// Per key column: a tag, the number's bits and the text.
-    cells: Vec<(u8, u64, &'r str)>,
-}
+/// One part of a summary row's raw key: a tag, a number's bits, a text.
+type RawCell<'r> = (u8, u64, &'r str);
 
-impl<'r> RawKey<'r> {
-    fn new(solver: usize, cells: impl Iterator<Item = Cell<'r>>) -> Self {
-        let cells = cells
-            .map(|c| match c {
-                Cell::Empty => (0, 0, ""),
-                Cell::Number(x) => (1, x.to_bits(), ""),
-                Cell::Integer(x) => (2, x as u64, ""),
-                Cell::Bool(b) => (3, u64::from(b), ""),
-                Cell::Text(t) => (4, 0, t),
-            })
-            .collect();
-        RawKey { solver, cells }
-    }
+/// The raw key of a summary row into `out`: the row's solver (a choice's
+/// label depends on it), then its key cells as the table holds them. Equal
+/// raw keys give equal group titles, so a title is formatted once per raw key.
+fn raw_key<'r>(out: &mut Vec<RawCell<'r>>, solver: usize, cells: impl Iterator<Item = Cell<'r>>) {
+    out.clear();
+    out.push((u8::MAX, solver as u64, ""));
+    out.extend(cells.map(|c| match c {
+        Cell::Empty => (0, 0, ""),
+        Cell::Number(x) => (1, x.to_bits(), ""),
+        Cell::Integer(x) => (2, x as u64, ""),
+        Cell::Bool(b) => (3, u64::from(b), ""),
+        Cell::Text(t) => (4, 0, t),
+    }));
 }
 
 /// A 128-bit hash of `text` (two SipHash-1-3 passes with fixed keys, so the
