@@ -115,6 +115,18 @@ struct LimitArgs {
     /// Most cases one matrix may expand to.
     #[arg(long, value_name = "N", default_value_t = Limits::default().max_cases)]
     max_cases: usize,
+    /// Largest inflated part (zip entry) of an .xlsx/.xlsm/.ods workbook, in bytes.
+    #[arg(long, value_name = "BYTES", default_value_t = Limits::default().max_part_bytes)]
+    max_part_bytes: u64,
+    /// Largest inflated .xlsx/.xlsm/.ods workbook (all its parts), in bytes.
+    #[arg(long, value_name = "BYTES", default_value_t = Limits::default().max_inflated_bytes)]
+    max_inflated_bytes: u64,
+    /// Most used cells of one worksheet.
+    #[arg(long, value_name = "N", default_value_t = Limits::default().max_sheet_cells)]
+    max_sheet_cells: u64,
+    /// Most cells of the grid of an .xls or .ods sheet (read whole): first to last used row, column A to the last used column.
+    #[arg(long, value_name = "N", default_value_t = Limits::default().max_grid_cells)]
+    max_grid_cells: u64,
 }
 
 impl LimitArgs {
@@ -123,6 +135,10 @@ impl LimitArgs {
             max_file_bytes: self.max_file_bytes,
             max_cell_bytes: self.max_cell_bytes,
             max_cases: self.max_cases,
+            max_part_bytes: self.max_part_bytes,
+            max_inflated_bytes: self.max_inflated_bytes,
+            max_sheet_cells: self.max_sheet_cells,
+            max_grid_cells: self.max_grid_cells,
         }
     }
 }

@@ -8,6 +8,7 @@ fuzz_target!(|data: &[u8]| {
         max_file_bytes: 1 << 20,
         max_cell_bytes: 1 << 12,
         max_cases: 10_000,
+        ..Limits::default()
     };
     if let Ok(m) = matrix::parse(std::path::Path::new("fuzz.csv"), data, &limits) {
         // Every case a solver would see has values aligned with its parameters.

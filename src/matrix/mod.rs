@@ -71,6 +71,17 @@ pub struct Limits {
     pub max_cell_bytes: usize,
     /// Cases one matrix may expand to.
     pub max_cases: usize,
+    /// Inflated bytes of one part (zip entry) of an .xlsx/.xlsm/.ods
+    /// workbook, counted while inflating.
+    pub max_part_bytes: u64,
+    /// Inflated bytes of a whole .xlsx/.xlsm/.ods workbook.
+    pub max_inflated_bytes: u64,
+    /// Used cells one worksheet may hold.
+    pub max_sheet_cells: u64,
+    /// For sheets read whole (.xls and .ods, by calamine), the cells of the
+    /// grid calamine allocates: from the first used row to the last, and
+    /// from column A to the last used column.
+    pub max_grid_cells: u64,
 }
 
 impl Default for Limits {
@@ -79,6 +90,10 @@ impl Default for Limits {
             max_file_bytes: 2 << 30,
             max_cell_bytes: 1 << 20,
             max_cases: 20_000_000,
+            max_part_bytes: 256 << 20,
+            max_inflated_bytes: 1 << 30,
+            max_sheet_cells: 1 << 24,
+            max_grid_cells: 1 << 22,
         }
     }
 }

@@ -32,7 +32,18 @@ use sha2::{Digest, Sha256};
 use std::io::Cursor;
 use std::path::Path;
 
+mod archive;
+mod ods;
+mod xls;
 mod xlsx;
+
+/// The longest piece of a part's XML held at once (a row of a sheet, an
+/// item of the shared strings): four cells at the cell limit, at least
+/// 64 MiB. A longer element (a cell that inflates to a gigabyte) is
+/// refused at its cell, not read.
+fn region_limit(limits: &Limits) -> usize {
+    (64usize << 20).max(limits.max_cell_bytes.saturating_mul(4))
+}
 
 /// File extensions read as workbooks (case-insensitive).
 pub const EXTENSIONS: &[&str] = &["xlsx", "xlsm", "xls", "ods"];
@@ -455,12 +466,40 @@ impl Book {
         }
     }
 
+    /// The content and formula of one cell (0-based), for an error's
+    /// snippet: an .xlsx sheet is streamed to the cell (a far cell costs
+    /// no grid); .xls and .ods sheets are read whole, within
+    /// `--max-grid-cells`.
+    fn cell_at(&mut self, name: &str, at: (u32, u32)) -> Result<(String, String), String> {
+        if let Book::Xlsx(b) = self {
+            let mut reader = b.worksheet_cells_reader(name).map_err(|e| e.to_string())?;
+            while let Some(c) = reader.next_cell_with_formula().map_err(|e| e.to_string())? {
+                if c.pos == at {
+                    return Ok((shown(&c.value), c.formula.unwrap_or_default()));
+                }
+            }
+            return Ok(Default::default());
+        }
+        let content = self
+            .range(name)?
+            .get_value(at)
+            .map(|d| shown(&data_ref(d)))
+            .unwrap_or_default();
+        let formula = self
+            .formulas(name)?
+            .get_value(at)
+            .cloned()
+            .unwrap_or_default();
+        Ok((content, formula))
+    }
+
     /// Read one sheet's matrix (`None`: the sheet holds none); `formulas`:
     /// the sheet may hold formulas, whose saved values are then checked.
     fn read_sheet(
         &mut self,
         input: &SheetInput,
         formulas: bool,
+        xls_strings: Option<&xls::Scan>,
     ) -> Result<Option<SheetMatrix>, Stop> {
         let unreadable = |e: String| Stop::File(unreadable(input.path, e).in_sheet(input.sheet));
         match self {
@@ -475,6 +514,9 @@ impl Book {
             Book::Xls(_) | Book::Ods(_) => {
                 // Read whole: calamine streams only .xlsx sheets.
                 let range = self.range(input.sheet).map_err(unreadable)?;
+                if let Some(scan) = xls_strings {
+                    scan.check_strings(input.path, input.sheet, &range)?;
+                }
                 let formulas = self.formulas(input.sheet).map_err(unreadable)?;
                 read_sheet(&mut RangeRows::new(&range, &formulas), input)
             }
@@ -509,6 +551,9 @@ struct SheetInput<'i> {
 pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
     let sha256 = hex(&Sha256::digest(&bytes));
     let format = Format::of(path);
+    if format != Format::Xls {
+        archive::check(path, &bytes, limits)?;
+    }
     if format == Format::Xlsx {
         match xlsx::parse(path, &bytes, &sha256, limits) {
             Ok(matrices) => return Ok(matrices),
@@ -516,10 +561,24 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
             Err(xlsx::Fast::Decline) => {}
         }
     }
-    let spans = if format == Format::Ods {
-        ods_merged_sheets(&bytes)
-    } else {
-        Vec::new()
+    // calamine inflates and allocates as the file says: bound what it can
+    // be asked for first (inflated sizes, cell text, the grids it builds,
+    // references that would not resolve).
+    let mut xls_strings = None;
+    let spans = match format {
+        Format::Xlsx => {
+            archive::inflate_all(path, &bytes, limits)?;
+            xlsx::audit(path, &bytes, limits)?;
+            Vec::new()
+        }
+        Format::Ods => {
+            archive::inflate_all(path, &bytes, limits)?;
+            ods::scan(path, &bytes, limits)?.merged
+        }
+        Format::Xls => {
+            xls_strings = Some(xls::scan(path, &bytes, limits)?);
+            Vec::new()
+        }
     };
     // calamine finds merged regions by parsing a sheet's XML once more (as
     // long as reading its cells): look for them only when some sheet has
@@ -538,7 +597,7 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
     let entries = book.sheets();
     assemble(path, entries, &sha256, limits, |input: &SheetInput| {
         let sheet = input.sheet;
-        let read = book.read_sheet(input, xml.formulas);
+        let read = book.read_sheet(input, xml.formulas, xls_strings.as_ref());
         if matches!(read, Ok(None)) {
             return Ok(None);
         }
@@ -563,13 +622,9 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
             }
             Ok(None) => unreachable!("returned above"),
             Err(Stop::NoValue { row, column }) => {
-                let formulas = book
-                    .formulas(sheet)
+                let (_, f) = book
+                    .cell_at(sheet, (row, column))
                     .map_err(|e| unreadable(path, e).in_sheet(sheet))?;
-                let f = formulas
-                    .get_value((row, column))
-                    .cloned()
-                    .unwrap_or_default();
                 Err(formula_without_value(path, sheet, row, column, &f))
             }
             Err(Stop::File(mut e)) => {
@@ -678,9 +733,8 @@ fn merged_error(path: &Path, book: &mut Book, sheet: &str) -> Result<(), FileErr
     let first = cell_name(u64::from(m.start.0) + 1, m.start.1 as usize + 1);
     let last = cell_name(u64::from(m.end.0) + 1, m.end.1 as usize + 1);
     let content = book
-        .range(sheet)
-        .ok()
-        .and_then(|r| r.get_value(m.start).map(|d| shown(&data_ref(d))))
+        .cell_at(sheet, m.start)
+        .map(|c| c.0)
         .unwrap_or_default();
     Err(FileError::new(path, format!("cells {first}:{last} are merged"))
         .in_sheet(sheet)
@@ -1041,60 +1095,6 @@ fn scan_sheet_xml(bytes: &[u8]) -> SheetXml {
         }
     }
     found
-}
-
-/// Sheets of an .ods file with merged cells (`table:number-columns-spanned`
-/// or `…-rows-spanned` above 1 in `content.xml`): calamine reads the covered
-/// cells as empty and exposes no merged regions for ods.
-fn ods_merged_sheets(bytes: &[u8]) -> Vec<String> {
-    use std::io::Read;
-    let Ok(mut zip) = zip::ZipArchive::new(Cursor::new(bytes)) else {
-        return Vec::new();
-    };
-    let mut xml = String::new();
-    match zip.by_name("content.xml") {
-        Ok(mut f) => {
-            if f.read_to_string(&mut xml).is_err() {
-                return Vec::new();
-            }
-        }
-        Err(_) => return Vec::new(),
-    }
-    let mut out = Vec::new();
-    for table in xml.split("<table:table ").skip(1) {
-        let body = table.split("</table:table>").next().unwrap_or("");
-        let Some(name) = attribute(body, "table:name") else {
-            continue;
-        };
-        let merged = [
-            "table:number-columns-spanned=\"",
-            "table:number-rows-spanned=\"",
-        ]
-        .iter()
-        .any(|a| {
-            body.split(a)
-                .skip(1)
-                .any(|rest| rest.split('"').next().is_some_and(|n| n != "1"))
-        });
-        if merged {
-            out.push(name);
-        }
-    }
-    out
-}
-
-/// The unescaped value of XML attribute `name` in the start tag `tag`.
-fn attribute(tag: &str, name: &str) -> Option<String> {
-    let start = tag.find(&format!("{name}=\""))? + name.len() + 2;
-    let end = start + tag[start..].find('"')?;
-    Some(
-        tag[start..end]
-            .replace("&lt;", "<")
-            .replace("&gt;", ">")
-            .replace("&quot;", "\"")
-            .replace("&apos;", "'")
-            .replace("&amp;", "&"),
-    )
 }
 
 #[cfg(test)]

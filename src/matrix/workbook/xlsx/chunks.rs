@@ -21,8 +21,13 @@ pub struct Chunks<R> {
     eof: bool,
     boundary: FinderRev<'static>,
     /// Why reading the part failed (a corrupt deflate stream, a CRC-32
-    /// that does not match).
+    /// that does not match, an inflate limit).
     pub error: Option<std::io::Error>,
+    /// The longest region: a longer element is refused, not buffered.
+    limit: usize,
+    /// Set when a region would have grown past `limit`; the bytes read so
+    /// far are then [`Chunks::partial`].
+    pub overlong: bool,
 }
 
 impl<R: Read> Chunks<R> {
@@ -35,7 +40,49 @@ impl<R: Read> Chunks<R> {
             eof: false,
             boundary: FinderRev::new(boundary),
             error: None,
+            limit: usize::MAX,
+            overlong: false,
         }
+    }
+
+    /// Regions of at most `limit` bytes: an element longer than that (a
+    /// cell that inflates to a gigabyte) stops the reading with
+    /// [`Chunks::overlong`] set, in bounded memory.
+    pub fn with_limit(mut self, limit: usize) -> Self {
+        self.limit = limit;
+        self
+    }
+
+    /// After [`Chunks::overlong`]: drop the element that did not fit, up to
+    /// and including the next `boundary`, reading on in bounded memory; the
+    /// next region starts after it. Gives the bytes dropped.
+    pub fn skip_past_boundary(&mut self) -> Result<u64, Decline> {
+        self.overlong = false;
+        let needle = self.boundary.needle().to_vec();
+        let mut dropped = 0u64;
+        loop {
+            if let Some(i) = memchr::memmem::find(&self.buf[..self.filled], &needle) {
+                let after = i + needle.len();
+                self.buf.copy_within(after..self.filled, 0);
+                self.filled -= after;
+                self.end = 0;
+                return Ok(dropped + after as u64);
+            }
+            if self.eof {
+                return Err(Decline);
+            }
+            // Keep a boundary's length less one: it may start there.
+            let keep = (needle.len() - 1).min(self.filled);
+            dropped += (self.filled - keep) as u64;
+            self.buf.copy_within(self.filled - keep..self.filled, 0);
+            self.filled = keep;
+            self.fill()?;
+        }
+    }
+
+    /// The bytes read into the region being built when it grew too long.
+    pub fn partial(&self) -> &[u8] {
+        &self.buf[..self.filled]
     }
 
     /// The next region (`None` once the part is read); the previous one is
@@ -62,7 +109,12 @@ impl<R: Read> Chunks<R> {
                 return Ok(Some(&self.buf[..self.end]));
             }
             if self.filled == self.buf.len() {
-                self.buf.resize(self.buf.len() * 2, 0);
+                if self.buf.len() >= self.limit {
+                    self.overlong = true;
+                    return Err(Decline);
+                }
+                let grown = (self.buf.len() * 2).min(self.limit.max(self.buf.len() + 1));
+                self.buf.resize(grown, 0);
             }
         }
     }
@@ -112,5 +164,21 @@ mod tests {
         }
         assert!(n > 2, "{n} regions");
         assert_eq!(all, part);
+    }
+
+    #[test]
+    fn a_region_longer_than_the_limit_stops_the_reading() {
+        let mut part = b"<row>".to_vec();
+        part.extend(std::iter::repeat_n(b'x', 3 * CHUNK));
+        part.extend_from_slice(b"</row>");
+        let mut chunks = Chunks::new(&part[..], b"</row>").with_limit(2 * CHUNK);
+        assert_eq!(chunks.next_region().unwrap_err(), Decline);
+        assert!(chunks.overlong);
+        assert_eq!(chunks.partial().len(), 2 * CHUNK);
+        assert!(chunks.partial().starts_with(b"<row>x"));
+        // With room for it, the same part reads whole.
+        let mut chunks = Chunks::new(&part[..], b"</row>").with_limit(4 * CHUNK);
+        assert_eq!(chunks.next_region().unwrap().unwrap(), &part[..]);
+        assert!(!chunks.overlong);
     }
 }

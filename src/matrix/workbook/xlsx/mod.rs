@@ -16,15 +16,16 @@
 //! deflate stream or checksum is corrupt), which calamine may not notice
 //! when the cells end before the part does.
 
-mod chunks;
+pub(super) mod chunks;
 mod package;
 mod sheet;
 mod strings;
 mod styles;
-mod xml;
+pub(super) mod xml;
 
-use super::{SheetEntry, SheetInput, read_sheet};
-use crate::matrix::error::{FileError, Location, quote};
+use super::archive::{Budget, Exceeded};
+use super::{SheetEntry, SheetInput, read_sheet, region_limit};
+use crate::matrix::error::{FileError, Location, cell_name, quote};
 use crate::matrix::{Limits, Matrix};
 use std::io::Cursor;
 use std::path::Path;
@@ -61,13 +62,20 @@ struct Book<'b> {
 }
 
 impl<'b> Book<'b> {
-    fn open(bytes: &'b [u8]) -> Result<Self, Decline> {
+    /// Open the package; every part is read through `budget` (a part over
+    /// a limit declines: the calamine path then names the limit).
+    fn open(bytes: &'b [u8], limits: &Limits, budget: &Budget) -> Result<Self, Decline> {
         let mut zip = zip::ZipArchive::new(Cursor::new(bytes)).map_err(|_| Decline)?;
         let workbook = package::workbook(&mut zip)?;
         let folder = &workbook.folder;
-        let strings = match package::index_of(&zip, &format!("{folder}sharedStrings.xml")) {
+        let name = format!("{folder}sharedStrings.xml");
+        let strings = match package::index_of(&zip, &name) {
             None => strings::SharedStrings::default(),
-            Some(i) => strings::SharedStrings::read(zip.by_index(i).map_err(|_| Decline)?)?,
+            Some(i) => strings::SharedStrings::read(
+                budget.reader(zip.by_index(i).map_err(|_| Decline)?, &name),
+                limits.max_cell_bytes,
+                region_limit(limits),
+            )?,
         };
         let kinds = match package::read_part(&mut zip, &format!("{folder}styles.xml"))? {
             None => Vec::new(),
@@ -89,12 +97,13 @@ pub(super) fn parse(
     sha256: &str,
     limits: &Limits,
 ) -> Result<Vec<Matrix>, Fast> {
+    let budget = Budget::new(limits);
     let Book {
         mut zip,
         workbook,
         strings,
         kinds,
-    } = Book::open(bytes)?;
+    } = Book::open(bytes, limits, &budget)?;
     let entries = workbook
         .sheets
         .iter()
@@ -108,6 +117,8 @@ pub(super) fn parse(
         strings: &strings,
         kinds: &kinds,
         is_1904: workbook.is_1904,
+        region_limit: region_limit(limits),
+        max_cells: limits.max_sheet_cells,
     };
     super::assemble(path, entries, sha256, limits, |input: &SheetInput| {
         // The first sheet of the name, as calamine finds it.
@@ -117,31 +128,135 @@ pub(super) fn parse(
             .find(|s| s.name == input.sheet)
             .ok_or(Decline)?;
         let i = package::index_of(&zip, &part.path).ok_or(Decline)?;
-        let part = zip.by_index(i).map_err(|_| Decline)?;
+        let name = part.path.clone();
+        let part = budget.reader(zip.by_index(i).map_err(|_| Decline)?, &name);
         let mut rows = super::Grouped::new(sheet::Cells::new(part, &ctx));
         match read_sheet(&mut rows, input) {
             Ok(None) => Ok(None),
             Ok(Some(m)) if m.percent_columns.is_empty() => match rows.cells.merged() {
                 Ok(false) => Ok(Some(m.matrix)),
                 Ok(true) => Err(Fast::Decline),
-                Err(Decline) => Err(failure(&mut rows.cells, path, input.sheet)),
+                Err(Decline) => Err(failure(&mut rows.cells, path, input.sheet, limits)),
             },
             Ok(Some(_)) => Err(Fast::Decline),
-            Err(_) => Err(failure(&mut rows.cells, path, input.sheet)),
+            Err(_) => Err(failure(&mut rows.cells, path, input.sheet, limits)),
         }
     })
 }
 
-/// Why a sheet's reading stopped: an unknown cell type or a part that
-/// cannot be read to its end (calamine may stop reading before the end,
-/// where the zip's checksum is checked) are errors; anything else declines.
-fn failure<R>(cells: &mut sheet::Cells<R>, path: &Path, sheet: &str) -> Fast {
-    if let Some(u) = cells.unknown.take() {
-        return Fast::File(unknown_type(path, sheet, &u));
+/// Why a sheet's reading stopped: a cell that cannot be read as it stands
+/// ([`sheet::Problem`]), an inflate limit, or a part that cannot be read to
+/// its end (calamine may stop reading before the end, where the zip's
+/// checksum is checked) are errors; anything else declines.
+fn failure<R>(cells: &mut sheet::Cells<R>, path: &Path, sheet: &str, limits: &Limits) -> Fast {
+    if let Some(p) = cells.problem.take() {
+        return Fast::File(problem(path, sheet, p, limits));
     }
     match cells.chunks.error.take() {
-        Some(e) => Fast::File(super::unreadable(path, e.to_string()).in_sheet(sheet)),
+        Some(e) => match Exceeded::of(&e) {
+            Some(x) => Fast::File(x.clone().file_error(path).in_sheet(sheet)),
+            None => Fast::File(super::unreadable(path, e.to_string()).in_sheet(sheet)),
+        },
         None => Fast::Decline,
+    }
+}
+
+/// The error at a cell (0-based `at`) with the content shown.
+fn at_cell(path: &Path, sheet: &str, at: (u32, u32), message: String, shown: &str) -> FileError {
+    FileError::new(path, message).in_sheet(sheet).at(Location {
+        line: u64::from(at.0) + 1,
+        column: at.1 as usize + 1,
+        width: shown.chars().count().max(1),
+        source_line: shown.to_string(),
+    })
+}
+
+const RESAVE: &str = "open the workbook in Excel or LibreOffice and save it again (a program that writes this is not a spreadsheet program, or the file was altered)";
+
+/// The file error for a cell the scanner could not read as it stands.
+fn problem(path: &Path, sheet: &str, p: sheet::Problem, limits: &Limits) -> FileError {
+    use sheet::Problem as P;
+    match p {
+        P::UnknownType(u) => unknown_type(path, sheet, &u),
+        P::NoSharedString { at, raw, count } => at_cell(
+            path,
+            sheet,
+            at,
+            format!(
+                "the cell refers to shared string {}, which the workbook does not have (its table has {count} strings, indices 0 to {})",
+                quote(&raw),
+                count as i64 - 1
+            ),
+            &format!("<v>{raw}</v>"),
+        )
+        .help(RESAVE),
+        P::LongSharedString { at, index, len } => at_cell(
+            path,
+            sheet,
+            at,
+            format!(
+                "cell text longer than {} bytes (shared string {index} is {len} bytes or more)",
+                limits.max_cell_bytes
+            ),
+            &format!("<v>{index}</v>"),
+        )
+        .help("shorten the cell, or raise --max-cell-bytes if the text is genuine"),
+        P::NoStyle { at, raw, count } => at_cell(
+            path,
+            sheet,
+            at,
+            format!(
+                "the cell's format {} is not one of the workbook's {count} cell formats",
+                quote(&format!("s=\"{raw}\""))
+            ),
+            &format!("s=\"{raw}\""),
+        )
+        .help(RESAVE),
+        P::OffGrid { raw } => FileError::new(
+            path,
+            format!(
+                "the cell reference {} is past the sheet grid (1,048,576 rows, 16,384 columns: A1 to XFD1048576)",
+                quote(&raw)
+            ),
+        )
+        .in_sheet(sheet)
+        .help(RESAVE),
+        P::Overlong { at: Some(at), .. } => FileError::new(
+            path,
+            format!(
+                "cell text longer than {} bytes (its XML fills the {}-byte read buffer)",
+                limits.max_cell_bytes,
+                region_limit(limits)
+            ),
+        )
+        .in_sheet(sheet)
+        .at(Location {
+            line: u64::from(at.0) + 1,
+            column: at.1 as usize + 1,
+            width: 0,
+            source_line: String::new(),
+        })
+        .help("shorten the cell (a decompression bomb is refused here), or raise --max-cell-bytes if the text is genuine"),
+        P::Overlong { at: None, row } => FileError::new(
+            path,
+            format!(
+                "row {} of the sheet is longer than {} bytes of XML",
+                row + 1,
+                region_limit(limits)
+            ),
+        )
+        .in_sheet(sheet)
+        .help("split the row's cells, or raise --max-cell-bytes (the read buffer is four times it, at least 64 MiB)"),
+        P::TooManyCells { at } => FileError::new(
+            path,
+            format!(
+                "the sheet holds more than {} cells (the limit was reached at {})",
+                limits.max_sheet_cells,
+                cell_name(u64::from(at.0) + 1, at.1 as usize + 1)
+            ),
+        )
+        .in_sheet(sheet)
+        .help("split the sheet into several sheets or workbooks, or raise --max-sheet-cells"),
     }
 }
 
@@ -161,6 +276,45 @@ fn unknown_type(path: &Path, sheet: &str, u: &sheet::UnknownType) -> FileError {
     .help("a cell's type is n, s, str, inlineStr, b, e or d (ECMA-376 Part 1 §18.18.11): open the workbook in Excel or LibreOffice and save it again")
 }
 
+/// Before calamine reads an .xlsx/.xlsm file this reader declined: every
+/// worksheet's shared-string and style references must resolve
+/// ([`sheet::audit`]), since calamine would read an unparsable index as
+/// shared string 0. A package this reader cannot open is left to calamine
+/// (which refuses an index past its table, without naming the cell).
+pub(super) fn audit(path: &Path, bytes: &[u8], limits: &Limits) -> Result<(), FileError> {
+    let budget = Budget::new(limits);
+    let Ok(mut book) = Book::open(bytes, limits, &budget) else {
+        return Ok(());
+    };
+    let ctx = sheet::Context {
+        strings: &book.strings,
+        kinds: &book.kinds,
+        is_1904: book.workbook.is_1904,
+        region_limit: region_limit(limits),
+        max_cells: limits.max_sheet_cells,
+    };
+    for s in book.workbook.sheets.iter().filter(|s| s.worksheet) {
+        let Some(i) = package::index_of(&book.zip, &s.path) else {
+            continue;
+        };
+        let Ok(part) = book.zip.by_index(i) else {
+            continue;
+        };
+        if let Ok(Some(p)) = sheet::audit(budget.reader(part, &s.path), &ctx) {
+            let mut e = problem(path, &s.name, p, limits);
+            // A cell without `r` has no position the audit can give.
+            if e.location
+                .as_ref()
+                .is_some_and(|l| l.line > u64::from(u32::MAX))
+            {
+                e.location = None;
+            }
+            return Err(e);
+        }
+    }
+    Ok(())
+}
+
 /// A worksheet's name and cells: 0-based position, value, has a formula.
 pub type SheetCells = (String, Vec<((u32, u32), calamine::Data, bool)>);
 
@@ -169,11 +323,16 @@ pub type SheetCells = (String, Vec<((u32, u32), calamine::Data, bool)>);
 /// order (empty cells included). For the differential tests against
 /// calamine; `Err` when the reader declines the workbook.
 pub fn cells(bytes: &[u8]) -> Result<Vec<SheetCells>, String> {
-    let mut book = Book::open(bytes).map_err(|_| "declined the package".to_string())?;
+    let limits = Limits::default();
+    let budget = Budget::new(&limits);
+    let mut book =
+        Book::open(bytes, &limits, &budget).map_err(|_| "declined the package".to_string())?;
     let ctx = sheet::Context {
         strings: &book.strings,
         kinds: &book.kinds,
         is_1904: book.workbook.is_1904,
+        region_limit: region_limit(&limits),
+        max_cells: limits.max_sheet_cells,
     };
     let mut out = Vec::new();
     for s in book.workbook.sheets.iter().filter(|s| s.worksheet) {
@@ -185,7 +344,7 @@ pub fn cells(bytes: &[u8]) -> Result<Vec<SheetCells>, String> {
             match cells.next_cell() {
                 Ok(Some((at, v, f))) => all.push((at, calamine::Data::from(v), f)),
                 Ok(None) => break,
-                Err(_) => return Err(format!("declined sheet {:?}: {:?}", s.name, cells.unknown)),
+                Err(_) => return Err(format!("declined sheet {:?}: {:?}", s.name, cells.problem)),
             }
         }
         out.push((s.name.clone(), all));

@@ -56,14 +56,24 @@ pub fn index_of(zip: &Zip, path: &str) -> Option<usize> {
     })
 }
 
+/// The largest small part read whole (relationships, the workbook part,
+/// the styles): a workbook's styles are kilobytes; a larger part declines,
+/// and the calamine path then checks it against the inflate limits.
+const SMALL_PART: u64 = 64 << 20;
+
 /// The whole of a (small) part, `None` when the package has none.
 pub fn read_part(zip: &mut Zip, path: &str) -> Result<Option<Vec<u8>>, Decline> {
     let Some(i) = index_of(zip, path) else {
         return Ok(None);
     };
-    let mut f = zip.by_index(i).map_err(|_| Decline)?;
+    let f = zip.by_index(i).map_err(|_| Decline)?;
     let mut out = Vec::new();
-    f.read_to_end(&mut out).map_err(|_| Decline)?;
+    f.take(SMALL_PART + 1)
+        .read_to_end(&mut out)
+        .map_err(|_| Decline)?;
+    if out.len() as u64 > SMALL_PART {
+        return Err(Decline);
+    }
     Ok(Some(out))
 }
 

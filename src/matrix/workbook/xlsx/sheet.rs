@@ -10,7 +10,7 @@
 use super::super::{SheetCell, SheetCells};
 use super::Decline;
 use super::chunks::Chunks;
-use super::strings::{SharedStrings, rich_text};
+use super::strings::{SharedStrings, StringRef, rich_text};
 use super::styles::Kind;
 use super::xml::{self, Tag, next_tag};
 use calamine::{CellErrorType, DataRef, ExcelDateTime, ExcelDateTimeType};
@@ -22,6 +22,44 @@ pub struct Context<'c> {
     /// The kind of each cell format (`s` indexes it).
     pub kinds: &'c [Kind],
     pub is_1904: bool,
+    /// The longest region of a sheet part held at once ([`Chunks::with_limit`]).
+    pub region_limit: usize,
+    /// Used cells a sheet may hold (`--max-sheet-cells`).
+    pub max_cells: u64,
+}
+
+/// A cell that cannot be read as it stands: reported at the cell, never
+/// read as something else (calamine reads shared string 0 for an index it
+/// cannot parse, and a default format for a style past the table).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Problem {
+    /// A `t` that is no type of §18.18.11.
+    UnknownType(UnknownType),
+    /// A `t="s"` cell whose `v` is no index of the shared string table.
+    NoSharedString {
+        at: (u32, u32),
+        raw: String,
+        count: usize,
+    },
+    /// The shared string the cell refers to is longer than the cell limit.
+    LongSharedString {
+        at: (u32, u32),
+        index: usize,
+        len: u64,
+    },
+    /// An `s` that is no index of the workbook's cell formats (`cellXfs`).
+    NoStyle {
+        at: (u32, u32),
+        raw: String,
+        count: usize,
+    },
+    /// A cell reference past the sheet grid (1,048,576 rows, 16,384 columns).
+    OffGrid { raw: String },
+    /// A cell (`at`, when its reference was read) or a row whose XML is
+    /// longer than the region limit: a cell text bomb.
+    Overlong { at: Option<(u32, u32)>, row: u32 },
+    /// More used cells than `--max-sheet-cells`.
+    TooManyCells { at: (u32, u32) },
 }
 
 /// A cell whose `t` is no type of §18.18.11: not read by calamine either,
@@ -56,8 +94,10 @@ pub struct Cells<'c, R> {
     row_index: u32,
     col_index: u32,
     ctx: &'c Context<'c>,
-    /// Set when a cell's type is unknown (the scan then stops).
-    pub unknown: Option<UnknownType>,
+    /// Set when a cell cannot be read (the scan then stops).
+    pub problem: Option<Problem>,
+    /// Cells read so far.
+    count: u64,
 }
 
 /// One cell: 0-based position, value, and whether it has a formula.
@@ -66,15 +106,48 @@ pub type Cell<'c> = ((u32, u32), DataRef<'c>, bool);
 impl<'c, R: Read> Cells<'c, R> {
     pub fn new(part: R, ctx: &'c Context<'c>) -> Self {
         Cells {
-            chunks: Chunks::new(part, b"</row>"),
+            chunks: Chunks::new(part, b"</row>").with_limit(ctx.region_limit),
             len: 0,
             pos: 0,
             state: State::Prelude,
             row_index: 0,
             col_index: 0,
             ctx,
-            unknown: None,
+            problem: None,
+            count: 0,
         }
+    }
+
+    /// Count a cell against `--max-sheet-cells`.
+    #[inline]
+    fn counted(&mut self, cell: Cell<'c>) -> Result<Option<Cell<'c>>, Decline> {
+        self.count += 1;
+        if self.count > self.ctx.max_cells {
+            self.problem = Some(Problem::TooManyCells { at: cell.0 });
+            return Err(Decline);
+        }
+        Ok(Some(cell))
+    }
+
+    /// The region could not hold the next element: name the cell it is in.
+    #[cold]
+    fn overlong(&mut self) -> Decline {
+        let partial = self.chunks.partial();
+        let at = memchr::memmem::rfind(partial, b"<c ").and_then(|i| {
+            let tag = &partial[i + 3..partial.len().min(i + 200)];
+            let r = memchr::memmem::find(tag, b"r=\"")?;
+            let value = &tag[r + 3..];
+            let q = memchr::memchr(b'"', value)?;
+            match reference(&value[..q]) {
+                Ok((row, Some(col))) => Some((row, col)),
+                _ => None,
+            }
+        });
+        self.problem = Some(Problem::Overlong {
+            at,
+            row: at.map_or(self.row_index, |a| a.0),
+        });
+        Decline
     }
 
     /// The next cell in document order, `None` at `</sheetData>`: a plain
@@ -87,10 +160,10 @@ impl<'c, R: Read> Cells<'c, R> {
                 && let Some(c) = plain_cell(rest)
             {
                 let here = (self.row_index, self.col_index);
-                let cell = plain(&c, here, self.ctx, &mut self.unknown)?;
+                let cell = plain(&c, here, self.ctx, &mut self.problem)?;
                 self.pos += c.len;
                 self.col_index = cell.0.1 + 1;
-                return Ok(Some(cell));
+                return self.counted(cell);
             }
         }
         self.scan()
@@ -105,10 +178,14 @@ impl<'c, R: Read> Cells<'c, R> {
         }
         loop {
             if self.pos >= self.len {
-                let Some(region) = self.chunks.next_region()? else {
-                    return Err(Decline); // truncated: no `</sheetData>`
-                };
-                self.len = region.len();
+                let read = self.chunks.next_region().map(|r| r.is_some());
+                match read {
+                    Ok(true) => {}
+                    Ok(false) => return Err(Decline), // truncated: no `</sheetData>`
+                    Err(_) if self.chunks.overlong => return Err(self.overlong()),
+                    Err(d) => return Err(d),
+                }
+                self.len = self.chunks.region().len();
                 self.pos = 0;
             }
             let xml = self.chunks.region();
@@ -133,10 +210,10 @@ impl<'c, R: Read> Cells<'c, R> {
                     && let Some(c) = plain_cell(rest)
                 {
                     let here = (self.row_index, self.col_index);
-                    let cell = plain(&c, here, self.ctx, &mut self.unknown)?;
+                    let cell = plain(&c, here, self.ctx, &mut self.problem)?;
                     self.pos += c.len;
                     self.col_index = cell.0.1 + 1;
-                    return Ok(Some(cell));
+                    return self.counted(cell);
                 }
             }
             let Some(t) = next_tag(xml, &mut self.pos)? else {
@@ -153,7 +230,7 @@ impl<'c, R: Read> Cells<'c, R> {
                 (State::Prelude, ..) => {}
                 (_, b"row", false) => {
                     if let Some(r) = xml::attr(t.attrs, b"r")? {
-                        self.row_index = reference(r)?.0;
+                        self.row_index = on_grid(r, &mut self.problem)?.0;
                     }
                     if t.empty {
                         self.row_index += 1;
@@ -166,9 +243,9 @@ impl<'c, R: Read> Cells<'c, R> {
                 }
                 (_, b"c", false) => {
                     let here = (self.row_index, self.col_index);
-                    let cell = cell(xml, &mut self.pos, &t, here, self.ctx, &mut self.unknown)?;
+                    let cell = cell(xml, &mut self.pos, &t, here, self.ctx, &mut self.problem)?;
                     self.col_index = cell.0.1 + 1;
-                    return Ok(Some(cell));
+                    return self.counted(cell);
                 }
                 (_, b"sheetData", true) => {
                     self.state = State::After;
@@ -199,6 +276,74 @@ impl<'c, R: Read> Cells<'c, R> {
     }
 }
 
+/// Check the references of every cell of a worksheet part that calamine
+/// would resolve on its own when it reads the workbook instead of
+/// [`Cells`]: a shared-string index calamine cannot parse reads as string 0
+/// there, and a style past the table as the default format. `Ok(None)`:
+/// every reference resolves; `Ok(Some)`: the first that does not; `Err`:
+/// XML this scanner does not read (calamine then reads it as it is).
+pub fn audit<R: Read>(part: R, ctx: &Context) -> Result<Option<Problem>, Decline> {
+    let mut chunks = Chunks::new(part, b"</row>").with_limit(ctx.region_limit);
+    let mut problem = None;
+    // The current cell: its position (when it has `r`) and whether it is
+    // a shared-string cell.
+    let mut cell: Option<((u32, u32), bool)> = None;
+    let mut count = 0u64;
+    while let Some(xml) = chunks.next_region()? {
+        let mut pos = 0;
+        while let Some(t) = next_tag(xml, &mut pos)? {
+            match (t.local, t.end) {
+                (b"c", false) => {
+                    let (mut r, mut st, mut typ) = (None, None, None);
+                    let mut attrs = xml::Attrs { rest: t.attrs };
+                    while let Some((k, v)) = attrs.next_attr()? {
+                        match k {
+                            b"r" => r = Some(v),
+                            b"s" => st = Some(v),
+                            b"t" => typ = Some(v),
+                            _ => {}
+                        }
+                    }
+                    let at = match r {
+                        Some(r) => match on_grid(r, &mut problem) {
+                            Ok((row, Some(col))) => (row, col),
+                            _ => return Ok(problem),
+                        },
+                        None => (u32::MAX, u32::MAX),
+                    };
+                    count += 1;
+                    if count > ctx.max_cells {
+                        return Ok(Some(Problem::TooManyCells { at }));
+                    }
+                    if check_style(st, at, ctx, &mut problem).is_err() {
+                        return Ok(problem);
+                    }
+                    cell = (!t.empty).then_some((at, typ == Some(b"s")));
+                }
+                (b"c", true) => cell = None,
+                (b"v", false) if !t.empty => {
+                    let raw = xml::text_until_end(xml, &mut pos, b"v")?;
+                    if let Some((at, true)) = cell
+                        && !raw.is_empty()
+                    {
+                        let why = match index(raw.trim_ascii()).map(|i| (i, ctx.strings.get(i))) {
+                            None | Some((_, Err(StringRef::Missing))) => Unread::NoSharedString,
+                            Some((i, Err(StringRef::Long(len)))) => {
+                                Unread::LongSharedString(i, len)
+                            }
+                            Some((_, Ok(_))) => continue,
+                        };
+                        report(why, at, Some(b"s"), raw, ctx, &mut problem);
+                        return Ok(problem);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(None)
+}
+
 /// Read the `c` element whose start tag `t` ends at `*pos`.
 /// `here`: its position when it has no `r`.
 fn cell<'c>(
@@ -207,7 +352,7 @@ fn cell<'c>(
     t: &Tag,
     here: (u32, u32),
     ctx: &'c Context<'c>,
-    unknown: &mut Option<UnknownType>,
+    problem: &mut Option<Problem>,
 ) -> Result<Cell<'c>, Decline> {
     let (mut r, mut s, mut typ) = (None, None, None);
     let mut attrs = xml::Attrs { rest: t.attrs };
@@ -220,12 +365,13 @@ fn cell<'c>(
         }
     }
     let at = match r {
-        Some(r) => match reference(r)? {
+        Some(r) => match on_grid(r, problem)? {
             (row, Some(col)) => (row, col),
             (_, None) => return Err(Decline),
         },
         None => here,
     };
+    check_style(s, at, ctx, problem)?;
     let mut value = DataRef::Empty;
     let (mut formula, mut valued) = (false, false);
     if !t.empty {
@@ -243,11 +389,8 @@ fn cell<'c>(
                         // An inline string's `v` is redundant: its value is `is`.
                         Some(b"inlineStr" | b"is") => DataRef::Empty,
                         _ => match read_v(raw, s, typ, ctx)? {
-                            Some(v) => v,
-                            None => {
-                                *unknown = Some(self::unknown(at, typ, raw));
-                                return Err(Decline);
-                            }
+                            Ok(v) => v,
+                            Err(why) => return Err(report(why, at, typ, raw, ctx, problem)),
                         },
                     };
                     valued = true;
@@ -286,33 +429,110 @@ fn plain<'c>(
     c: &PlainCell,
     here: (u32, u32),
     ctx: &'c Context<'c>,
-    unknown: &mut Option<UnknownType>,
+    problem: &mut Option<Problem>,
 ) -> Result<Cell<'c>, Decline> {
     let at = match c.r {
-        Some(r) => match reference(r)? {
+        Some(r) => match on_grid(r, problem)? {
             (row, Some(col)) => (row, col),
             (_, None) => return Err(Decline),
         },
         None => here,
     };
+    check_style(c.s, at, ctx, problem)?;
     let value = match (c.v, c.t) {
         (None, _) | (Some(_), Some(b"inlineStr" | b"is")) => DataRef::Empty,
-        (Some(raw), Some(b"s")) if !raw.is_empty() => match index(raw.trim_ascii()) {
-            Some(i) => DataRef::SharedString(ctx.strings.get(i).ok_or(Decline)?),
-            None => return Err(Decline),
-        },
         (Some(raw), None | Some(b"n")) if c.s.is_none() && !raw.is_empty() => {
             DataRef::Float(number(raw.trim_ascii()).ok_or(Decline)?)
         }
         (Some(raw), _) => match read_v(raw, c.s, c.t, ctx)? {
-            Some(v) => v,
-            None => {
-                *unknown = Some(self::unknown(at, c.t, raw));
-                return Err(Decline);
-            }
+            Ok(v) => v,
+            Err(why) => return Err(report(why, at, c.t, raw, ctx, problem)),
         },
     };
     Ok((at, value, false))
+}
+
+/// Why a `v` could not be read as a value.
+enum Unread {
+    UnknownType,
+    NoSharedString,
+    LongSharedString(usize, u64),
+}
+
+/// Record why the cell at `at` cannot be read, and stop the scan.
+#[cold]
+fn report(
+    why: Unread,
+    at: (u32, u32),
+    typ: Option<&[u8]>,
+    raw: &[u8],
+    ctx: &Context,
+    problem: &mut Option<Problem>,
+) -> Decline {
+    *problem = Some(match why {
+        Unread::UnknownType => Problem::UnknownType(unknown(at, typ, raw)),
+        Unread::NoSharedString => Problem::NoSharedString {
+            at,
+            raw: String::from_utf8_lossy(raw).into(),
+            count: ctx.strings.count(),
+        },
+        Unread::LongSharedString(index, len) => Problem::LongSharedString { at, index, len },
+    });
+    Decline
+}
+
+/// A cell's `s` must name one of the workbook's cell formats (`cellXfs`,
+/// §18.8.10); format 0, the default, always exists.
+#[inline]
+fn check_style(
+    s: Option<&[u8]>,
+    at: (u32, u32),
+    ctx: &Context,
+    problem: &mut Option<Problem>,
+) -> Result<(), Decline> {
+    let Some(raw) = s else { return Ok(()) };
+    match index(raw.trim_ascii()) {
+        Some(i) if i == 0 || i < ctx.kinds.len() => Ok(()),
+        _ => {
+            *problem = Some(Problem::NoStyle {
+                at,
+                raw: String::from_utf8_lossy(raw).into(),
+                count: ctx.kinds.len(),
+            });
+            Err(Decline)
+        }
+    }
+}
+
+/// [`reference`], with a reference past the sheet grid reported (a
+/// malformed one is declined: calamine says what is wrong with it).
+#[inline]
+fn on_grid(raw: &[u8], problem: &mut Option<Problem>) -> Result<(u32, Option<u32>), Decline> {
+    reference(raw).inspect_err(|_| {
+        if is_off_grid(raw) {
+            *problem = Some(Problem::OffGrid {
+                raw: String::from_utf8_lossy(raw).into(),
+            });
+        }
+    })
+}
+
+/// A well-formed A1 reference (letters then digits) past 1,048,576 rows or
+/// 16,384 columns.
+fn is_off_grid(raw: &[u8]) -> bool {
+    let letters = raw.iter().take_while(|b| b.is_ascii_alphabetic()).count();
+    let digits = &raw[letters..];
+    if digits.is_empty() || !digits.iter().all(u8::is_ascii_digit) {
+        return false;
+    }
+    let col = raw[..letters].iter().fold(0u64, |n, b| {
+        n.saturating_mul(26)
+            .saturating_add(u64::from(b.to_ascii_uppercase() - b'A') + 1)
+    });
+    let row = digits.iter().fold(0u64, |n, b| {
+        n.saturating_mul(10).saturating_add(u64::from(b - b'0'))
+    });
+    row > 1_048_576 || col > 16_384
 }
 
 fn unknown(at: (u32, u32), typ: Option<&[u8]>, raw: &[u8]) -> UnknownType {
@@ -430,19 +650,25 @@ fn read_v<'c>(
     style: Option<&[u8]>,
     typ: Option<&[u8]>,
     ctx: &Context<'c>,
-) -> Result<Option<DataRef<'c>>, Decline> {
+) -> Result<Result<DataRef<'c>, Unread>, Decline> {
     let text = |raw: &[u8]| -> Result<String, Decline> {
         let mut s = String::new();
         xml::decode(raw, &mut s)?;
         Ok(s)
     };
-    Ok(Some(match typ {
+    Ok(Ok(match typ {
         Some(b"s") => {
             if raw.is_empty() {
-                return Ok(Some(DataRef::Empty));
+                return Ok(Ok(DataRef::Empty));
             }
-            let i = index(raw.trim_ascii()).ok_or(Decline)?;
-            DataRef::SharedString(ctx.strings.get(i).ok_or(Decline)?)
+            let Some(i) = index(raw.trim_ascii()) else {
+                return Ok(Err(Unread::NoSharedString));
+            };
+            match ctx.strings.get(i) {
+                Ok(s) => DataRef::SharedString(s),
+                Err(StringRef::Missing) => return Ok(Err(Unread::NoSharedString)),
+                Err(StringRef::Long(len)) => return Ok(Err(Unread::LongSharedString(i, len))),
+            }
         }
         Some(b"b") => {
             if memchr::memchr(b'&', raw).is_some() {
@@ -472,7 +698,7 @@ fn read_v<'c>(
         }
         Some(b"n") | None => {
             if raw.is_empty() {
-                return Ok(Some(DataRef::Empty));
+                return Ok(Ok(DataRef::Empty));
             }
             let v = number(raw.trim_ascii()).ok_or(Decline)?;
             let kind = match style {
@@ -493,7 +719,7 @@ fn read_v<'c>(
                 _ => DataRef::Float(v),
             }
         }
-        Some(_) => return Ok(None),
+        Some(_) => return Ok(Err(Unread::UnknownType)),
     }))
 }
 

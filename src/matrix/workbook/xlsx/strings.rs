@@ -12,28 +12,67 @@ use std::io::Read;
 pub struct SharedStrings {
     text: String,
     ends: Vec<usize>,
+    /// Items longer than the cell limit, by index, with their XML length:
+    /// kept out of the arena, and an error at the first cell that uses one.
+    long: Vec<(usize, u64)>,
+}
+
+/// Why a shared string cannot be given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StringRef {
+    /// No such index.
+    Missing,
+    /// The item is longer than the cell limit (its length in bytes, at least).
+    Long(u64),
 }
 
 impl SharedStrings {
-    /// String `i` (`None`: no such index).
-    pub fn get(&self, i: usize) -> Option<&str> {
-        let end = *self.ends.get(i)?;
+    /// String `i`.
+    #[inline]
+    pub fn get(&self, i: usize) -> Result<&str, StringRef> {
+        let end = *self.ends.get(i).ok_or(StringRef::Missing)?;
         let start = if i == 0 { 0 } else { self.ends[i - 1] };
-        Some(&self.text[start..end])
+        if start == end
+            && let Ok(k) = self.long.binary_search_by_key(&i, |l| l.0)
+        {
+            return Err(StringRef::Long(self.long[k].1));
+        }
+        Ok(&self.text[start..end])
     }
 
-    #[cfg(test)]
-    pub fn len(&self) -> usize {
+    /// How many items the table has.
+    pub fn count(&self) -> usize {
         self.ends.len()
     }
 
     /// Read `sharedStrings.xml`: the `si` items of the `sst` element, in
-    /// order (streamed, one region of whole items at a time).
-    pub fn read(part: impl Read) -> Result<SharedStrings, Decline> {
-        let mut chunks = Chunks::new(part, b"</si>");
+    /// order (streamed, one region of whole items at a time). An item
+    /// longer than `max_item` bytes of text, or than `region_limit` bytes of
+    /// XML, is not kept (see [`StringRef::Long`]).
+    pub fn read(
+        part: impl Read,
+        max_item: usize,
+        region_limit: usize,
+    ) -> Result<SharedStrings, Decline> {
+        let mut chunks = Chunks::new(part, b"</si>").with_limit(region_limit);
         let mut table = SharedStrings::default();
         let mut in_sst = false;
-        while let Some(region) = chunks.next_region()? {
+        loop {
+            let read = chunks.next_region().map(|r| r.is_some());
+            match read {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(_) if chunks.overlong => {
+                    // One item fills the region: skip it in bounded memory.
+                    in_sst |= memchr::memmem::find(chunks.partial(), b"<sst").is_some();
+                    let skipped = chunks.skip_past_boundary()?;
+                    table.long.push((table.ends.len(), skipped));
+                    table.ends.push(table.text.len());
+                    continue;
+                }
+                Err(d) => return Err(d),
+            }
+            let region = chunks.region();
             let mut pos = 0;
             loop {
                 // The plain item, `<si><t>text</t></si>`, without the general
@@ -47,7 +86,7 @@ impl SharedStrings {
                     {
                         let text = std::str::from_utf8(raw).map_err(|_| Decline)?;
                         xml::unescape_x(text.trim_matches([' ', '\t', '\n']), &mut table.text);
-                        table.ends.push(table.text.len());
+                        table.end_item(max_item);
                         pos += lt + 9;
                         continue;
                     }
@@ -62,7 +101,7 @@ impl SharedStrings {
                         if !t.empty {
                             rich_text(region, &mut pos, b"si", &mut table.text)?;
                         }
-                        table.ends.push(table.text.len());
+                        table.end_item(max_item);
                     }
                     (true, b"sst", true) => return Ok(table),
                     _ => {}
@@ -70,6 +109,19 @@ impl SharedStrings {
             }
         }
         Err(Decline) // no `</sst>`: a truncated part
+    }
+
+    /// Close the item just appended; one over `max_item` bytes is dropped
+    /// from the arena and remembered as long.
+    #[inline]
+    fn end_item(&mut self, max_item: usize) {
+        let start = self.ends.last().copied().unwrap_or(0);
+        let len = self.text.len() - start;
+        if len > max_item {
+            self.text.truncate(start);
+            self.long.push((self.ends.len(), len as u64));
+        }
+        self.ends.push(self.text.len());
     }
 }
 
@@ -116,10 +168,40 @@ mod tests {
     use super::*;
 
     fn read(xml: &str) -> Result<Vec<String>, Decline> {
-        let t = SharedStrings::read(xml.as_bytes())?;
-        Ok((0..t.len())
+        let t = SharedStrings::read(xml.as_bytes(), 1 << 20, 1 << 26)?;
+        Ok((0..t.count())
             .map(|i| t.get(i).unwrap().to_string())
             .collect())
+    }
+
+    #[test]
+    fn items_over_the_cell_limit_are_not_kept_and_say_so() {
+        let long = "y".repeat(600_000);
+        let sst = format!(
+            "<sst><si><t>a</t></si><si><t>{long}</t></si><si><r><t>{long}</t></r></si><si><t>b</t></si></sst>"
+        );
+        // Within the limit: every item as it is.
+        let t = SharedStrings::read(sst.as_bytes(), 600_000, 1 << 26).unwrap();
+        assert_eq!(t.get(1), Ok(long.as_str()));
+        // Over it: plain and rich items alike are long, the others stay.
+        let t = SharedStrings::read(sst.as_bytes(), 599_999, 1 << 26).unwrap();
+        assert_eq!(t.count(), 4);
+        assert_eq!(t.get(0), Ok("a"));
+        assert_eq!(t.get(1), Err(StringRef::Long(600_000)));
+        assert_eq!(t.get(2), Err(StringRef::Long(600_000)));
+        assert_eq!(t.get(3), Ok("b"));
+        assert_eq!(t.get(4), Err(StringRef::Missing));
+        assert!(t.text.len() < 10, "the long items are not held");
+        // An item longer than a region is skipped without being held.
+        let t = SharedStrings::read(sst.as_bytes(), 1 << 20, 1 << 18).unwrap();
+        assert_eq!(t.count(), 4);
+        assert!(matches!(t.get(1), Err(StringRef::Long(n)) if n >= 600_000));
+        assert_eq!(t.get(3), Ok("b"));
+        // An empty item is not long.
+        let t = SharedStrings::read("<sst><si/><si><t>c</t></si></sst>".as_bytes(), 0, 1 << 26)
+            .unwrap();
+        assert_eq!(t.get(0), Ok(""));
+        assert_eq!(t.get(1), Err(StringRef::Long(1)));
     }
 
     #[test]
