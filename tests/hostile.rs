@@ -397,6 +397,48 @@ fn shared_string_indices_that_do_not_resolve_are_errors_at_their_cell() {
 }
 
 #[test]
+fn references_are_audited_even_where_the_fast_reader_cannot_read_the_table() {
+    // CDATA in the shared strings: the fast reader declines the workbook,
+    // calamine would read `-1` as string 0; the audit counts the table.
+    let sst = bytes(
+        r#"<?xml version="1.0" encoding="UTF-8"?><sst xmlns="x"><si><t><![CDATA[case]]></t></si><si><t>solver</t></si><si><t>n</t></si></sst>"#,
+    );
+    let s = || {
+        sheet(&format!(
+            r#"<row r="3">{CASE3}<c r="C3" t="s"><v>-1</v></c></row>"#
+        ))
+    };
+    refused(
+        "book.xlsx",
+        &xlsx(s(), Some(sst), vec![]),
+        "book.xlsx[Loads]!C3",
+        "the cell refers to shared string `-1`, which the workbook does not have (its table has 3 strings",
+    );
+    // The same table with good indices reads (calamine, after the audit).
+    let sst = bytes(
+        r#"<?xml version="1.0" encoding="UTF-8"?><sst xmlns="x"><si><t><![CDATA[case]]></t></si><si><t>solver</t></si><si><t>n</t></si></sst>"#,
+    );
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("ok.xlsx"),
+        xlsx(sheet(""), Some(sst), vec![]),
+    )
+    .unwrap();
+    let r = run(dir.path(), &["check", "ok.xlsx"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // A sheet part the audit cannot read is refused, not left unchecked.
+    let cdata = bytes(&format!(
+        r#"{SHEET_HEAD}<row r="1"><c r="A1" t="s"><v>0</v></c><c r="B1" t="s"><v>1</v></c><c r="C1" t="s"><v>2</v></c></row><row r="2"><c r="A2" t="inlineStr"><is><t><![CDATA[a]]></t></is></c></row></sheetData></worksheet>"#
+    ));
+    refused(
+        "cdata.xlsx",
+        &xlsx(cdata, None, vec![]),
+        "cdata.xlsx[Loads]",
+        "holds XML that casebook does not check",
+    );
+}
+
+#[test]
 fn a_style_past_the_cell_formats_is_an_error_at_its_cell() {
     let s = sheet(&format!(
         r#"<row r="3">{CASE3}<c r="C3" s="7"><v>2</v></c></row>"#

@@ -27,7 +27,7 @@ use super::archive::{Budget, Exceeded};
 use super::{SheetEntry, SheetInput, read_sheet, region_limit};
 use crate::matrix::error::{FileError, Location, cell_name, quote};
 use crate::matrix::{Limits, Matrix};
-use std::io::Cursor;
+use std::io::{Cursor, Read};
 use std::path::Path;
 
 /// The workbook holds something this reader leaves to calamine.
@@ -87,6 +87,38 @@ impl<'b> Book<'b> {
             strings,
             kinds,
         })
+    }
+}
+
+/// How many times a start tag `<name` (followed by `>`, ` ` or `/`) occurs
+/// in a part, streamed: the table sizes of a part this reader cannot read
+/// (CDATA in a shared string), for [`audit`].
+fn count_start_tags(mut part: impl Read, name: &[u8]) -> Option<usize> {
+    let mut needle = b"<".to_vec();
+    needle.extend_from_slice(name);
+    let finder = memchr::memmem::Finder::new(&needle);
+    let mut buf = vec![0u8; 1 << 16];
+    let (mut kept, mut count) = (0usize, 0usize);
+    loop {
+        let n = part.read(&mut buf[kept..]).ok()?;
+        let end = kept + n;
+        let mut decided = 0;
+        for i in finder.find_iter(&buf[..end]) {
+            match buf.get(i + needle.len()).filter(|_| i + needle.len() < end) {
+                Some(b'>' | b' ' | b'/' | b'\t' | b'\n' | b'\r') => count += 1,
+                Some(_) => {}
+                None if n == 0 => {}
+                None => break, // decided with the next read
+            }
+            decided = i + 1;
+        }
+        if n == 0 {
+            return Some(count);
+        }
+        // Keep what may hold a needle not yet decided.
+        let from = decided.max(end.saturating_sub(needle.len()));
+        buf.copy_within(from..end, 0);
+        kept = end - from;
     }
 }
 
@@ -283,8 +315,32 @@ fn unknown_type(path: &Path, sheet: &str, u: &sheet::UnknownType) -> FileError {
 /// (which refuses an index past its table, without naming the cell).
 pub(super) fn audit(path: &Path, bytes: &[u8], limits: &Limits) -> Result<(), FileError> {
     let budget = Budget::new(limits);
-    let Ok(mut book) = Book::open(bytes, limits, &budget) else {
-        return Ok(());
+    let mut book = match Book::open(bytes, limits, &budget) {
+        Ok(book) => book,
+        Err(Decline) => {
+            // A table this reader cannot read (CDATA in a shared string):
+            // its size is still the count of its items.
+            let Ok(mut zip) = zip::ZipArchive::new(Cursor::new(bytes)) else {
+                return Ok(());
+            };
+            let Ok(workbook) = package::workbook(&mut zip) else {
+                return Ok(());
+            };
+            let folder = workbook.folder.clone();
+            let mut count = |name: &str, tag: &[u8]| {
+                let i = package::index_of(&zip, &format!("{folder}{name}"))?;
+                count_start_tags(budget.reader(zip.by_index(i).ok()?, name), tag)
+            };
+            let strings = count("sharedStrings.xml", b"si").unwrap_or(0);
+            // Every `xf` (cell and style formats alike): a generous count.
+            let formats = count("styles.xml", b"xf").unwrap_or(1 << 20);
+            Book {
+                zip,
+                workbook,
+                strings: strings::SharedStrings::blank(strings),
+                kinds: vec![styles::Kind::Number; formats.min(1 << 20)],
+            }
+        }
     };
     let ctx = sheet::Context {
         strings: &book.strings,
@@ -300,16 +356,31 @@ pub(super) fn audit(path: &Path, bytes: &[u8], limits: &Limits) -> Result<(), Fi
         let Ok(part) = book.zip.by_index(i) else {
             continue;
         };
-        if let Ok(Some(p)) = sheet::audit(budget.reader(part, &s.path), &ctx) {
-            let mut e = problem(path, &s.name, p, limits);
-            // A cell without `r` has no position the audit can give.
-            if e.location
-                .as_ref()
-                .is_some_and(|l| l.line > u64::from(u32::MAX))
-            {
-                e.location = None;
+        match sheet::audit(budget.reader(part, &s.path), &ctx) {
+            Ok(None) => {}
+            Ok(Some(p)) => {
+                let mut e = problem(path, &s.name, p, limits);
+                // A cell without `r` has no position the audit can give.
+                if e.location
+                    .as_ref()
+                    .is_some_and(|l| l.line > u64::from(u32::MAX))
+                {
+                    e.location = None;
+                }
+                return Err(e);
             }
-            return Err(e);
+            // calamine would read what could not be checked: refuse it.
+            Err(Decline) => {
+                return Err(FileError::new(
+                    path,
+                    format!(
+                        "the sheet part {} holds XML that casebook does not check (a DOCTYPE, an entity declaration, CDATA or a malformed tag)",
+                        quote(&s.path)
+                    ),
+                )
+                .in_sheet(&s.name)
+                .help(RESAVE));
+            }
         }
     }
     Ok(())

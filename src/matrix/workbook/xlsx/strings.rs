@@ -40,6 +40,15 @@ impl SharedStrings {
         Ok(&self.text[start..end])
     }
 
+    /// A table of `n` empty items: its size only, for checking indices
+    /// against a table this reader cannot read.
+    pub fn blank(n: usize) -> SharedStrings {
+        SharedStrings {
+            ends: vec![0; n],
+            ..SharedStrings::default()
+        }
+    }
+
     /// How many items the table has.
     pub fn count(&self) -> usize {
         self.ends.len()
