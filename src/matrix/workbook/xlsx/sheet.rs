@@ -283,20 +283,45 @@ impl<'c, R: Read> Cells<'c, R> {
 /// every reference resolves; `Ok(Some)`: the first that does not; `Err`:
 /// XML this scanner does not read (calamine then reads it as it is).
 pub fn audit<R: Read>(part: R, ctx: &Context) -> Result<Option<Problem>, Decline> {
+    audit_tags(part, ctx).or_else(|unchecked| if unchecked { Err(Decline) } else { Ok(None) })
+}
+
+/// [`audit`]; `Err(true)`: XML it cannot check (`<!`: a DOCTYPE or CDATA, or
+/// an element longer than a region), `Err(false)`: a malformed or broken
+/// part, which calamine refuses on its own.
+fn audit_tags<R: Read>(part: R, ctx: &Context) -> Result<Option<Problem>, bool> {
     let mut chunks = Chunks::new(part, b"</row>").with_limit(ctx.region_limit);
     let mut problem = None;
     // The current cell: its position (when it has `r`) and whether it is
     // a shared-string cell.
     let mut cell: Option<((u32, u32), bool)> = None;
     let mut count = 0u64;
-    while let Some(xml) = chunks.next_region()? {
+    loop {
+        let read = chunks.next_region().map(|r| r.is_some());
+        match read {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(_) => return Err(chunks.overlong),
+        }
+        let xml = chunks.region();
         let mut pos = 0;
-        while let Some(t) = next_tag(xml, &mut pos)? {
+        let bang = |pos: usize| {
+            memchr::memchr(b'<', &xml[pos.min(xml.len())..]).is_some_and(|lt| {
+                xml.get(pos + lt + 1) == Some(&b'!') && xml.get(pos + lt + 2) != Some(&b'-')
+            })
+        };
+        loop {
+            let at_tag = pos;
+            let t = match next_tag(xml, &mut pos) {
+                Ok(Some(t)) => t,
+                Ok(None) => break,
+                Err(_) => return Err(bang(at_tag)),
+            };
             match (t.local, t.end) {
                 (b"c", false) => {
                     let (mut r, mut st, mut typ) = (None, None, None);
                     let mut attrs = xml::Attrs { rest: t.attrs };
-                    while let Some((k, v)) = attrs.next_attr()? {
+                    while let Some((k, v)) = attrs.next_attr().map_err(|_| false)? {
                         match k {
                             b"r" => r = Some(v),
                             b"s" => st = Some(v),
@@ -322,7 +347,9 @@ pub fn audit<R: Read>(part: R, ctx: &Context) -> Result<Option<Problem>, Decline
                 }
                 (b"c", true) => cell = None,
                 (b"v", false) if !t.empty => {
-                    let raw = xml::text_until_end(xml, &mut pos, b"v")?;
+                    let at_text = pos;
+                    let raw =
+                        xml::text_until_end(xml, &mut pos, b"v").map_err(|_| bang(at_text))?;
                     if let Some((at, true)) = cell
                         && !raw.is_empty()
                     {
