@@ -8,10 +8,14 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 mod outcomes;
 pub use outcomes::{ChunkFill, OutcomeTable, TableBuilder};
 
-/// One output column of a matrix's results (union over its solvers).
+/// One output column of a matrix's results (union over its solvers; named
+/// by [`crate::matrix::output_names`]).
 #[derive(Debug, Clone)]
 pub struct OutputColumn {
+    /// The column's name in the results table (unique among its columns).
     pub name: &'static str,
+    /// The output's name as its solvers declare it.
+    pub output: &'static str,
     pub unit: &'static str,
     /// From SI to `unit`.
     pub conversion: Conversion,
@@ -129,30 +133,22 @@ impl MatrixResults {
     }
 }
 
-/// The output columns of a matrix: union of its solvers' outputs.
-pub fn output_columns(solvers: &[&'static dyn Solver]) -> Vec<OutputColumn> {
-    let mut cols: Vec<OutputColumn> = Vec::new();
-    for (s, solver) in solvers.iter().enumerate() {
-        for (k, o) in solver.outputs().iter().enumerate() {
-            let i = match cols.iter().position(|c| c.name == o.name) {
-                Some(i) => i,
-                None => {
-                    let conversion = units::parse(o.unit)
-                        .map(|(_, c)| c)
-                        .unwrap_or(Conversion::IDENTITY);
-                    cols.push(OutputColumn {
-                        name: o.name,
-                        unit: o.unit,
-                        conversion,
-                        per_solver: vec![None; solvers.len()],
-                    });
-                    cols.len() - 1
-                }
-            };
-            cols[i].per_solver[s] = Some(k);
-        }
-    }
-    cols
+/// The output columns of a matrix: union of its solvers' outputs, with the
+/// unique names of [`crate::matrix::output_names`].
+pub fn output_columns(matrix: &Matrix) -> Vec<OutputColumn> {
+    matrix
+        .output_names()
+        .into_iter()
+        .map(|o| OutputColumn {
+            name: o.name,
+            output: o.output,
+            unit: o.unit,
+            conversion: units::parse(o.unit)
+                .map(|(_, c)| c)
+                .unwrap_or(Conversion::IDENTITY),
+            per_solver: o.per_solver,
+        })
+        .collect()
 }
 
 /// Solve one case: its reading error, the solver's error, a panic (reported
@@ -226,7 +222,7 @@ pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
             tick(part.len() as u64);
         },
     );
-    let outputs = output_columns(&matrix.solvers);
+    let outputs = output_columns(&matrix);
     MatrixResults {
         matrix,
         outputs,

@@ -20,7 +20,7 @@ use crate::format::{self, FormatError};
 use crate::matrix::{FileError, Limits, Matrix};
 use crate::report::{self, ReportError, io_err, write_file};
 use crate::run::{Run, RunOptions, display_path};
-use crate::solver::{Outcome, Series};
+use crate::solver::{self, Outcome, Series};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -285,24 +285,6 @@ pub enum MergeError {
     Files(Vec<FileError>),
 }
 
-/// Labels of series read back: interned once per distinct text, because a
-/// [`Series`] holds `&'static str` labels (the solvers' own literals).
-fn intern(s: &str) -> &'static str {
-    use std::collections::HashSet;
-    use std::sync::{Mutex, OnceLock};
-    static TABLE: OnceLock<Mutex<HashSet<&'static str>>> = OnceLock::new();
-    let mut t = TABLE
-        .get_or_init(Default::default)
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
-    if let Some(&x) = t.get(s) {
-        return x;
-    }
-    let x: &'static str = Box::leak(s.to_string().into_boxed_str());
-    t.insert(x);
-    x
-}
-
 /// Read one shard's `outcomes.json` case by case, handing each to `each`: the
 /// file is streamed, so merging holds neither its bytes nor its parsed table
 /// (together larger than the outcomes they become). `cases` must come before
@@ -534,9 +516,9 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
                             .series
                             .into_iter()
                             .map(|s| Series {
-                                name: intern(&s.name),
-                                x_label: intern(&s.x_label),
-                                y_label: intern(&s.y_label),
+                                name: solver::intern(&s.name),
+                                x_label: solver::intern(&s.x_label),
+                                y_label: solver::intern(&s.y_label),
                                 points: s.points,
                             })
                             .collect(),
@@ -557,7 +539,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
                 matrix.name
             )));
         }
-        let outputs = batch::output_columns(&matrix.solvers);
+        let outputs = batch::output_columns(&matrix);
         results.push(MatrixResults {
             matrix,
             outputs,

@@ -235,3 +235,128 @@ fn merged_shards_write_the_same_parquet() {
         "merge --parquet differs from run --parquet"
     );
 }
+
+/// Solvers whose names collide: `atmosphere.us1976` outputs `p` and `T`,
+/// which `gas.equilibrium_air` takes as inputs (and both output `rho`, `a`
+/// and `mu` in the same units).
+const COLLIDING: &str = "\
+# units: atmosphere.us1976:p:kPa
+# chart: Standard atmosphere | x=altitude | y=atmosphere.us1976:T
+case,solver,altitude [m],p [Pa],T [K]
+air,gas.equilibrium_air,,101325,300
+atm,atmosphere.us1976,0;5000;11000,,
+";
+
+/// The names polars would refuse: any two equal strings.
+fn duplicates(names: &[String]) -> Vec<&String> {
+    let mut seen = std::collections::HashSet::new();
+    names.iter().filter(|n| !seen.insert(n.as_str())).collect()
+}
+
+#[test]
+fn colliding_solver_names_give_unique_columns_in_csv_schema_and_parquet() {
+    let t = tempfile::tempdir().unwrap();
+    write(t.path(), "mix.csv", COLLIDING);
+    let o = casebook(
+        t.path(),
+        &["run", "mix.csv", "-o", "out", "--parquet", "--json"],
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let dir = t.path().join("out/mix");
+    let mut csv = csv::Reader::from_path(dir.join("results.csv")).unwrap();
+    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(duplicates(&header), Vec::<&String>::new(), "{header:?}");
+    // Inputs keep their names; the atmosphere's colliding outputs are
+    // qualified by its solver; outputs of the same name and unit share one column.
+    for name in [
+        "p [Pa]",
+        "T [K]",
+        "atmosphere.us1976:p [Pa]",
+        "atmosphere.us1976:T [K]",
+        "T_out [K]",
+        "H [m]",
+    ] {
+        assert!(
+            header.iter().any(|h| h == name),
+            "no `{name}` in {header:?}"
+        );
+    }
+    assert_eq!(header.iter().filter(|h| h.starts_with("rho ")).count(), 1);
+    // Parquet: the same names (polars reads the schema's names as they are).
+    let (names, _) = cells_of(&dir.join("results.parquet"));
+    assert_eq!(duplicates(&names), Vec::<&String>::new(), "{names:?}");
+    assert_same_table(&dir);
+    // The schema and results.json: the same columns, unique.
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("results.schema.json")).unwrap())
+            .unwrap();
+    let headers: Vec<String> = schema["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| match c["unit"].as_str() {
+            Some(u) => format!("{} [{u}]", c["name"].as_str().unwrap()),
+            None => c["name"].as_str().unwrap().to_string(),
+        })
+        .collect();
+    assert_eq!(headers, header);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap();
+    assert_eq!(json["columns"], schema["columns"]);
+    // Each value sits in its own column: the atmosphere's sea-level T in the
+    // qualified column, the gas's input T in the plain one.
+    let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+    let rows: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
+    let row = |id: &str| rows.iter().find(|r| &r[0] == id).unwrap();
+    assert_eq!(&row("atm.1")[col("atmosphere.us1976:T [K]")], "288.15");
+    assert_eq!(&row("atm.1")[col("T [K]")], "");
+    assert_eq!(&row("air")[col("T [K]")], "300.0");
+    assert_eq!(&row("air")[col("atmosphere.us1976:T [K]")], "");
+    // The page shows the qualified column in the unit the directive names.
+    let page = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(page.contains("atmosphere.us1976:p") && page.contains("kPa"));
+    // The names do not depend on row order.
+    let lines: Vec<&str> = COLLIDING.lines().collect();
+    let swapped = [&lines[..3], &[lines[4], lines[3]]].concat().join("\n") + "\n";
+    write(t.path(), "mix.csv", &swapped);
+    let o = casebook(t.path(), &["run", "mix.csv", "-o", "swapped"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let mut other = csv::Reader::from_path(t.path().join("swapped/mix/results.csv")).unwrap();
+    let mut a: Vec<String> = other.headers().unwrap().iter().map(String::from).collect();
+    let mut b = header.clone();
+    a.sort();
+    b.sort();
+    assert_eq!(a, b);
+    // diff reads the qualified columns back (equal to itself; a changed
+    // qualified cell is noticed), and shards merge into the same report.
+    write(t.path(), "mix.csv", COLLIDING);
+    let o = casebook(t.path(), &["diff", "out", "out"]);
+    assert_eq!(code(&o), 0, "{}", stdout(&o));
+    for k in ["1/2", "2/2"] {
+        let d = format!("s{}", &k[..1]);
+        let o = casebook(t.path(), &["run", "mix.csv", "--shard", k, "-o", &d]);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+    }
+    let o = casebook(
+        t.path(),
+        &["merge", "s1", "s2", "-o", "merged", "--parquet", "--json"],
+    );
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        snapshot(&t.path().join("out")),
+        snapshot(&t.path().join("merged"))
+    );
+    let text = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    std::fs::write(
+        dir.join("results.csv"),
+        text.replace(",288.15,", ",288.25,"),
+    )
+    .unwrap();
+    let o = casebook(t.path(), &["diff", "merged", "out", "--format", "json"]);
+    assert_eq!(code(&o), 1, "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("atmosphere.us1976:T [K]"),
+        "{}",
+        stdout(&o)
+    );
+}

@@ -203,7 +203,7 @@ pub(crate) mod testing {
             })
             .collect();
         MatrixResults {
-            outputs: batch::output_columns(&m.solvers),
+            outputs: batch::output_columns(&m),
             outcomes: batch::OutcomeTable::from_outcomes(batch::output_width(&m.solvers), outcomes),
             matrix: m,
         }

@@ -17,6 +17,26 @@ pub const SCHEMA_FORMAT: &str = "casebook-results-schema";
 /// The first four columns of every results table, in this order.
 pub const META: [&str; 4] = ["case", "solver", "status", "message"];
 
+/// Separator of a qualified output column name, `SOLVER:OUTPUT`.
+pub const QUALIFIER: char = ':';
+
+/// The name of solver `solver`'s output `output` when it must be qualified:
+/// `SOLVER:OUTPUT`, e.g. `atmosphere.us1976:p` (header `atmosphere.us1976:p [Pa]`).
+///
+/// Column names of a results table are unique (exact string equality of the
+/// header, as polars and pandas compare them), whatever solvers a matrix
+/// mixes. Inputs keep their parameter names (one column per name, the union
+/// of the solvers' parameters). An output keeps its own name unless that name
+/// is also an input column of the matrix, or another solver of the matrix
+/// declares an output of that name in another unit; then every solver's
+/// output of that name gets its own column named by this function. Outputs of
+/// the same name and unit share one column. The rule reads only the set of
+/// solvers and their declarations, so the names do not depend on row order
+/// (the column order follows the solvers' first rows, as it always has).
+pub fn qualified(solver: &str, output: &str) -> String {
+    format!("{solver}{QUALIFIER}{output}")
+}
+
 /// What a column holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

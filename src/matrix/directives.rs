@@ -258,7 +258,9 @@ fn split_list(v: &str) -> impl Iterator<Item = &str> {
 fn unit_pairs<'v>(v: &'v str, what: &str) -> Result<Vec<(&'v str, &'v str)>, String> {
     split_list(v)
         .map(|item| {
-            item.split_once(':')
+            // The last `:` (units have none), so a qualified column
+            // `SOLVER:OUTPUT` may be named: `atmosphere.us1976:p:kPa`.
+            item.rsplit_once(':')
                 .map(|(c, u)| (c.trim(), u.trim()))
                 .filter(|(c, u)| !c.is_empty() && !u.is_empty())
                 .ok_or_else(|| {
@@ -278,7 +280,8 @@ fn parse_design(value: &str, line: u64) -> Result<DesignSpec, String> {
             "design `{value}`: expected OUTPUT:pXX, e.g. `E_max:p99865` (99.865 %) or `q_peak:p99`"
         )
     };
-    let (output, label) = value.split_once(':').ok_or_else(bad)?;
+    // The last `:`, so a qualified output `SOLVER:OUTPUT` may be named.
+    let (output, label) = value.rsplit_once(':').ok_or_else(bad)?;
     let (output, label) = (output.trim(), label.trim());
     let digits = label.strip_prefix('p').ok_or_else(bad)?;
     if output.is_empty() || digits.len() < 2 || !digits.bytes().all(|b| b.is_ascii_digit()) {

@@ -93,6 +93,58 @@ pub struct InputColumn {
     pub conversion: Conversion,
 }
 
+/// One output column of the results table: an output name of the matrix's
+/// solvers, shared by the solvers that declare it in the same unit, or one
+/// solver's output qualified by the solver's name when the plain name would
+/// not be unique (the rule: [`crate::format::results::qualified`]).
+#[derive(Debug, Clone)]
+pub struct OutputName {
+    /// The column's name in the results table: the output's own name, or
+    /// `SOLVER:OUTPUT`.
+    pub name: &'static str,
+    /// The output's name as its solvers declare it.
+    pub output: &'static str,
+    /// The declared (reporting) unit.
+    pub unit: &'static str,
+    /// Per solver of the matrix: the index of this output in its outputs.
+    pub per_solver: Vec<Option<usize>>,
+}
+
+/// The output columns of a matrix whose input columns are `columns`: the
+/// union of `solvers`' outputs in first-appearance order, named by the rule of
+/// [`crate::format::results::qualified`].
+pub fn output_names(columns: &[InputColumn], solvers: &[&'static dyn Solver]) -> Vec<OutputName> {
+    let declared = || solvers.iter().flat_map(|s| s.outputs());
+    let must_qualify = |name: &str, unit: &str| {
+        columns.iter().any(|c| c.name == name)
+            || declared().any(|o| o.name == name && o.unit != unit)
+    };
+    let mut cols: Vec<OutputName> = Vec::new();
+    for (s, solver) in solvers.iter().enumerate() {
+        for (k, o) in solver.outputs().iter().enumerate() {
+            let name = if must_qualify(o.name, o.unit) {
+                crate::solver::intern(&crate::format::results::qualified(solver.name(), o.name))
+            } else {
+                o.name
+            };
+            let i = match cols.iter().position(|c| c.name == name) {
+                Some(i) => i,
+                None => {
+                    cols.push(OutputName {
+                        name,
+                        output: o.name,
+                        unit: o.unit,
+                        per_solver: vec![None; solvers.len()],
+                    });
+                    cols.len() - 1
+                }
+            };
+            cols[i].per_solver[s] = Some(k);
+        }
+    }
+    cols
+}
+
 /// Where a matrix came from, beyond its file.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Origin {
@@ -155,6 +207,11 @@ impl Matrix {
             Some(sheet) => format!("{file}[{sheet}]"),
             None => file,
         }
+    }
+
+    /// The output columns of the results table (see [`output_names`]).
+    pub fn output_names(&self) -> Vec<OutputName> {
+        output_names(&self.columns, &self.solvers)
     }
 
     /// The position in [`Matrix::columns`] of each parameter of solver `s`.

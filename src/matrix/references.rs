@@ -32,12 +32,8 @@ fn known_columns(
             (c.name, exps)
         })
         .collect();
-    for s in solvers {
-        for o in s.outputs() {
-            if !out.iter().any(|(n, _)| *n == o.name) {
-                out.push((o.name, units::parse(o.unit).ok().map(|(e, _)| e)));
-            }
-        }
+    for o in super::output_names(columns, solvers) {
+        out.push((o.name, units::parse(o.unit).ok().map(|(e, _)| e)));
     }
     out
 }

@@ -82,11 +82,10 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
             for (k, o) in solver.outputs().iter().enumerate() {
                 // Values in the output's reporting unit, as in results.csv
                 // (converting each value first keeps an affine unit's SD an interval).
-                let unit = r
-                    .outputs
-                    .iter()
-                    .find(|c| c.name == o.name)
-                    .map_or(crate::units::Conversion::IDENTITY, |c| c.conversion);
+                let column = r.outputs.iter().find(|c| c.per_solver[g.solver] == Some(k));
+                let unit = column.map_or(crate::units::Conversion::IDENTITY, |c| c.conversion);
+                // Named as its column of results.csv (qualified when it must be).
+                let name = column.map_or(o.name, |c| c.name);
                 // The samples that have this output, and its values.
                 let mut used = Vec::with_capacity(g.count);
                 let mut y = Vec::with_capacity(g.count);
@@ -118,7 +117,7 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 let partial = stats::prcc_of_ranks(&ins, &ry);
                 for ((rx, &p), prcc) in x.iter().zip(&g.inputs).zip(partial) {
                     sensitivity.push(Sensitivity {
-                        output: o.name,
+                        output: name,
                         input: specs[p].name,
                         // Spearman's ρ: Pearson's r of the ranks.
                         spearman: stats::pearson(rx, &ry),
@@ -131,7 +130,7 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 let percentiles = PERCENTILES.map(|(_, p)| stats::percentile(&sorted, p));
                 let ci = CI_PERCENTILES.map(|(_, p)| stats::quantile_ci(&sorted, p));
                 outputs.push(OutputStats {
-                    output: o.name,
+                    output: name,
                     unit: o.unit,
                     n: sorted.len(),
                     n_failed,

@@ -161,7 +161,7 @@ impl DisplayUnits {
         for o in &r.outputs {
             let exps = units::parse(o.unit).map_or([0; 5], |(e, _)| e);
             let interval = r.matrix.solvers.iter().enumerate().any(|(s, solver)| {
-                o.per_solver[s].is_some() && solver.temperature_differences().contains(&o.name)
+                o.per_solver[s].is_some() && solver.temperature_differences().contains(&o.output)
             });
             infos.push(ColumnInfo {
                 name: o.name,

@@ -25,6 +25,26 @@ pub use outcome::{Outcome, Series};
 pub use spec::{Bound, Group, OutputSpec, ParamKind, ParamSpec, Presence, Range, Value, same_text};
 use std::fmt;
 
+/// Text interned once per distinct value, for labels read or built at run
+/// time (series labels read back from shards, qualified output column names)
+/// where the solver contract holds `&'static str` (the solvers' own literals).
+/// Each distinct text is allocated once for the life of the process.
+pub fn intern(s: &str) -> &'static str {
+    use std::collections::HashSet;
+    use std::sync::{Mutex, OnceLock};
+    static TABLE: OnceLock<Mutex<HashSet<&'static str>>> = OnceLock::new();
+    let mut t = TABLE
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    if let Some(&x) = t.get(s) {
+        return x;
+    }
+    let x: &'static str = Box::leak(s.to_string().into_boxed_str());
+    t.insert(x);
+    x
+}
+
 /// A solver: a pure function from one case's inputs to its outputs.
 ///
 /// Implementations must never panic or loop forever on any input that passed
