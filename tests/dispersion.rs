@@ -28,7 +28,7 @@ fn samples_are_identical_across_processes_jobs_and_shards() {
     assert!(stats.lines().any(|l| l.starts_with("a.2,M,")));
     assert!(stats.lines().any(|l| l.starts_with("b,M,")));
     let sens = std::fs::read_to_string(t.path().join("one/m/sensitivity.csv")).unwrap();
-    assert!(sens.starts_with("row,output,input,spearman,prcc\r\n"));
+    assert!(sens.starts_with("row,output,input,spearman,prcc,prcc_note\r\n"));
     assert!(sens.contains("a.1,M,t_f,") && sens.contains("a.1,M,m2,"));
     let page = std::fs::read_to_string(t.path().join("one/m/index.html")).unwrap();
     assert!(page.contains("Design values") && page.contains("dispersion-1-M-tornado.svg"));
@@ -121,4 +121,47 @@ fn out_of_range_samples_fail_their_case_only() {
     let (n, failed): (usize, usize) = (f[3].parse().unwrap(), f[4].parse().unwrap());
     // P(tf_T ≤ 0) = Φ(−5/3) = 0.0478: about 24 of 500 fail.
     assert!(n + failed == 500 && (5..60).contains(&failed), "{line}");
+}
+
+#[test]
+fn an_output_fixed_by_one_input_has_prcc_one_for_it_and_a_reason_for_the_others() {
+    // gas.equilibrium_air at a dispersed T and p: T_out is T itself, so its
+    // ranks are T's: PRCC(T_out, T) = 1 and PRCC(T_out, p) is undefined (with
+    // T held fixed T_out does not vary). Before, the singular rank
+    // correlation matrix left both empty without a word.
+    let t = tempfile::tempdir().unwrap();
+    write(
+        t.path(),
+        "g.csv",
+        "# samples: 60\n# seed: 3\ncase,solver,p [Pa],T [K]\ng,gas.equilibrium_air,uniform:5e4:2e5,uniform:300:3000\n",
+    );
+    let o = casebook(t.path(), &["run", "g.csv", "-o", "out"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let sens = std::fs::read_to_string(t.path().join("out/g/sensitivity.csv")).unwrap();
+    assert!(
+        sens.starts_with("row,output,input,spearman,prcc,prcc_note\r\n"),
+        "{sens}"
+    );
+    assert!(
+        sens.contains("g,T_out,T,1.0,1.0,output determined by this input\r\n"),
+        "{sens}"
+    );
+    let p_row = sens.lines().find(|l| l.starts_with("g,T_out,p,")).unwrap();
+    assert!(
+        p_row.ends_with(",,undefined: output determined by T"),
+        "{p_row}"
+    );
+    // An output of both inputs keeps ordinary PRCCs and no note.
+    let h_rows: Vec<&str> = sens.lines().filter(|l| l.starts_with("g,rho,")).collect();
+    assert_eq!(h_rows.len(), 2);
+    for l in h_rows {
+        let f: Vec<&str> = l.split(',').collect();
+        let v: f64 = f[4].parse().unwrap();
+        assert!(v.abs() < 1.0 && v.abs() > 0.1 && f[5].is_empty(), "{l}");
+    }
+    let page = std::fs::read_to_string(t.path().join("out/g/index.html")).unwrap();
+    assert!(
+        page.contains("p: undefined: output determined by T"),
+        "the page says why"
+    );
 }

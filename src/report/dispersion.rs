@@ -52,6 +52,31 @@ pub struct Sensitivity {
     pub input: &'static str,
     pub spearman: Option<f64>,
     pub prcc: Option<f64>,
+    /// Why `prcc` is empty, or why it is exactly ±1 (the output is a
+    /// monotone function of this input); empty otherwise (see
+    /// [`stats::prcc`] for the rule).
+    pub prcc_note: String,
+}
+
+/// The note of a PRCC in `sensitivity.csv` and on the page; `name` gives the
+/// name of a dispersed input by its index among them.
+fn prcc_note(p: &stats::Prcc, name: impl Fn(usize) -> &'static str) -> String {
+    use stats::Undefined;
+    let list = |ix: &[usize]| ix.iter().map(|&i| name(i)).collect::<Vec<_>>().join(", ");
+    match p {
+        Ok(v) if v.abs() == 1.0 => "output determined by this input".into(),
+        Ok(_) => String::new(),
+        Err(Undefined::TooFewSamples) => "undefined: too few samples".into(),
+        Err(Undefined::ConstantOutput) => "undefined: constant output".into(),
+        Err(Undefined::ConstantInput) => "undefined: constant input".into(),
+        Err(Undefined::Collinear(others)) if others.is_empty() => {
+            "undefined: collinear with other inputs".into()
+        }
+        Err(Undefined::Collinear(others)) => format!("undefined: collinear with {}", list(others)),
+        Err(Undefined::DeterminedBy(by)) => {
+            format!("undefined: output determined by {}", list(by))
+        }
+    }
 }
 
 /// The statistics of one sampled row at one sweep point.
@@ -121,7 +146,8 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                         input: specs[p].name,
                         // Spearman's ρ: Pearson's r of the ranks.
                         spearman: stats::pearson(rx, &ry),
-                        prcc,
+                        prcc_note: prcc_note(&prcc, |i| specs[g.inputs[i]].name),
+                        prcc: prcc.ok(),
                     });
                 }
                 let mut sorted = y;
@@ -212,12 +238,12 @@ pub fn write_stats_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
     csv.flush()
 }
 
-/// Write `sensitivity.csv`: `row, output, input, spearman, prcc`.
+/// Write `sensitivity.csv`: `row, output, input, spearman, prcc, prcc_note`.
 pub fn write_sensitivity_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
     let mut csv = csv::WriterBuilder::new()
         .terminator(csv::Terminator::CRLF)
         .from_writer(w);
-    csv.write_record(["row", "output", "input", "spearman", "prcc"])?;
+    csv.write_record(["row", "output", "input", "spearman", "prcc", "prcc_note"])?;
     let mut b = ryu::Buffer::new();
     for g in groups {
         for s in &g.sensitivity {
@@ -227,6 +253,7 @@ pub fn write_sensitivity_csv(groups: &[GroupStats], w: impl Write) -> io::Result
                 s.input.to_string(),
                 num(&mut b, s.spearman),
                 num(&mut b, s.prcc),
+                s.prcc_note.clone(),
             ])?;
         }
     }

@@ -394,8 +394,16 @@ pub fn write_section(
                 .iter()
                 .map(|k| format!("{} = {}", k.label, fmt_sig(k.x)))
                 .collect();
+            // Why a PRCC is empty or exactly ±1, beside the tornado chart.
+            let prcc_notes: Vec<String> = group
+                .sensitivity
+                .iter()
+                .filter(|s| s.output == o.output && !s.prcc_note.is_empty())
+                .map(|s| format!("{}: {}", s.input, s.prcc_note))
+                .collect();
             figures.push(context! {
                 output => o.output, files => files, marks => marked.join(", "),
+                prcc_notes => prcc_notes.join("; "),
             });
         }
         chart_groups.push(context! { row => group.row.clone(), figures => figures });
