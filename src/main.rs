@@ -89,6 +89,27 @@ struct ReportArgs {
     /// Apache Parquet, for pandas, polars and DuckDB).
     #[arg(long)]
     parquet: bool,
+    /// The dialect of junit.xml: `jenkins` validates against the Jenkins
+    /// xUnit plugin's junit-10.xsd (read as well by Jenkins JUnit, Azure
+    /// DevOps, CircleCI); `gitlab` adds `file` and `line` to each case, which
+    /// GitLab's unit test report shows.
+    #[arg(long, value_enum, default_value_t = JunitStyleArg::Jenkins)]
+    junit_style: JunitStyleArg,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum JunitStyleArg {
+    Jenkins,
+    Gitlab,
+}
+
+impl From<JunitStyleArg> for casebook::report::artifacts::JunitStyle {
+    fn from(s: JunitStyleArg) -> Self {
+        match s {
+            JunitStyleArg::Jenkins => Self::Jenkins,
+            JunitStyleArg::Gitlab => Self::Gitlab,
+        }
+    }
 }
 
 impl ReportArgs {
@@ -99,6 +120,7 @@ impl ReportArgs {
             xlsx: self.xlsx,
             json: self.json,
             parquet: self.parquet,
+            junit: self.junit_style.into(),
         }
     }
 }

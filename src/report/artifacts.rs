@@ -66,6 +66,24 @@ pub fn manifest(run: &Run, generated: Option<&str>) -> String {
 /// system that ingests a million test cases per run is no longer useful).
 pub const MAX_JUNIT_CASES: usize = 10_000;
 
+/// Which JUnit dialect `junit.xml` is written in (`--junit-style`).
+///
+/// There is no one JUnit schema; readers differ in what they accept beyond
+/// the common core.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum JunitStyle {
+    /// Valid against the Jenkins xUnit plugin's `junit-10.xsd` (the strictest
+    /// common reader; Jenkins' JUnit plugin, Azure DevOps and CircleCI read
+    /// the same elements): no `file` or `line` on `<testcase>`, no `skipped`
+    /// on `<testsuites>` (each `<testsuite>` carries its own).
+    #[default]
+    Jenkins,
+    /// As `Jenkins`, plus `file` and `line` on each case's `<testcase>` and
+    /// `skipped` on `<testsuites>`: GitLab's unit test report shows `file`
+    /// (the matrix file and row line of a case).
+    Gitlab,
+}
+
 /// `junit.xml` in the common (Ant/Jenkins) JUnit schema: a `<testsuites>` root;
 /// a `claims` suite with one testcase per claim (failed claims as `<failure>`,
 /// claims whose statement the model does not reproduce (`differs`),
@@ -73,7 +91,9 @@ pub const MAX_JUNIT_CASES: usize = 10_000;
 /// numbers and, for `differs`, the reason: neither a failure nor a pass); one suite per matrix
 /// with one testcase per case (`status=error` cases as `<error>`). No times
 /// unless SOURCE_DATE_EPOCH is set (then each suite carries it as `timestamp`).
-pub fn junit(run: &Run, generated: Option<&str>) -> String {
+/// `style` decides the attributes beyond the strict core ([`JunitStyle`]).
+pub fn junit(run: &Run, generated: Option<&str>, style: JunitStyle) -> String {
+    let gitlab = style == JunitStyle::Gitlab;
     let stamp = generated.map_or(String::new(), |g| {
         format!(" timestamp=\"{}\"", xml(g.trim_end_matches('Z')))
     });
@@ -133,6 +153,19 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
     for (k, m) in run.matrices.iter().enumerate() {
         let name = xml(&m.matrix.name);
         let file = xml(&display_path(&m.matrix.path));
+        // ` file="…"` in the GitLab style; ` line="…"` likewise, per case.
+        let file_attr = if gitlab {
+            format!(" file=\"{file}\"")
+        } else {
+            String::new()
+        };
+        let line_attr = |line: u64| {
+            if gitlab {
+                format!(" line=\"{line}\"")
+            } else {
+                String::new()
+            }
+        };
         let mut body = String::new();
         let (mut tests, mut errors, mut listed_ok, mut listed_err) = (0, 0, 0, 0);
         let mut failures = 0;
@@ -141,7 +174,7 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
             failures += 1;
             let _ = writeln!(
                 body,
-                "    <testcase classname=\"{name}\" name=\"figure\" file=\"{file}\"><failure message=\"{}\" type=\"figure\">{file}: {}</failure></testcase>",
+                "    <testcase classname=\"{name}\" name=\"figure\"{file_attr}><failure message=\"{}\" type=\"figure\">{file}: {}</failure></testcase>",
                 xml(msg),
                 xml(msg)
             );
@@ -156,9 +189,9 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
                     listed_ok += 1;
                     let _ = writeln!(
                         body,
-                        "    <testcase classname=\"{name}\" name=\"{}\" file=\"{file}\" line=\"{}\"/>",
+                        "    <testcase classname=\"{name}\" name=\"{}\"{file_attr}{}/>",
                         xml(id),
-                        line
+                        line_attr(line)
                     );
                 }
                 None => more_ok += 1,
@@ -166,9 +199,9 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
                     listed_err += 1;
                     let _ = writeln!(
                         body,
-                        "    <testcase classname=\"{name}\" name=\"{}\" file=\"{file}\" line=\"{}\"><error message=\"{}\" type=\"case error\">{file}:{}: {}</error></testcase>",
+                        "    <testcase classname=\"{name}\" name=\"{}\"{file_attr}{}><error message=\"{}\" type=\"case error\">{file}:{}: {}</error></testcase>",
                         xml(id),
-                        line,
+                        line_attr(line),
                         xml(msg),
                         line,
                         xml(msg)
@@ -205,11 +238,15 @@ pub fn junit(run: &Run, generated: Option<&str>) -> String {
         suites.push_str("  </testsuite>\n");
     }
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    let _ = writeln!(
+    let _ = write!(
         s,
-        "<testsuites name=\"casebook\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\">",
-        totals.0, totals.1, totals.2, totals.3
+        "<testsuites name=\"casebook\" tests=\"{}\" failures=\"{}\" errors=\"{}\"",
+        totals.0, totals.1, totals.2
     );
+    if gitlab {
+        let _ = write!(s, " skipped=\"{}\"", totals.3);
+    }
+    s.push_str(">\n");
     s.push_str(&suites);
     s.push_str("</testsuites>\n");
     s

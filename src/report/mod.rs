@@ -38,6 +38,8 @@ pub struct ReportOptions {
     pub json: bool,
     /// Also write each matrix's `results.parquet`.
     pub parquet: bool,
+    /// The dialect of `junit.xml`.
+    pub junit: artifacts::JunitStyle,
 }
 
 /// Why a report could not be written.
@@ -363,7 +365,7 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
     )?;
     write_file(
         &dir.join("junit.xml"),
-        artifacts::junit(run, generated).as_bytes(),
+        artifacts::junit(run, generated, opts.junit).as_bytes(),
     )?;
     write_file(&dir.join("summary.md"), artifacts::summary(run).as_bytes())?;
     Ok(())
