@@ -52,6 +52,31 @@ pub struct Sensitivity {
     pub input: &'static str,
     pub spearman: Option<f64>,
     pub prcc: Option<f64>,
+    /// Why `prcc` is empty, or why it is exactly ±1 (the output is a
+    /// monotone function of this input); empty otherwise (see
+    /// [`stats::prcc`] for the rule).
+    pub prcc_note: String,
+}
+
+/// The note of a PRCC in `sensitivity.csv` and on the page; `name` gives the
+/// name of a dispersed input by its index among them.
+fn prcc_note(p: &stats::Prcc, name: impl Fn(usize) -> &'static str) -> String {
+    use stats::Undefined;
+    let list = |ix: &[usize]| ix.iter().map(|&i| name(i)).collect::<Vec<_>>().join(", ");
+    match p {
+        Ok(v) if v.abs() == 1.0 => "output determined by this input".into(),
+        Ok(_) => String::new(),
+        Err(Undefined::TooFewSamples) => "undefined: too few samples".into(),
+        Err(Undefined::ConstantOutput) => "undefined: constant output".into(),
+        Err(Undefined::ConstantInput) => "undefined: constant input".into(),
+        Err(Undefined::Collinear(others)) if others.is_empty() => {
+            "undefined: collinear with other inputs".into()
+        }
+        Err(Undefined::Collinear(others)) => format!("undefined: collinear with {}", list(others)),
+        Err(Undefined::DeterminedBy(by)) => {
+            format!("undefined: output determined by {}", list(by))
+        }
+    }
 }
 
 /// The statistics of one sampled row at one sweep point.
@@ -82,11 +107,10 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
             for (k, o) in solver.outputs().iter().enumerate() {
                 // Values in the output's reporting unit, as in results.csv
                 // (converting each value first keeps an affine unit's SD an interval).
-                let unit = r
-                    .outputs
-                    .iter()
-                    .find(|c| c.name == o.name)
-                    .map_or(crate::units::Conversion::IDENTITY, |c| c.conversion);
+                let column = r.outputs.iter().find(|c| c.per_solver[g.solver] == Some(k));
+                let unit = column.map_or(crate::units::Conversion::IDENTITY, |c| c.conversion);
+                // Named as its column of results.csv (qualified when it must be).
+                let name = column.map_or(o.name, |c| c.name);
                 // The samples that have this output, and its values.
                 let mut used = Vec::with_capacity(g.count);
                 let mut y = Vec::with_capacity(g.count);
@@ -118,11 +142,12 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 let partial = stats::prcc_of_ranks(&ins, &ry);
                 for ((rx, &p), prcc) in x.iter().zip(&g.inputs).zip(partial) {
                     sensitivity.push(Sensitivity {
-                        output: o.name,
+                        output: name,
                         input: specs[p].name,
                         // Spearman's ρ: Pearson's r of the ranks.
                         spearman: stats::pearson(rx, &ry),
-                        prcc,
+                        prcc_note: prcc_note(&prcc, |i| specs[g.inputs[i]].name),
+                        prcc: prcc.ok(),
                     });
                 }
                 let mut sorted = y;
@@ -131,7 +156,7 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 let percentiles = PERCENTILES.map(|(_, p)| stats::percentile(&sorted, p));
                 let ci = CI_PERCENTILES.map(|(_, p)| stats::quantile_ci(&sorted, p));
                 outputs.push(OutputStats {
-                    output: o.name,
+                    output: name,
                     unit: o.unit,
                     n: sorted.len(),
                     n_failed,
@@ -213,12 +238,12 @@ pub fn write_stats_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
     csv.flush()
 }
 
-/// Write `sensitivity.csv`: `row, output, input, spearman, prcc`.
+/// Write `sensitivity.csv`: `row, output, input, spearman, prcc, prcc_note`.
 pub fn write_sensitivity_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
     let mut csv = csv::WriterBuilder::new()
         .terminator(csv::Terminator::CRLF)
         .from_writer(w);
-    csv.write_record(["row", "output", "input", "spearman", "prcc"])?;
+    csv.write_record(["row", "output", "input", "spearman", "prcc", "prcc_note"])?;
     let mut b = ryu::Buffer::new();
     for g in groups {
         for s in &g.sensitivity {
@@ -228,6 +253,7 @@ pub fn write_sensitivity_csv(groups: &[GroupStats], w: impl Write) -> io::Result
                 s.input.to_string(),
                 num(&mut b, s.spearman),
                 num(&mut b, s.prcc),
+                s.prcc_note.clone(),
             ])?;
         }
     }
