@@ -45,7 +45,7 @@ pub fn github_annotations(run: &Run) -> String {
                     "case {} failed",
                     crate::report::escape::terminal(cases.id(i))
                 )),
-                escape_data(&crate::report::escape::terminal(msg))
+                escape_data(&crate::report::escape::terminal_lines(msg))
             );
             n += 1;
         }
@@ -58,8 +58,14 @@ pub fn github_annotations(run: &Run) -> String {
         let _ = writeln!(
             out,
             "::error title={}::{}",
-            escape_property(&format!("claim failed: {}", c.id)),
-            escape_data(&format!("{} — {}", c.statement, c.detail))
+            escape_property(&format!(
+                "claim failed: {}",
+                crate::report::escape::terminal(c.id)
+            )),
+            escape_data(&crate::report::escape::terminal_lines(&format!(
+                "{} — {}",
+                c.statement, c.detail
+            )))
         );
     }
     out

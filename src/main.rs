@@ -258,9 +258,21 @@ fn stray_run_option(matches: &clap::ArgMatches) -> Option<String> {
         })
 }
 
+/// A message of ours for the terminal: control characters in the names and
+/// values it quotes are shown as escapes (`\x1b`), its line breaks kept.
+fn shown(message: impl std::fmt::Display) -> String {
+    casebook::report::escape::terminal_lines(&message.to_string())
+}
+
+/// A name or value from the input (a file or sheet name, a case id), for the
+/// terminal: every control character escaped, line breaks too.
+fn from_input(text: &str) -> String {
+    casebook::report::escape::terminal(text)
+}
+
 fn print_file_errors(errors: &[casebook::matrix::FileError]) {
     for e in errors {
-        eprintln!("{}\n", casebook::report::escape::terminal(&e.to_string()));
+        eprintln!("{}\n", shown(e));
     }
 }
 
@@ -332,14 +344,18 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
     }
     for m in &matrices {
         for w in &m.warnings {
-            eprintln!("warning: {}: {w}", m.source_name());
+            eprintln!(
+                "warning: {}: {}",
+                from_input(&m.source_name()),
+                from_input(w)
+            );
         }
     }
     if let Some(spec) = args.shard {
         let shard = match spec.resolve(args.shards, |k| std::env::var(k).ok()) {
             Ok(s) => s,
             Err(e) => {
-                eprintln!("error: {e}");
+                eprintln!("error: {}", shown(e));
                 return exit::USAGE;
             }
         };
@@ -364,12 +380,12 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
     if casebook::interrupt::requested() {
         eprintln!(
             "interrupted: nothing was written; {} is unchanged",
-            args.report.output.display()
+            from_input(&args.report.output.display().to_string())
         );
         return exit::INTERRUPTED;
     }
     if let Err(e) = report::write(&result, &args.report.output, &args.report.options()) {
-        eprintln!("error: {e}");
+        eprintln!("error: {}", shown(&e));
         return if matches!(e, report::ReportError::Interrupted) {
             exit::INTERRUPTED
         } else {
@@ -383,7 +399,10 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
             &casebook::report::artifacts::summary(&result),
         )
     {
-        eprintln!("warning: cannot append to GITHUB_STEP_SUMMARY: {e}");
+        eprintln!(
+            "warning: cannot append to GITHUB_STEP_SUMMARY: {}",
+            shown(e)
+        );
     }
     if std::env::var_os("GITHUB_ACTIONS").is_some() {
         print!("{}", casebook::ci::github_annotations(&result));
@@ -401,7 +420,7 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
             .count();
         eprintln!(
             "wrote {}: {} cases, {} ok, {} failed; claims: {} pass, {} fail, {} differ ({:.2} s)",
-            args.report.output.join("index.html").display(),
+            from_input(&args.report.output.join("index.html").display().to_string()),
             result.case_count(),
             result.case_count() - result.error_count(),
             result.error_count(),
@@ -415,7 +434,11 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
             .iter()
             .filter(|c| c.status == casebook::claims::Status::Fail)
         {
-            eprintln!("claim failed: {} — {}", c.statement, c.detail);
+            eprintln!(
+                "claim failed: {} — {}",
+                from_input(c.statement),
+                from_input(&c.detail)
+            );
         }
     }
     // The results of a big run take a noticeable time to free; the process
@@ -450,7 +473,7 @@ fn shard_command(
         &args.report.output,
         args.report.force,
     ) {
-        eprintln!("error: {e}");
+        eprintln!("error: {}", shown(e));
         return exit::USAGE;
     }
     let (n, failed) = parts.iter().fold((0, 0), |(n, f), p| {
@@ -462,7 +485,7 @@ fn shard_command(
     if !g.quiet || failed > 0 {
         eprintln!(
             "wrote shard {shard} to {}: {n} cases, {failed} failed (merge the shards with `casebook merge`)",
-            args.report.output.display()
+            from_input(&args.report.output.display().to_string())
         );
     }
     if failed > 0 { exit::FAILED } else { exit::OK }
@@ -472,17 +495,14 @@ fn merge_command(dirs: &[PathBuf], args: &ReportArgs, g: GlobalArgs) -> u8 {
     let mut result = match casebook::shard::merge(dirs, &Limits::default()) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!(
-                "error: {}",
-                casebook::report::escape::terminal(&e.to_string())
-            );
+            eprintln!("error: {}", shown(e));
             return exit::USAGE;
         }
     };
     result.options.strict = g.strict;
     let output = &args.output;
     if let Err(e) = report::write(&result, output, &args.options()) {
-        eprintln!("error: {e}");
+        eprintln!("error: {}", shown(&e));
         return exit::USAGE;
     }
     let code = result.exit_code();
@@ -490,7 +510,7 @@ fn merge_command(dirs: &[PathBuf], args: &ReportArgs, g: GlobalArgs) -> u8 {
         eprintln!(
             "merged {} shards into {}: {} cases, {} failed",
             dirs.len(),
-            output.join("index.html").display(),
+            from_input(&output.join("index.html").display().to_string()),
             result.case_count(),
             result.error_count()
         );
@@ -508,7 +528,7 @@ fn check_command(paths: &[PathBuf], limits: &Limits) -> u8 {
         case_errors += bad;
         println!(
             "{}: {} cases{}",
-            m.source_name(),
+            from_input(&m.source_name()),
             m.cases.len(),
             if bad > 0 {
                 format!(", {bad} with invalid values")
@@ -517,11 +537,7 @@ fn check_command(paths: &[PathBuf], limits: &Limits) -> u8 {
             }
         );
         for (i, error) in m.cases.errors().take(20) {
-            println!(
-                "  {}: {}",
-                casebook::report::escape::terminal(m.cases.id(i)),
-                casebook::report::escape::terminal(error)
-            );
+            println!("  {}: {}", from_input(m.cases.id(i)), from_input(error));
         }
     }
     if !errors.is_empty() {
@@ -548,32 +564,40 @@ fn diff_command(a: &DiffArgs) -> u8 {
         let text = match std::fs::read_to_string(f) {
             Ok(t) => t,
             Err(e) => {
-                eprintln!("error: cannot read {}: {e}", f.display());
+                eprintln!(
+                    "error: cannot read {}: {}",
+                    from_input(&f.display().to_string()),
+                    shown(e)
+                );
                 return exit::USAGE;
             }
         };
         if let Err(e) = tol.add_file(&text) {
-            eprintln!("error: {}: {e}", f.display());
+            eprintln!(
+                "error: {}: {}",
+                from_input(&f.display().to_string()),
+                shown(e)
+            );
             return exit::USAGE;
         }
     }
     for t in &a.tol {
         if let Err(e) = tol.add_override(t) {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", shown(&e));
             return exit::USAGE;
         }
     }
     let (old, new) = match (diff::read::read(&a.old), diff::read::read(&a.new)) {
         (Ok(o), Ok(n)) => (o, n),
         (Err(e), _) | (_, Err(e)) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", shown(&e));
             return exit::USAGE;
         }
     };
     let d = match diff::compare(&old, &new, &tol) {
         Ok(d) => d,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", shown(&e));
             return exit::USAGE;
         }
     };
@@ -589,7 +613,7 @@ fn diff_command(a: &DiffArgs) -> u8 {
     if let Some(dir) = &a.html
         && let Err(e) = diff::render::html(&d, dir)
     {
-        eprintln!("error: {e}");
+        eprintln!("error: {}", shown(&e));
         return exit::USAGE;
     }
     if d.is_empty() { exit::OK } else { exit::FAILED }
@@ -610,7 +634,8 @@ fn solvers_command(name: Option<&str>, format: Format) -> u8 {
                     .map(|s| s.name())
                     .collect();
                 eprintln!(
-                    "error: unknown solver `{n}`; known solvers: {}",
+                    "error: unknown solver `{}`; known solvers: {}",
+                    from_input(n),
                     known.join(", ")
                 );
                 return exit::USAGE;

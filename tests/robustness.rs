@@ -190,3 +190,131 @@ fn hostile_strings_are_escaped_in_every_sink() {
     let o = casebook(t.path(), &["diff", "out", "out"]);
     assert!(!stdout(&o).contains('\u{1b}'));
 }
+
+/// Terminal escapes, a forged line and a C1 control, as a file, sheet,
+/// column or case name may hold them.
+const CONTROLS: &str = "\u{1b}]0;p\u{7}\u{1b}[2J\nerror: f\u{9b}1m";
+
+/// What reached the terminal holds no control character but its own line
+/// breaks, and shows the hostile names' escapes.
+fn assert_terminal_safe(what: &str, text: &str) {
+    let bad: Vec<char> = text
+        .chars()
+        .filter(|&c| c.is_control() && c != '\n')
+        .collect();
+    assert!(bad.is_empty(), "{what} printed raw {bad:?}:\n{text}");
+    assert!(
+        !text.lines().any(|l| l.starts_with("error: f")),
+        "{what} printed a forged line:\n{text}"
+    );
+}
+
+/// The package with its sheets `SHEET_M` and `SHEET_H` renamed to `M` and
+/// `H` followed by [`CONTROLS`] (`[` made `<`, as no sheet name holds it).
+fn renamed(xlsx: &[u8]) -> Vec<u8> {
+    use std::io::{Read, Write};
+    let mut zip = zip::ZipArchive::new(std::io::Cursor::new(xlsx)).unwrap();
+    let mut out = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    for i in 0..zip.len() {
+        let mut f = zip.by_index(i).unwrap();
+        let name = f.name().unwrap().to_string();
+        let mut data = Vec::new();
+        f.read_to_end(&mut data).unwrap();
+        if name == "xl/workbook.xml" {
+            // Raw control characters, but the line break as a character
+            // reference (a raw one in an attribute reads as a space).
+            let hostile = CONTROLS
+                .replace('[', "<")
+                .replace('<', "&lt;")
+                .replace('\n', "&#10;");
+            data = String::from_utf8(data)
+                .unwrap()
+                .replace("SHEET_M", &format!("M{hostile}"))
+                .replace("SHEET_H", &format!("H{hostile}"))
+                .into_bytes();
+        }
+        out.start_file(name, zip::write::SimpleFileOptions::default())
+            .unwrap();
+        out.write_all(&data).unwrap();
+    }
+    out.finish().unwrap().into_inner()
+}
+
+#[test]
+fn names_from_files_reach_the_terminal_escaped() {
+    use rust_xlsxwriter::Workbook;
+    let t = tempfile::tempdir().unwrap();
+    // rust_xlsxwriter refuses such sheet names: they are put in afterwards.
+    let sheet = "SHEET_M";
+    // A workbook whose file, sheets and a case id carry the controls, one
+    // sheet hidden (its name is in a warning) …
+    let mut wb = Workbook::new();
+    let ws = wb.add_worksheet().set_name(sheet).unwrap();
+    for (c, h) in ["case", "solver", "n", "tf_T"].iter().enumerate() {
+        ws.write_string(0, c as u16, *h).unwrap();
+    }
+    ws.write_string(1, 0, format!("ok{CONTROLS}")).unwrap();
+    ws.write_string(1, 1, "parachute.linear").unwrap();
+    ws.write_number(1, 2, 2.0).unwrap();
+    ws.write_number(1, 3, 0.5).unwrap();
+    ws.write_string(2, 0, format!("bad{CONTROLS}")).unwrap();
+    ws.write_string(2, 1, "parachute.linear").unwrap();
+    ws.write_number(2, 2, -2.0).unwrap();
+    ws.write_number(2, 3, 0.5).unwrap();
+    let hidden = wb.add_worksheet().set_name("SHEET_H").unwrap();
+    hidden.write_string(0, 0, "x").unwrap();
+    hidden.set_hidden(true);
+    let book = format!("b{CONTROLS}.xlsx");
+    std::fs::write(t.path().join(&book), renamed(&wb.save_to_buffer().unwrap())).unwrap();
+    // … and one whose column name does (a file error, with its snippet).
+    let mut wb = Workbook::new();
+    let ws = wb.add_worksheet().set_name(sheet).unwrap();
+    for (c, h) in ["case", "solver", &format!("n{CONTROLS}"), "tf_T"]
+        .iter()
+        .enumerate()
+    {
+        ws.write_string(0, c as u16, *h).unwrap();
+    }
+    ws.write_string(1, 0, "a").unwrap();
+    ws.write_string(1, 1, "parachute.linear").unwrap();
+    std::fs::write(
+        t.path().join("column.xlsx"),
+        renamed(&wb.save_to_buffer().unwrap()),
+    )
+    .unwrap();
+
+    let check = casebook(t.path(), &["check", &book, "column.xlsx"]);
+    assert_eq!(code(&check), 2, "{}", stderr(&check));
+    let run = casebook(
+        t.path(),
+        &["run", &book, "column.xlsx", "--keep-going", "-o", "out"],
+    );
+    assert_eq!(code(&run), 2, "{}", stderr(&run));
+    for (what, text) in [
+        ("check stdout", stdout(&check)),
+        ("check stderr", stderr(&check)),
+        ("run stdout", stdout(&run)),
+        ("run stderr", stderr(&run)),
+    ] {
+        assert_terminal_safe(what, &text);
+    }
+    let shown = "\\x1b]0;p\\x07\\x1b<2J\\nerror: f\\u{9b}1m";
+    let file = format!("b{}.xlsx", shown.replace('<', "["));
+    let listing = stdout(&check);
+    assert!(
+        listing.contains(&format!("{file}[M{shown}]: 2 cases")),
+        "{listing}"
+    );
+    assert!(listing.contains("  bad\\x1b]0;p\\x07"), "{listing}");
+    for o in [&check, &run] {
+        let err = stderr(o);
+        // The hidden sheet's warning (run) or the column's file error.
+        assert!(err.contains("`n\\x1b]0;p\\x07"), "{err}");
+        assert!(err.contains(&format!("--> column.xlsx[M{shown}]")), "{err}");
+    }
+    assert!(
+        stderr(&run).contains(&format!("sheet `H{shown}` is hidden")),
+        "{}",
+        stderr(&run)
+    );
+}

@@ -348,7 +348,20 @@ pub fn json(d: &Diff) -> String {
         "matrices_removed": d.matrices_removed,
         "matrices": matrices,
     });
-    serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
+    let text = serde_json::to_string_pretty(&v).unwrap_or_default();
+    // serde_json leaves DEL and the C1 controls raw; escaped (as JSON
+    // allows inside strings, the only place they can be) they cannot reach a
+    // terminal as such.
+    let mut out = String::with_capacity(text.len() + 1);
+    for c in text.chars() {
+        if c.is_control() && c != '\n' {
+            let _ = write!(out, "\\u{:04x}", c as u32);
+        } else {
+            out.push(c);
+        }
+    }
+    out.push('\n');
+    out
 }
 
 /// The old and new curves of a chart on one set of axes: new solid, old dashed.

@@ -13,6 +13,7 @@
 //!    = help: accepted units for dimensionless quantity: -, 1, %
 //! ```
 
+use std::borrow::Cow;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -94,9 +95,12 @@ impl FileError {
 impl std::error::Error for FileError {}
 
 impl fmt::Display for FileError {
+    /// Every piece of text that came from a file (its name, the sheet, the
+    /// snippet, quoted values in the message) is shown [`visible`]: the only
+    /// line breaks are the snippet's own.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "error: {}", self.message)?;
-        write!(f, "  --> {}", self.position())?;
+        writeln!(f, "error: {}", visible(&self.message))?;
+        write!(f, "  --> {}", visible(&self.position()))?;
         if let Some(l) = &self.location
             && !l.source_line.is_empty()
             && self.sheet.is_some()
@@ -119,18 +123,29 @@ impl fmt::Display for FileError {
             let shown = printable(&l.source_line);
             write!(f, "\n {pad} |\n {} | {}", l.line, shown)?;
             if l.column > 0 {
-                let caret_pad: String = " ".repeat(l.column - 1);
+                // Columns count the file's characters; an escaped one is
+                // shown wider, so the caret goes under what is shown.
+                let before: String = l.source_line.chars().take(l.column - 1).collect();
+                let spanned: String = l
+                    .source_line
+                    .chars()
+                    .skip(l.column - 1)
+                    .take(l.width.max(1))
+                    .collect();
+                let at = visible(&before).chars().count();
+                let wide = visible(&spanned).chars().count().max(l.width);
+                let caret_pad: String = " ".repeat(at);
                 // Underline no further than the snippet shows.
-                let room = SNIPPET_MAX_CHARS.saturating_sub(l.column - 1).max(1);
+                let room = SNIPPET_MAX_CHARS.saturating_sub(at).max(1);
                 write!(
                     f,
                     "\n {pad} | {caret_pad}{}",
-                    "^".repeat(l.width.clamp(1, room))
+                    "^".repeat(wide.clamp(1, room))
                 )?;
             }
         }
         if let Some(h) = &self.help {
-            write!(f, "\n   = help: {h}")?;
+            write!(f, "\n   = help: {}", visible(h))?;
         }
         Ok(())
     }
@@ -153,38 +168,73 @@ pub fn cell_name(row: u64, column: usize) -> String {
 /// flood the terminal.
 const SNIPPET_MAX_CHARS: usize = 200;
 
-/// Make a source line safe to print: control characters become `�`, very long
-/// lines are cut with an ellipsis.
+/// Make a source line safe to print: shown [`visible`], very long lines cut
+/// with an ellipsis.
 fn printable(line: &str) -> String {
-    let mut out: String = line
-        .chars()
-        .take(SNIPPET_MAX_CHARS)
-        .map(|c| {
-            if c.is_control() && c != '\t' {
-                '\u{fffd}'
-            } else {
-                c
-            }
-        })
-        .collect();
+    let mut out = String::new();
+    for c in line.chars().take(SNIPPET_MAX_CHARS) {
+        push_visible(&mut out, c);
+    }
     if line.chars().count() > SNIPPET_MAX_CHARS {
         out.push('…');
     }
     out
 }
 
-/// Quote user text in a message: shortened, control characters replaced.
+/// Quote user text in a message: shortened, shown [`visible`].
 pub fn quote(text: &str) -> String {
     const MAX: usize = 60;
-    let mut q: String = text
-        .chars()
-        .take(MAX)
-        .map(|c| if c.is_control() { '\u{fffd}' } else { c })
-        .collect();
+    let mut q = String::from("`");
+    for c in text.chars().take(MAX) {
+        push_visible(&mut q, c);
+    }
     if text.chars().count() > MAX {
         q.push('…');
     }
-    format!("`{q}`")
+    q.push('`');
+    q
+}
+
+/// Text from an input file (a file, sheet or column name, a cell) made safe
+/// for a terminal and unable to forge a line: every control character (C0,
+/// DEL, C1) and every bidirectional formatting character is written as a
+/// visible escape, `\n`, `\t`, `\r`, `\x1b`, `\u{9b}`, `\u{202e}`; all else
+/// (backslashes too) is kept.
+pub fn visible(s: &str) -> Cow<'_, str> {
+    if !s.chars().any(needs_escape) {
+        return Cow::Borrowed(s);
+    }
+    let mut out = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        push_visible(&mut out, c);
+    }
+    Cow::Owned(out)
+}
+
+/// Whether [`visible`] writes `c` as an escape.
+pub fn needs_escape(c: char) -> bool {
+    c.is_control()
+        || matches!(
+            c,
+            '\u{061c}' | '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}'
+        )
+}
+
+/// Push `c` onto `out`, escaped as [`visible`] does.
+pub fn push_visible(out: &mut String, c: char) {
+    use fmt::Write as _;
+    match c {
+        '\n' => out.push_str("\\n"),
+        '\t' => out.push_str("\\t"),
+        '\r' => out.push_str("\\r"),
+        c if c <= '\u{7f}' && needs_escape(c) => {
+            let _ = write!(out, "\\x{:02x}", c as u32);
+        }
+        c if needs_escape(c) => {
+            let _ = write!(out, "\\u{{{:x}}}", c as u32);
+        }
+        c => out.push(c),
+    }
 }
 
 /// The character span `(column, width)` of field `index` (0-based) in a raw CSV
@@ -260,6 +310,45 @@ mod tests {
                 .in_sheet("S")
                 .position(),
             "m.ods[S]"
+        );
+    }
+
+    #[test]
+    fn file_text_is_shown_with_visible_escapes() {
+        assert_eq!(visible("plain C:\\x"), "plain C:\\x");
+        assert_eq!(
+            visible("\u{1b}]0;t\u{7}\u{1b}[2J\n\t\r\u{7f}\u{9b}1m\u{202e}"),
+            "\\x1b]0;t\\x07\\x1b[2J\\n\\t\\r\\x7f\\u{9b}1m\\u{202e}"
+        );
+        assert_eq!(quote("a\nb"), "`a\\nb`");
+        let e = FileError::new(
+            Path::new("b\u{1b}[2J.xlsx"),
+            format!("bad {}", quote("\u{7}")),
+        )
+        .in_sheet("S\nerror: forged")
+        .at(Location {
+            line: 2,
+            column: 3,
+            source_line: "x\u{1b}y".into(),
+            width: 3,
+        })
+        .help("h\u{9b}");
+        let s = e.to_string();
+        assert_eq!(
+            s,
+            "error: bad `\\x07`\n  --> b\\x1b[2J.xlsx[S\\nerror: forged]!C2\n    |\n C2 | x\\x1by\n    | ^^^^^^\n   = help: h\\u{9b}"
+        );
+        // In a CSV snippet the caret stays under the text after an escape.
+        let e = FileError::new(Path::new("m.csv"), "bad").at(Location {
+            line: 1,
+            column: 4,
+            source_line: "\u{1b}a,bad".into(),
+            width: 3,
+        });
+        let caret = format!("\n   | {}^^^", " ".repeat("\\x1ba,".len()));
+        assert!(
+            e.to_string().ends_with(&format!(" 1 | \\x1ba,bad{caret}")),
+            "{e}"
         );
     }
 

@@ -363,7 +363,7 @@ pub fn write_section(
             let label = axis_label(o.output, &unit);
             let m = marks(r, o, &conv);
             let stem = format!("dispersion-{}-{}", g + 1, o.output);
-            let row = super::escape::terminal(&group.row);
+            let row = super::escape::replace_controls(&group.row);
             let title = |what: &str| format!("{row} — {what} of {} ({} samples)", o.output, o.n);
             let bars: Vec<(&str, Option<f64>, Option<f64>)> = group
                 .sensitivity

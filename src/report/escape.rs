@@ -39,9 +39,9 @@ pub fn markdown_cell(s: &str) -> String {
     out
 }
 
-/// Make text safe for a terminal: control characters (escape sequences) are
-/// replaced so a case id cannot move the cursor or change colours.
-pub fn terminal(s: &str) -> String {
+/// Control characters other than tab and newline become U+FFFD (for pages
+/// and charts, where they are not valid).
+pub fn replace_controls(s: &str) -> String {
     s.chars()
         .map(|c| {
             if c.is_control() && c != '\n' && c != '\t' {
@@ -51,6 +51,28 @@ pub fn terminal(s: &str) -> String {
             }
         })
         .collect()
+}
+
+/// A name or value from an input file, for a terminal: control and
+/// bidirectional formatting characters shown as escapes (`\x1b`, `\n`,
+/// `\u{9b}`, see [`crate::matrix::error::visible`]), so it can neither send
+/// escape sequences nor forge a line of output.
+pub fn terminal(s: &str) -> String {
+    crate::matrix::error::visible(s).into_owned()
+}
+
+/// A whole message of ours (which may quote input text), for a terminal: as
+/// [`terminal`], but its tabs and line breaks are kept.
+pub fn terminal_lines(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if c == '\n' || c == '\t' {
+            out.push(c);
+        } else {
+            crate::matrix::error::push_visible(&mut out, c);
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -65,6 +87,8 @@ mod tests {
         );
         assert_eq!(xml("a\u{1b}[31m"), "a\u{fffd}[31m");
         assert_eq!(markdown_cell("a|b*c"), "a\\|b\\*c");
-        assert_eq!(terminal("x\u{1b}[2J"), "x\u{fffd}[2J");
+        assert_eq!(replace_controls("x\u{1b}[2J\n"), "x\u{fffd}[2J\n");
+        assert_eq!(terminal("x\u{1b}[2J\n\u{9b}"), "x\\x1b[2J\\n\\u{9b}");
+        assert_eq!(terminal_lines("a\u{7}\n\tb"), "a\\x07\n\tb");
     }
 }

@@ -25,7 +25,7 @@ pub fn environment(dir: Option<&Path>) -> Result<Environment<'static>, String> {
     // CSV cell, say) are not valid in HTML: replace them first.
     env.set_formatter(|out, state, value| match value.as_str() {
         Some(s) if s.chars().any(|c| c.is_control() && c != '\n' && c != '\t') => {
-            let clean = crate::report::escape::terminal(s);
+            let clean = crate::report::escape::replace_controls(s);
             minijinja::escape_formatter(out, state, &Value::from(clean))
         }
         _ => minijinja::escape_formatter(out, state, value),
