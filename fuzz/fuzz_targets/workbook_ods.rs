@@ -9,6 +9,9 @@ fuzz_target!(|data: &[u8]| {
         max_file_bytes: 1 << 20,
         max_cell_bytes: 1 << 12,
         max_cases: 10_000,
+        max_part_bytes: 64 << 20,
+        max_inflated_bytes: 128 << 20,
+        ..Limits::default()
     };
     let path = std::path::Path::new("fuzz.ods");
     if let Ok(matrices) = workbook::parse(path, data.to_vec(), &limits) {
