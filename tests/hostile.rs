@@ -697,3 +697,21 @@ fn xls_far_cells_and_unresolved_references_are_refused_before_calamine() {
         "the cell's format 16 is not one of the workbook's 16 cell formats",
     );
 }
+
+#[test]
+fn an_xls_record_that_made_calamine_panic_is_a_file_error() {
+    // Found by `workbook_xls` after 268k runs: a MERGECELLS record shorter
+    // than its count of ranges, on which calamine 0.40 indexes past the
+    // record and panics.
+    let bytes = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/workbooks/fuzz-merge-cells-cut-short.xls"),
+    )
+    .unwrap();
+    refused(
+        "cut.xls",
+        &bytes,
+        "cut.xls[Now]",
+        "a merged-cells record of the sheet is cut short",
+    );
+}

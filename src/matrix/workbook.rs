@@ -549,6 +549,20 @@ struct SheetInput<'i> {
 /// sheet's name, the matrices. An .xlsx/.xlsm file is first read by
 /// [`xlsx`], which gives calamine's reading faster or declines it.
 pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
+    // A reader that panics on a malformed file (calamine has, on a cut
+    // .xls record) ends in a file error, not the process.
+    let read = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        parse_unguarded(path, bytes, limits)
+    }));
+    read.unwrap_or_else(|_| {
+        Err(unreadable(
+            path,
+            "the workbook reader failed on a malformed part of the file".into(),
+        ))
+    })
+}
+
+fn parse_unguarded(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
     let sha256 = hex(&Sha256::digest(&bytes));
     let format = Format::of(path);
     if format != Format::Xls {

@@ -37,6 +37,7 @@ mod rt {
     pub const BOOLERR: u16 = 0x0205;
     pub const FORMULA: u16 = 0x0006;
     pub const MULRK: u16 = 0x00BD;
+    pub const MERGECELLS: u16 = 0x00E5;
 }
 
 /// What the scan found: the shared-string cells of each worksheet.
@@ -150,6 +151,17 @@ pub fn scan(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Scan, FileErro
                 }
             }
             rt::XF if sheet.is_none() => xfs += 1,
+            // A count of ranges, then 8 bytes a range (§2.4.168): calamine
+            // 0.40 indexes past a record cut short (a panic the fuzzer found).
+            rt::MERGECELLS if usize::from(u16_at(data, 0).unwrap_or(u16::MAX)) * 8 + 2 > len => {
+                let sheet = sheet.as_ref().map_or("", |s| s.name.as_str());
+                return Err(FileError::new(
+                    path,
+                    "a merged-cells record of the sheet is cut short ([MS-XLS] §2.4.168)",
+                )
+                .in_sheet(sheet)
+                .help("open the workbook in Excel or LibreOffice and save it again (a program that writes this is not a spreadsheet program, or the file was altered)"));
+            }
             rt::SST if sheet.is_none() => sst = u32_at(data, 4),
             _ => {
                 let Some(s) = sheet.as_mut() else { continue };
