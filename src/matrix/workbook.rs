@@ -34,6 +34,7 @@ use std::path::Path;
 
 mod archive;
 mod ods;
+mod refusal;
 mod xls;
 mod xlsx;
 

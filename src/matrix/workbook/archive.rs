@@ -49,10 +49,12 @@ struct Entry {
     size: u64,
 }
 
-fn u16_at(b: &[u8], at: usize) -> Option<u16> {
+/// Little-endian integers at a byte offset (`None` past the end), as zip
+/// and BIFF records store them.
+pub(super) fn u16_at(b: &[u8], at: usize) -> Option<u16> {
     Some(u16::from_le_bytes(b.get(at..at + 2)?.try_into().ok()?))
 }
-fn u32_at(b: &[u8], at: usize) -> Option<u32> {
+pub(super) fn u32_at(b: &[u8], at: usize) -> Option<u32> {
     Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
 }
 fn u64_at(b: &[u8], at: usize) -> Option<u64> {

@@ -15,11 +15,11 @@
 //! cells (`table:number-columns-spanned`, `…-rows-spanned`).
 
 use super::archive::{Budget, Exceeded};
-use super::region_limit;
 use super::xlsx::chunks::Chunks;
 use super::xlsx::xml::{self, next_tag};
+use super::{refusal, region_limit};
 use crate::matrix::Limits;
-use crate::matrix::error::{FileError, Location, cell_name};
+use crate::matrix::error::{FileError, Location};
 use std::io::Cursor;
 use std::path::Path;
 
@@ -92,7 +92,7 @@ pub fn scan(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Scan, FileErro
                 // One element fills the read buffer: find the cell it is in.
                 let partial = chunks.partial();
                 let mut t = table.take().unwrap_or_default();
-                let _ = step(partial, &mut t, &mut out, path, limits, true);
+                let _ = step(partial, &mut t, path, limits, true);
                 let at = t.cell.map_or((t.row, t.col), |c| (t.row, c.1));
                 return Err(long_cell(path, &t.name, at, limits));
             }
@@ -160,7 +160,6 @@ fn step_all(
 fn step(
     region: &[u8],
     table: &mut Table,
-    _out: &mut Scan,
     path: &Path,
     limits: &Limits,
     partial: bool,
@@ -237,18 +236,10 @@ fn tag(t: &xml::Tag, end: usize, tb: &mut Table, path: &Path, limits: &Limits) -
                 tb.row_last = Some(last);
                 tb.used = tb.used.saturating_add(repeats.saturating_mul(tb.repeats));
                 if tb.used > limits.max_sheet_cells {
-                    return Err(Stop::File(
-                        FileError::new(
-                            path,
-                            format!(
-                                "the sheet holds more than {} cells (the limit was reached at {})",
-                                limits.max_sheet_cells,
-                                cell_name(tb.row + 1, tb.col as usize + 1)
-                            ),
-                        )
-                        .in_sheet(&tb.name)
-                        .help("split the sheet into several sheets or workbooks, or raise --max-sheet-cells"),
-                    ));
+                    let at = (tb.row, tb.col);
+                    return Err(Stop::File(refusal::too_many_cells(
+                        path, &tb.name, at, limits,
+                    )));
                 }
                 let start = end.saturating_sub(t.attrs.len() + t.local.len() + 3);
                 if t.empty {
@@ -287,28 +278,16 @@ fn finish(table: Option<Table>, out: &mut Scan, path: &Path, limits: &Limits) ->
     let Some(first) = tb.first_row else {
         return Ok(());
     };
-    let rows = tb.last_row - first + 1;
-    let grid = rows.saturating_mul(tb.last_col + 1);
-    if grid > limits.max_grid_cells {
-        let (a, b) = (
-            cell_name(first + 1, 1),
-            cell_name(tb.last_row + 1, tb.last_col as usize + 1),
-        );
-        return Err(Stop::File(
-            FileError::new(
-                path,
-                format!(
-                    "the sheet's used cells span {a}:{b}, a grid of {grid} cells: .ods sheets are read whole, and a sheet's grid may have at most {} cells (--max-grid-cells)",
-                    limits.max_grid_cells
-                ),
-            )
-            .in_sheet(&tb.name)
-            .help(format!(
-                "delete the cells far from the table (the last used cell is {b}: select the rows or columns past the table and delete them), save the workbook as .xlsx (read as a stream, a far cell costs nothing), or raise --max-grid-cells"
-            )),
-        ));
+    match refusal::grid(
+        path,
+        &tb.name,
+        ".ods",
+        (first, tb.last_row, tb.last_col),
+        limits,
+    ) {
+        Some(e) => Err(Stop::File(e)),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 fn off_grid(path: &Path, sheet: &str, at: (u64, u64)) -> FileError {

@@ -14,7 +14,8 @@
 //! of the shared-string cells is checked again against what calamine read
 //! ([`Scan::check_strings`]), since the SST's count is the file's claim.
 
-use super::{Limits, cell_name};
+use super::archive::{u16_at, u32_at};
+use super::{Limits, refusal};
 use crate::matrix::error::{FileError, Location};
 use calamine::{Data, Range};
 use std::collections::HashMap;
@@ -54,13 +55,6 @@ struct Sheet {
     last_col: u32,
     used: u64,
     strings: Vec<(u32, u32, u32)>,
-}
-
-fn u16_at(b: &[u8], at: usize) -> Option<u16> {
-    Some(u16::from_le_bytes(b.get(at..at + 2)?.try_into().ok()?))
-}
-fn u32_at(b: &[u8], at: usize) -> Option<u32> {
-    Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
 }
 
 /// A BOUNDSHEET's name ([MS-XLS] §2.5.240 ShortXLUnicodeString in BIFF8;
@@ -160,7 +154,7 @@ pub fn scan(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Scan, FileErro
                     "a merged-cells record of the sheet is cut short ([MS-XLS] §2.4.168)",
                 )
                 .in_sheet(sheet)
-                .help("open the workbook in Excel or LibreOffice and save it again (a program that writes this is not a spreadsheet program, or the file was altered)"));
+                .help(refusal::RESAVE));
             }
             rt::SST if sheet.is_none() => sst = u32_at(data, 4),
             _ => {
@@ -202,16 +196,8 @@ pub fn scan(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Scan, FileErro
                 }
                 s.used += u64::from(last.saturating_sub(col)) + 1;
                 if s.used > limits.max_sheet_cells {
-                    return Err(FileError::new(
-                        path,
-                        format!(
-                            "the sheet holds more than {} cells (the limit was reached at {})",
-                            limits.max_sheet_cells,
-                            cell_name(u64::from(row) + 1, col as usize + 1)
-                        ),
-                    )
-                    .in_sheet(&s.name)
-                    .help("split the sheet into several sheets or workbooks, or raise --max-sheet-cells"));
+                    let at = (u64::from(row), u64::from(col));
+                    return Err(refusal::too_many_cells(path, &s.name, at, limits));
                 }
                 s.first_row = s.first_row.min(row);
                 s.last_row = s.last_row.max(row);
@@ -227,24 +213,15 @@ fn finish(path: &Path, s: &Sheet, limits: &Limits) -> Result<(), FileError> {
     if s.first_row == u32::MAX {
         return Ok(());
     }
-    let rows = u64::from(s.last_row - s.first_row) + 1;
-    let grid = rows * (u64::from(s.last_col) + 1);
-    if grid > limits.max_grid_cells {
-        let a = cell_name(u64::from(s.first_row) + 1, 1);
-        let b = cell_name(u64::from(s.last_row) + 1, s.last_col as usize + 1);
-        return Err(FileError::new(
-            path,
-            format!(
-                "the sheet's used cells span {a}:{b}, a grid of {grid} cells: .xls sheets are read whole, and a sheet's grid may have at most {} cells (--max-grid-cells)",
-                limits.max_grid_cells
-            ),
-        )
-        .in_sheet(&s.name)
-        .help(format!(
-            "delete the cells far from the table (the last used cell is {b}), save the workbook as .xlsx (read as a stream, a far cell costs nothing), or raise --max-grid-cells"
-        )));
+    let span = (
+        u64::from(s.first_row),
+        u64::from(s.last_row),
+        u64::from(s.last_col),
+    );
+    match refusal::grid(path, &s.name, ".xls", span, limits) {
+        Some(e) => Err(e),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 fn at_cell(path: &Path, sheet: &str, at: (u32, u32), message: String) -> FileError {
@@ -256,7 +233,7 @@ fn at_cell(path: &Path, sheet: &str, at: (u32, u32), message: String) -> FileErr
             source_line: String::new(),
             width: 0,
         })
-        .help("open the workbook in Excel or LibreOffice and save it again (a program that writes this is not a spreadsheet program, or the file was altered)")
+        .help(refusal::RESAVE)
 }
 
 fn no_string(path: &Path, sheet: &str, at: (u32, u32), isst: u32, count: Option<u32>) -> FileError {

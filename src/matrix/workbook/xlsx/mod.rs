@@ -25,7 +25,7 @@ pub(super) mod xml;
 
 use super::archive::{Budget, Exceeded};
 use super::{SheetEntry, SheetInput, read_sheet, region_limit};
-use crate::matrix::error::{FileError, Location, cell_name, quote};
+use crate::matrix::error::{FileError, Location, quote};
 use crate::matrix::{Limits, Matrix};
 use std::io::{Cursor, Read};
 use std::path::Path;
@@ -203,7 +203,7 @@ fn at_cell(path: &Path, sheet: &str, at: (u32, u32), message: String, shown: &st
     })
 }
 
-const RESAVE: &str = "open the workbook in Excel or LibreOffice and save it again (a program that writes this is not a spreadsheet program, or the file was altered)";
+use super::refusal::{self, RESAVE};
 
 /// The file error for a cell the scanner could not read as it stands.
 fn problem(path: &Path, sheet: &str, p: sheet::Problem, limits: &Limits) -> FileError {
@@ -279,16 +279,9 @@ fn problem(path: &Path, sheet: &str, p: sheet::Problem, limits: &Limits) -> File
         )
         .in_sheet(sheet)
         .help("split the row's cells, or raise --max-cell-bytes (the read buffer is four times it, at least 64 MiB)"),
-        P::TooManyCells { at } => FileError::new(
-            path,
-            format!(
-                "the sheet holds more than {} cells (the limit was reached at {})",
-                limits.max_sheet_cells,
-                cell_name(u64::from(at.0) + 1, at.1 as usize + 1)
-            ),
-        )
-        .in_sheet(sheet)
-        .help("split the sheet into several sheets or workbooks, or raise --max-sheet-cells"),
+        P::TooManyCells { at } => {
+            refusal::too_many_cells(path, sheet, (u64::from(at.0), u64::from(at.1)), limits)
+        }
     }
 }
 
