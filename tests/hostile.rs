@@ -715,3 +715,20 @@ fn an_xls_record_that_made_calamine_panic_is_a_file_error() {
         "a merged-cells record of the sheet is cut short",
     );
 }
+
+#[test]
+fn a_reader_panic_ends_in_a_file_error_not_the_process() {
+    // Found by `workbook_xls` after the review: an SST record cut short, on
+    // which calamine 0.40 indexes past the record and panics. The panic
+    // guard around the readers makes it a file error.
+    let bytes = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/workbooks/fuzz-sst-cut-short.xls"),
+    )
+    .unwrap();
+    refused(
+        "sst.xls",
+        &bytes,
+        "sst.xls",
+        "cannot read the workbook: the workbook reader failed on a malformed part of the file",
+    );
+}
