@@ -532,7 +532,7 @@ const ODS_TAIL: &str =
     "</table:table></office:spreadsheet></office:body></office:document-content>";
 
 #[test]
-fn ods_bombs_and_far_cells_are_refused_before_calamine_builds_them() {
+fn ods_bombs_are_refused_and_far_cells_cost_what_they_hold() {
     let bomb = Content::Bomb {
         prefix: format!(r#"{ODS_HEAD}<table:table-row><table:table-cell office:value-type="string"><text:p>b</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>parachute.linear</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>"#).into_bytes(),
         byte: b'7',
@@ -545,26 +545,35 @@ fn ods_bombs_and_far_cells_are_refused_before_calamine_builds_them() {
         "book.ods[Loads]!C3",
         "cell text longer than 1048576 bytes",
     );
-    // One cell at CU1000000, after a million repeated empty rows.
+    // A comment at A1000000 after a million repeated empty rows of 1024
+    // columns, and a cell at CU1 beside the matrix (calamine's reader
+    // built the 99,000,000-cell grid): read, in the memory of the cells
+    // they hold.
+    let dir = tempfile::tempdir().unwrap();
+    let notes = r#"<table:table table:name="Notes"><table:table-row><table:table-cell table:number-columns-repeated="98"/><table:table-cell office:value-type="string"><text:p>far</text:p></table:table-cell></table:table-row><table:table-row table:number-rows-repeated="999998"><table:table-cell/></table:table-row><table:table-row><table:table-cell table:number-columns-repeated="98"/><table:table-cell office:value-type="float" office:value="1"/></table:table-row></table:table>"#;
+    let head = ODS_HEAD.replacen(
+        r#"<table:table table:name="Loads">"#,
+        &format!(r#"{notes}<table:table table:name="Loads">"#),
+        1,
+    );
     let far = bytes(&format!(
-        r#"{ODS_HEAD}<table:table-row table:number-rows-repeated="999997"><table:table-cell/></table:table-row><table:table-row><table:table-cell table:number-columns-repeated="98"/><table:table-cell office:value-type="string"><text:p># far</text:p></table:table-cell></table:table-row>{ODS_TAIL}"#
+        r#"{head}<table:table-row table:number-rows-repeated="999997"><table:table-cell table:number-columns-repeated="1024"/></table:table-row><table:table-row><table:table-cell office:value-type="string"><text:p># far</text:p></table:table-cell></table:table-row>{ODS_TAIL}"#
+    ));
+    std::fs::write(dir.path().join("far.ods"), ods(far)).unwrap();
+    let r = run(dir.path(), &["check", "far.ods"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.peak < 64 << 20, "peaked at {} MiB", r.peak >> 20);
+    eprintln!("far.ods check: peak {} MiB", r.peak >> 20);
+    // A far case row is a case like any other, named at its own row.
+    let far_case = bytes(&format!(
+        r#"{ODS_HEAD}<table:table-row table:number-rows-repeated="999997"><table:table-cell/></table:table-row><table:table-row><table:table-cell office:value-type="string"><text:p>far</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>parachute.linear</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>many</text:p></table:table-cell></table:table-row>{ODS_TAIL}"#
     ));
     refused(
         "book.ods",
-        &ods(far),
-        "book.ods[Loads]",
-        "the sheet's used cells span A1:CU1000000, a grid of 99000000 cells",
+        &ods(far_case),
+        "book.ods[Loads]!C1000000",
+        "many",
     );
-    // A million rows of three columns is a grid within the limit: read.
-    let dir = tempfile::tempdir().unwrap();
-    let long = bytes(&format!(
-        r##"{ODS_HEAD}<table:table-row table:number-rows-repeated="999997"><table:table-cell/></table:table-row><table:table-row><table:table-cell office:value-type="string"><text:p># far</text:p></table:table-cell></table:table-row>{ODS_TAIL}"##
-    ));
-    std::fs::write(dir.path().join("ok.ods"), ods(long)).unwrap();
-    let r = run(dir.path(), &["check", "ok.ods"]);
-    assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.peak < PEAK_BOUND, "peaked at {} MiB", r.peak >> 20);
-    eprintln!("ok.ods check: peak {} MiB", r.peak >> 20);
 }
 
 #[test]
@@ -617,19 +626,29 @@ fn far_cells_of_a_streamed_xlsx_cost_what_they_hold() {
 /// §2.1.7) of one sheet `Loads`: `xfs` XF records, an SST claiming
 /// `strings` strings, and the sheet's cell records.
 fn xls(xfs: usize, strings: u32, cells: &[(u16, Vec<u8>)]) -> Vec<u8> {
+    let sst = [&strings.to_le_bytes()[..], &strings.to_le_bytes()].concat();
+    xls_sst(xfs, &sst, cells)
+}
+
+/// [`xls`] with the SST record's data given.
+fn xls_sst(xfs: usize, sst: &[u8], cells: &[(u16, Vec<u8>)]) -> Vec<u8> {
+    xls_raw(0x0600, xfs, sst, cells)
+}
+
+/// [`xls_sst`] with the BOF records' BIFF version given (0x0600: BIFF8).
+fn xls_raw(version: u16, xfs: usize, sst: &[u8], cells: &[(u16, Vec<u8>)]) -> Vec<u8> {
     fn record(out: &mut Vec<u8>, typ: u16, data: &[u8]) {
         out.extend_from_slice(&typ.to_le_bytes());
         out.extend_from_slice(&(data.len() as u16).to_le_bytes());
         out.extend_from_slice(data);
     }
-    let bof = |kind: u16| [&0x0600u16.to_le_bytes()[..], &kind.to_le_bytes(), &[0; 12]].concat();
+    let bof = |kind: u16| [&version.to_le_bytes()[..], &kind.to_le_bytes(), &[0; 12]].concat();
     let mut globals = Vec::new();
     record(&mut globals, 0x0809, &bof(0x0005));
     for _ in 0..xfs {
         record(&mut globals, 0x00E0, &[0; 20]);
     }
-    let sst = [&strings.to_le_bytes()[..], &strings.to_le_bytes()].concat();
-    record(&mut globals, 0x00FC, &sst);
+    record(&mut globals, 0x00FC, sst);
     let boundsheet_at = globals.len();
     let name = b"Loads";
     let bs = [&[0u8; 4][..], &[0, 0, name.len() as u8, 0], name].concat();
@@ -663,30 +682,92 @@ fn number(row: u16, col: u16, xf: u16, v: f64) -> (u16, Vec<u8>) {
     (0x0203, d)
 }
 
-#[test]
-fn xls_far_cells_and_unresolved_references_are_refused_before_calamine() {
-    // One number at IV65536: a grid of 65,536 × 256 cells.
-    let far = xls(16, 0, &[number(0, 0, 15, 1.0), number(65535, 255, 15, 1.0)]);
-    refused(
-        "far.xls",
-        &far,
-        "far.xls[Loads]",
-        "the sheet's used cells span A1:IV65536, a grid of 16777216 cells",
-    );
-    // A LABELSST past the table (§2.4.149: row, column, XF, isst).
-    let label = [
-        &2u16.to_le_bytes()[..],
-        &2u16.to_le_bytes(),
+/// A LABEL record ([MS-XLS] §2.4.148): row, column, XF, an
+/// XLUnicodeString of Latin-1 text.
+fn label(row: u16, col: u16, text: &str) -> (u16, Vec<u8>) {
+    let d = [
+        &row.to_le_bytes()[..],
+        &col.to_le_bytes(),
         &15u16.to_le_bytes(),
-        &5u32.to_le_bytes(),
+        &(text.len() as u16).to_le_bytes(),
+        &[0],
+        text.as_bytes(),
     ]
     .concat();
-    let book = xls(16, 3, &[number(0, 0, 15, 1.0), (0x00FD, label)]);
+    (0x0204, d)
+}
+
+/// A LABELSST record (§2.4.149): row, column, XF, isst.
+fn label_sst(row: u16, col: u16, isst: u32) -> (u16, Vec<u8>) {
+    let d = [
+        &row.to_le_bytes()[..],
+        &col.to_le_bytes(),
+        &15u16.to_le_bytes(),
+        &isst.to_le_bytes(),
+    ]
+    .concat();
+    (0x00FD, d)
+}
+
+#[test]
+fn xls_far_cells_cost_what_they_hold_and_unresolved_references_are_refused() {
+    // A matrix, and a comment at A65536 with a note at IV65535: the grid of
+    // 65,536 × 256 cells that calamine built is not built.
+    let matrix = [
+        label(0, 0, "case"),
+        label(0, 1, "solver"),
+        label(0, 2, "n"),
+        label(1, 0, "a"),
+        label(1, 1, "parachute.linear"),
+        number(1, 2, 15, 2.0),
+        label(65534, 255, "note"),
+        label(65535, 0, "# far"),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("far.xls"), xls(16, 0, &matrix)).unwrap();
+    let r = run(dir.path(), &["check", "far.xls"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    // The note at IV65535 is a cell beside the table: named, not dropped.
+    assert!(r.stderr.contains("column 4 has no name"), "{}", r.stderr);
+    assert!(r.stderr.contains("--> far.xls[Loads]!IV1"), "{}", r.stderr);
+    assert!(r.peak < 64 << 20, "peaked at {} MiB", r.peak >> 20);
+    let read = xls(
+        16,
+        0,
+        &matrix[..6]
+            .iter()
+            .cloned()
+            .chain([label(65535, 0, "# far")])
+            .collect::<Vec<_>>(),
+    );
+    std::fs::write(dir.path().join("far.xls"), read).unwrap();
+    let r = run(dir.path(), &["check", "far.xls"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.peak < 64 << 20, "peaked at {} MiB", r.peak >> 20);
+    eprintln!("far.xls check: peak {} MiB", r.peak >> 20);
+    // A LABELSST past the table.
+    let book = xls(16, 3, &[number(0, 0, 15, 1.0), label_sst(2, 2, 5)]);
     refused(
         "sst.xls",
         &book,
         "sst.xls[Loads]!C3",
-        "the cell refers to shared string 5, which the workbook does not have (its table has 3 strings)",
+        "the cell refers to shared string 5, which the workbook does not have (its table holds 0 strings, of the 3 it claims)",
+    );
+    // A table cut short (calamine 0.40 panicked on it): its whole strings
+    // are read, a cell past them is an error at the cell.
+    let sst = [
+        &3u32.to_le_bytes()[..],
+        &3u32.to_le_bytes(),
+        &[1, 0, 0, b'x'],
+        &[9, 0, 0, b'y'],
+    ]
+    .concat();
+    let book = xls_sst(16, &sst, &[label_sst(0, 0, 0), label_sst(0, 1, 1)]);
+    refused(
+        "cut.xls",
+        &book,
+        "cut.xls[Loads]!B1",
+        "the cell refers to shared string 1, which the workbook does not have (its table holds 1 strings, of the 3 it claims)",
     );
     // A cell format past the XF records.
     let book = xls(16, 0, &[number(2, 2, 16, 1.0)]);
@@ -712,23 +793,96 @@ fn an_xls_record_that_made_calamine_panic_is_a_file_error() {
         "cut.xls",
         &bytes,
         "cut.xls[Now]",
-        "a merged-cells record of the sheet is cut short",
+        "a merged-cells record ([MS-XLS] §2.4.168) of the sheet is cut short",
     );
 }
 
 #[test]
-fn a_reader_panic_ends_in_a_file_error_not_the_process() {
-    // Found by `workbook_xls` after the review: an SST record cut short, on
-    // which calamine 0.40 indexes past the record and panics. The panic
-    // guard around the readers makes it a file error.
+fn an_sst_cut_short_found_by_the_fuzzer_is_a_file_error() {
+    // Found by `workbook_xls`: an SST record cut short, on which calamine
+    // 0.40 indexes past the record and panics. Read by casebook's own
+    // reader, it ends in a file error at a cell of the workbook (here the
+    // first the mutation left without its case id).
     let bytes = std::fs::read(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/workbooks/fuzz-sst-cut-short.xls"),
     )
     .unwrap();
+    refused("sst.xls", &bytes, "sst.xls[Cells]!A10", "empty case id");
+    // A workbook this reader leaves to calamine (not BIFF8) whose table is
+    // cut short: refused before calamine reads it.
+    let sst = [
+        &3u32.to_le_bytes()[..],
+        &3u32.to_le_bytes(),
+        &[1, 0, 0, b'x'],
+        &[9, 0, 0, b'y'],
+    ]
+    .concat();
     refused(
-        "sst.xls",
+        "old.xls",
+        &xls_raw(0x0500, 16, &sst, &[number(0, 0, 15, 1.0)]),
+        "old.xls",
+        "the shared string table is cut short: it holds 1 of the 3 strings it claims",
+    );
+}
+
+#[test]
+fn cells_out_of_order_are_refused_not_read_into_the_wrong_field() {
+    // Found by `workbook_xlsx` at 479k runs: a header cell after its right
+    // neighbour (document order C1, B1) indexed past the field table.
+    let head = r#"<row r="1"><c r="A1" t="s"><v>0</v></c><c r="C1" t="s"><v>2</v></c><c r="B1" t="s"><v>1</v></c></row>"#;
+    let out_of_order =
+        Content::Bytes(format!(r#"{SHEET_HEAD}{head}</sheetData></worksheet>"#).into_bytes());
+    refused(
+        "book.xlsx",
+        &xlsx(out_of_order, None, vec![]),
+        "book.xlsx[Loads]",
+        "cell B1 comes after cell C1: a sheet's cells must be in row and column order, each once",
+    );
+    // A row before the last one.
+    let back = sheet(&format!(
+        r#"<row r="1">{}</row>"#,
+        CASE3.replace("A3", "A1").replace("B3", "B1")
+    ));
+    refused(
+        "book.xlsx",
+        &xlsx(back, None, vec![]),
+        "book.xlsx[Loads]",
+        "cell A1 comes after cell C2",
+    );
+}
+
+#[test]
+fn an_obfuscated_xls_is_refused_not_read_as_plain_records() {
+    // Found by `workbook_xls`: a FILEPASS record of XOR obfuscation
+    // (wEncryptionType 0, [MS-XLS] §2.4.117), which calamine 0.40 reads
+    // past as if the records after it were plain (here into a panic).
+    let bytes = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/workbooks/fuzz-xor-obfuscated.xls"),
+    )
+    .unwrap();
+    refused(
+        "xor.xls",
         &bytes,
-        "sst.xls",
-        "cannot read the workbook: the workbook reader failed on a malformed part of the file",
+        "xor.xls",
+        "the workbook is password protected",
+    );
+}
+
+#[test]
+fn an_old_xls_that_calamine_reads_is_bounded_by_its_grids() {
+    // Found by `workbook_xls` (an out-of-memory at 810k runs): a workbook
+    // whose globals are not BIFF8, so calamine reads it, with a sheet whose
+    // BOUNDSHEET offset the scan did not follow. calamine built a grid of
+    // 41.5 million cells (2.5 GiB); the scan now walks every sheet as
+    // calamine does and refuses it first.
+    let bytes = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/workbooks/fuzz-biff5-far-cells.xls"),
+    )
+    .unwrap();
+    refused(
+        "old.xls",
+        &bytes,
+        "old.xls[\\x00Cell]",
+        "the sheet's used cells span A1:BGKW1033, a grid of 41519369 cells: Excel 5.0/95 .xls sheets are read whole",
     );
 }

@@ -1098,3 +1098,79 @@ fn corrupt_sheet_parts_and_unknown_cell_types_are_file_errors() {
     assert!(e.message.contains("the unknown type `t=\"x\"`"), "{e}");
     assert!(e.to_string().contains('3'), "{e}");
 }
+
+/// The .xls and .ods readers give calamine's values: every used cell of
+/// every committed fixture (LibreOffice-saved: every cell type, dates,
+/// errors, merged and hidden sheets), position, value and formula flag,
+/// against calamine's grid (its empty cells aside). calamine builds the
+/// grid these readers avoid; on these small files it is the reference.
+#[test]
+fn xls_and_ods_readers_give_calamines_cells() {
+    use calamine::{Data, Reader, SheetType};
+    let mut compared = 0;
+    for entry in std::fs::read_dir(fixtures()).unwrap() {
+        let path = entry.unwrap().path();
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        let bytes = std::fs::read(&path).unwrap();
+        let (ours, mut book): (_, calamine::Sheets<_>) = match ext {
+            "xls" if !path.to_string_lossy().contains("fuzz-") => (
+                workbook::xls_cells(&bytes),
+                calamine::Sheets::Xls(
+                    calamine::Xls::new(std::io::Cursor::new(bytes.clone())).unwrap(),
+                ),
+            ),
+            "ods" => (
+                workbook::ods_cells(&bytes),
+                calamine::Sheets::Ods(
+                    calamine::Ods::new(std::io::Cursor::new(bytes.clone())).unwrap(),
+                ),
+            ),
+            _ => continue,
+        };
+        let ours = ours.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let names: Vec<String> = book
+            .sheets_metadata()
+            .iter()
+            .filter(|s| s.typ == SheetType::WorkSheet)
+            .map(|s| s.name.clone())
+            .collect();
+        assert_eq!(
+            ours.iter().map(|s| &s.0).collect::<Vec<_>>(),
+            names.iter().collect::<Vec<_>>()
+        );
+        for (name, cells) in &ours {
+            let range = book.worksheet_range(name).unwrap();
+            let formulas = book.worksheet_formula(name).unwrap();
+            let mut want = Vec::new();
+            for (r, c, v) in range.used_cells() {
+                let at = (
+                    range.start().unwrap().0 + r as u32,
+                    range.start().unwrap().1 + c as u32,
+                );
+                let f = formulas.get_value(at).is_some_and(|f| !f.is_empty());
+                want.push((at, v.clone(), f));
+            }
+            // Formula cells whose value is empty: calamine's grid has no
+            // used cell there, ours keeps the formula.
+            let ours: Vec<_> = cells
+                .iter()
+                .filter(|c| c.1 != Data::Empty)
+                .cloned()
+                .collect();
+            let want: Vec<_> = want
+                .into_iter()
+                .map(|(at, v, f): ((u32, u32), Data, bool)| {
+                    // calamine reads a whole-number RK as an integer.
+                    let v = match v {
+                        Data::Int(i) => Data::Float(i as f64),
+                        v => v,
+                    };
+                    (at, v, f)
+                })
+                .collect();
+            assert_eq!(ours, want, "{}[{name}]", path.display());
+            compared += ours.len();
+        }
+    }
+    assert!(compared > 50, "{compared} cells compared");
+}

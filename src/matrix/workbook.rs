@@ -13,20 +13,22 @@
 //! cells (a merged cell's value belongs to its first cell, the others would
 //! silently read as defaults) and formulas saved without their values.
 //!
-//! Reading uses calamine: pure Rust (no LibreOffice or Python at run time),
-//! reads the cached values of formulas, covers xlsx/xlsm/ods with one API, and
-//! is actively maintained. An .xlsx/.xlsm file is first read by [`xlsx`], a
-//! byte scanner that gives calamine's cells at a third of its cost (a
-//! 100,000-row sheet then parses in 1.2 to 1.4 times the CPU of its CSV) or
-//! declines the file, which calamine then reads: every error, and every
-//! construct the scanner does not know, goes through calamine.
+//! Each format has its own reader that holds the cells a sheet uses, never
+//! its grid: an .xlsx/.xlsm file is first read by [`xlsx`], a byte scanner
+//! that gives calamine's cells at a third of its cost (a 100,000-row sheet
+//! then parses in 1.2 to 1.4 times the CPU of its CSV) or declines the
+//! file, which calamine then streams: every error, and every construct the
+//! scanner does not know, goes through calamine. An .ods file is read by
+//! [`ods`], an .xls (BIFF8) file by [`xls`]; calamine, which builds every
+//! sheet's grid from its first used cell to its last, reads only the older
+//! .xls files (BIFF5), within `--max-grid-cells`. calamine stays the
+//! reference: the differential tests compare every reader with it.
 
 use super::error::{FileError, Location, cell_name, quote};
 use super::record::{Field, Record};
 use super::{Limits, Matrix, Origin, Parser, Source, file_stem, hex};
 use calamine::{
-    Data, DataRef, Dimensions, Ods, Range, Reader, SheetType, SheetVisible, Xls, Xlsx,
-    XlsxCellReader,
+    Data, DataRef, Dimensions, Range, Reader, SheetType, SheetVisible, Xls, Xlsx, XlsxCellReader,
 };
 use sha2::{Digest, Sha256};
 use std::io::Cursor;
@@ -261,6 +263,8 @@ struct Grouped<'c, S> {
     pending: Option<(u32, SheetCell<'c>)>,
     /// The source gave its last cell (it must not be asked again).
     done: bool,
+    /// The position (0-based row, column) of the last cell given.
+    last: Option<(u32, u32)>,
 }
 
 impl<'c, S> Grouped<'c, S> {
@@ -269,7 +273,26 @@ impl<'c, S> Grouped<'c, S> {
             cells,
             pending: None,
             done: false,
+            last: None,
         }
+    }
+
+    /// A sheet's cells come in row order, and in column order within a row
+    /// (ECMA-376 Part 1 §18.3.1.73 and §18.3.1.4 say so of SpreadsheetML;
+    /// Excel repairs a file whose cells do not). A cell at or before the
+    /// last one would be read twice or into the wrong field: refused.
+    fn in_order(&mut self, at: (u32, u32)) -> Result<(), String> {
+        if let Some(last) = self.last.replace(at)
+            && at <= last
+        {
+            let name = |(r, c): (u32, u32)| cell_name(u64::from(r) + 1, c as usize + 1);
+            return Err(format!(
+                "cell {} comes after cell {}: a sheet's cells must be in row and column order, each once (the file is malformed)",
+                name(at),
+                name(last)
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -281,7 +304,13 @@ impl<'c, S: SheetCells<'c>> SheetRows<'c> for Grouped<'c, S> {
             let next = match self.pending.take() {
                 Some(p) => Some(p),
                 None if self.done => None,
-                None => self.cells.next_cell()?,
+                None => {
+                    let next = self.cells.next_cell()?;
+                    if let Some((r, c)) = &next {
+                        self.in_order((*r, c.column))?;
+                    }
+                    next
+                }
             };
             let Some((r, cell)) = next else {
                 self.done = true;
@@ -339,7 +368,7 @@ impl<'a> SheetCells<'a> for XlsxCells<'a> {
     }
 }
 
-/// The cells of a worksheet read whole (.xls, .ods), with its formulas.
+/// The cells of a worksheet read whole (.xls), with its formulas.
 struct RangeRows<'r> {
     rows: calamine::Rows<'r, Data>,
     formulas: &'r Range<String>,
@@ -410,7 +439,6 @@ impl From<FileError> for Stop {
 enum Book {
     Xlsx(Xlsx<Cursor<Vec<u8>>>),
     Xls(Xls<Cursor<Vec<u8>>>),
-    Ods(Ods<Cursor<Vec<u8>>>),
 }
 
 /// A sheet of a workbook: its name and whether it is read at all.
@@ -425,7 +453,6 @@ impl Book {
         let meta = match self {
             Book::Xlsx(b) => b.sheets_metadata(),
             Book::Xls(b) => b.sheets_metadata(),
-            Book::Ods(b) => b.sheets_metadata(),
         };
         meta.iter()
             .map(|s| SheetEntry {
@@ -440,7 +467,6 @@ impl Book {
         match self {
             Book::Xlsx(b) => b.worksheet_range(name).map_err(|e| e.to_string()),
             Book::Xls(b) => b.worksheet_range(name).map_err(|e| e.to_string()),
-            Book::Ods(b) => b.worksheet_range(name).map_err(|e| e.to_string()),
         }
     }
 
@@ -448,11 +474,10 @@ impl Book {
         match self {
             Book::Xlsx(b) => b.worksheet_formula(name).map_err(|e| e.to_string()),
             Book::Xls(b) => b.worksheet_formula(name).map_err(|e| e.to_string()),
-            Book::Ods(b) => b.worksheet_formula(name).map_err(|e| e.to_string()),
         }
     }
 
-    /// The merged regions of a sheet (`None`: the format gives none, .ods).
+    /// The merged regions of a sheet.
     fn merges(&mut self, name: &str) -> Result<Option<Vec<Dimensions>>, String> {
         match self {
             Book::Xlsx(b) => b
@@ -463,14 +488,12 @@ impl Book {
                 .merge_cells_by_sheet_name(name)
                 .map(Some)
                 .map_err(|e| e.to_string()),
-            Book::Ods(_) => Ok(None),
         }
     }
 
     /// The content and formula of one cell (0-based), for an error's
     /// snippet: an .xlsx sheet is streamed to the cell (a far cell costs
-    /// no grid); .xls and .ods sheets are read whole, within
-    /// `--max-grid-cells`.
+    /// no grid); .xls sheets are read whole, within `--max-grid-cells`.
     fn cell_at(&mut self, name: &str, at: (u32, u32)) -> Result<(String, String), String> {
         if let Book::Xlsx(b) = self {
             let mut reader = b.worksheet_cells_reader(name).map_err(|e| e.to_string())?;
@@ -512,7 +535,7 @@ impl Book {
                 };
                 read_sheet(&mut Grouped::new(XlsxCells { reader, formulas }), input)
             }
-            Book::Xls(_) | Book::Ods(_) => {
+            Book::Xls(_) => {
                 // Read whole: calamine streams only .xlsx sheets.
                 let range = self.range(input.sheet).map_err(unreadable)?;
                 if let Some(scan) = xls_strings {
@@ -569,32 +592,33 @@ fn parse_unguarded(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<M
     if format != Format::Xls {
         archive::check(path, &bytes, limits)?;
     }
-    if format == Format::Xlsx {
-        match xlsx::parse(path, &bytes, &sha256, limits) {
-            Ok(matrices) => return Ok(matrices),
-            Err(xlsx::Fast::File(e)) => return Err(e),
-            Err(xlsx::Fast::Decline) => {}
-        }
+    let fast = match format {
+        Format::Xlsx => xlsx::parse(path, &bytes, &sha256, limits),
+        Format::Xls => xls::parse(path, &bytes, &sha256, limits),
+        Format::Ods => Err(xlsx::Fast::Decline),
+    };
+    match fast {
+        Ok(matrices) => return Ok(matrices),
+        Err(xlsx::Fast::File(e)) => return Err(e),
+        Err(xlsx::Fast::Decline) => {}
     }
     // calamine inflates and allocates as the file says: bound what it can
     // be asked for first (inflated sizes, cell text, the grids it builds,
     // references that would not resolve).
     let mut xls_strings = None;
-    let spans = match format {
+    match format {
         Format::Xlsx => {
             archive::inflate_all(path, &bytes, limits)?;
             xlsx::audit(path, &bytes, limits)?;
-            Vec::new()
         }
         Format::Ods => {
             archive::inflate_all(path, &bytes, limits)?;
-            ods::scan(path, &bytes, limits)?.merged
+            return ods::parse(path, &bytes, &sha256, limits);
         }
         Format::Xls => {
             xls_strings = Some(xls::scan(path, &bytes, limits)?);
-            Vec::new()
         }
-    };
+    }
     // calamine finds merged regions by parsing a sheet's XML once more (as
     // long as reading its cells): look for them only when some sheet has
     // any; and read formulas only when some sheet has them.
@@ -607,7 +631,7 @@ fn parse_unguarded(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<M
     let mut book = match format {
         Format::Xlsx => Book::Xlsx(Xlsx::new(Cursor::new(bytes)).map_err(|e| open(e.to_string()))?),
         Format::Xls => Book::Xls(Xls::new(Cursor::new(bytes)).map_err(|e| open(e.to_string()))?),
-        Format::Ods => Book::Ods(Ods::new(Cursor::new(bytes)).map_err(|e| open(e.to_string()))?),
+        Format::Ods => unreachable!("read by ods::parse above"),
     };
     let entries = book.sheets();
     assemble(path, entries, &sha256, limits, |input: &SheetInput| {
@@ -618,11 +642,6 @@ fn parse_unguarded(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<M
         }
         // Merged cells explain a sheet's other problems (blank cells), so
         // they are reported first.
-        if spans.iter().any(|s| s == sheet) {
-            return Err(FileError::new(path, "the sheet has merged cells")
-                .in_sheet(sheet)
-                .help("unmerge them (Format › Merge and Unmerge Cells › Unmerge) and fill each cell: a merged cell's value belongs to its first cell only"));
-        }
         if xml.merges {
             merged_error(path, &mut book, sheet)?;
         }
@@ -737,6 +756,20 @@ pub fn xlsx_cells(bytes: &[u8]) -> Result<Vec<xlsx::SheetCells>, String> {
     xlsx::cells(bytes)
 }
 
+/// The used cells of every worksheet of an .xls (BIFF8) file as its own
+/// reader gives them, for the differential tests against calamine.
+#[doc(hidden)]
+pub fn xls_cells(bytes: &[u8]) -> Result<Vec<xlsx::SheetCells>, String> {
+    xls::cells(bytes)
+}
+
+/// The used cells of every sheet of an .ods file as its own reader gives
+/// them, for the differential tests against calamine.
+#[doc(hidden)]
+pub fn ods_cells(bytes: &[u8]) -> Result<Vec<xlsx::SheetCells>, String> {
+    ods::cells(bytes)
+}
+
 /// The error for the first merged region of a sheet, if it has one.
 fn merged_error(path: &Path, book: &mut Book, sheet: &str) -> Result<(), FileError> {
     let merged = book
@@ -745,21 +778,33 @@ fn merged_error(path: &Path, book: &mut Book, sheet: &str) -> Result<(), FileErr
     let Some(m) = merged.as_ref().and_then(|m| m.first()) else {
         return Ok(());
     };
-    let first = cell_name(u64::from(m.start.0) + 1, m.start.1 as usize + 1);
-    let last = cell_name(u64::from(m.end.0) + 1, m.end.1 as usize + 1);
     let content = book
         .cell_at(sheet, m.start)
         .map(|c| c.0)
         .unwrap_or_default();
-    Err(FileError::new(path, format!("cells {first}:{last} are merged"))
+    Err(merged_cells(path, sheet, (m.start, m.end), content))
+}
+
+/// The error for merged cells from `area.0` to `area.1` (0-based row and
+/// column), `content` the first cell's.
+fn merged_cells(
+    path: &Path,
+    sheet: &str,
+    area: ((u32, u32), (u32, u32)),
+    content: String,
+) -> FileError {
+    let (start, end) = area;
+    let first = cell_name(u64::from(start.0) + 1, start.1 as usize + 1);
+    let last = cell_name(u64::from(end.0) + 1, end.1 as usize + 1);
+    FileError::new(path, format!("cells {first}:{last} are merged"))
         .in_sheet(sheet)
         .at(Location {
-            line: u64::from(m.start.0) + 1,
-            column: m.start.1 as usize + 1,
+            line: u64::from(start.0) + 1,
+            column: start.1 as usize + 1,
             source_line: content,
             width: 1,
         })
-        .help("unmerge them (Home › Merge & Center › Unmerge Cells) and fill each cell: a merged cell's value belongs to its first cell only, the others would read as empty"))
+        .help("unmerge them (Home › Merge & Center › Unmerge Cells) and fill each cell: a merged cell's value belongs to its first cell only, the others would read as empty")
 }
 
 /// A numeric cell formatted as a percentage in a `[%]` column: the cell
@@ -788,24 +833,30 @@ fn percent_error(
             .and_then(|s| s.number_format.as_ref())
             .is_some_and(|f| is_percent_format(&f.format_code));
         if percent && columns.contains(&column) {
-            let shown = super::fmt_num(v);
-            return Err(FileError::new(
-                path,
-                format!(
-                    "the cell is formatted as a percentage: it holds the fraction {shown}, which the `[%]` column would read as {shown} %"
-                ),
-            )
-            .in_sheet(sheet)
-            .at(Location {
-                line: u64::from(row) + 1,
-                column: column as usize + 1,
-                width: shown.chars().count(),
-                source_line: shown,
-            })
-            .help("remove the unit from the header (a percentage cell then gives its fraction, 25 % as 0.25), or format the column as Number and type 25 for 25 %"));
+            return Err(percent_cell(path, sheet, (row, column), v));
         }
     }
     Ok(())
+}
+
+/// The error for a numeric cell (0-based `at`) formatted as a percentage
+/// in a `[%]` column.
+fn percent_cell(path: &Path, sheet: &str, at: (u32, u32), v: f64) -> FileError {
+    let shown = super::fmt_num(v);
+    FileError::new(
+        path,
+        format!(
+            "the cell is formatted as a percentage: it holds the fraction {shown}, which the `[%]` column would read as {shown} %"
+        ),
+    )
+    .in_sheet(sheet)
+    .at(Location {
+        line: u64::from(at.0) + 1,
+        column: at.1 as usize + 1,
+        width: shown.chars().count(),
+        source_line: shown,
+    })
+    .help("remove the unit from the header (a percentage cell then gives its fraction, 25 % as 0.25), or format the column as Number and type 25 for 25 %")
 }
 
 /// True when a number format code shows a percentage: a `%` outside

@@ -8,8 +8,11 @@ pub fn check(extension: &str, data: &[u8]) {
         max_file_bytes: 1 << 20,
         max_cell_bytes: 1 << 12,
         max_cases: 10_000,
-        max_part_bytes: 64 << 20,
-        max_inflated_bytes: 128 << 20,
+        // Small inflate limits: a bomb is refused after a few MiB, so an
+        // execution stays fast (at 64 MiB the xlsx target ran 90 inputs/s,
+        // most of it inflating), and the limits are still exercised.
+        max_part_bytes: 1 << 20,
+        max_inflated_bytes: 4 << 20,
         ..Limits::default()
     };
     let path = std::path::PathBuf::from(format!("fuzz.{extension}"));

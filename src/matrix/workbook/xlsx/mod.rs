@@ -20,7 +20,7 @@ pub(super) mod chunks;
 mod package;
 mod sheet;
 mod strings;
-mod styles;
+pub(super) mod styles;
 pub(super) mod xml;
 
 use super::archive::{Budget, Exceeded};

@@ -59,7 +59,7 @@ pub fn read(styles_xml: &[u8]) -> Result<Vec<Kind>, Decline> {
 /// Built-in formats by id (§18.8.30): 14–22 and 45, 47 are dates and
 /// times, 46 (`[h]:mm:ss`) a duration; 27–36 and 50–58 are East Asian
 /// dates. Compared as written, as calamine does (`014` is not 14).
-fn builtin_kind(id: &[u8]) -> Kind {
+pub fn builtin_kind(id: &[u8]) -> Kind {
     match id {
         b"14" | b"15" | b"16" | b"17" | b"18" | b"19" | b"20" | b"21" | b"22" | b"45" | b"47" => {
             Kind::DateTime
@@ -74,7 +74,7 @@ fn builtin_kind(id: &[u8]) -> Kind {
 /// A custom format code's kind: the first section (up to `;`) has a date or
 /// time token outside quotes, escapes and `[…]` (`[h]`, `[mm]`, `[s]`
 /// make a duration). calamine's `detect_custom_number_format`.
-fn custom_kind(format: &str) -> Kind {
+pub fn custom_kind(format: &str) -> Kind {
     let mut escaped = false;
     let mut is_quote = false;
     let mut brackets = 0u8;

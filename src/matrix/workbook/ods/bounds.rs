@@ -1,23 +1,25 @@
-//! Bounds of an .ods workbook's sheets, found before calamine reads them.
+//! Bounds of an .ods workbook's sheets, found before its cells are read.
 //!
-//! calamine reads an .ods sheet whole (OpenDocument 1.3 Part 3 §9.1.2
-//! `table:table`, §9.1.3 `table:table-row`, §9.1.4 `table:table-cell`): for
-//! each row element it keeps the cells from column A to the row's last used
-//! cell, then builds the rectangle from the first used row to the last, with
-//! `table:number-rows-repeated` and `table:number-columns-repeated` expanded.
-//! One cell at row 1,000,000 (a few bytes of XML after a repeated empty row)
-//! would so cost a grid of a million rows. This scan streams `content.xml`
-//! once, in bounded memory, and refuses what calamine would be asked to
-//! build past the limits: the grid ([`Limits::max_grid_cells`]), the used
-//! cells ([`Limits::max_sheet_cells`]), one cell's XML
-//! ([`Limits::max_cell_bytes`]), and a used cell past the sheet grid (which
-//! calamine would drop without a word). It also lists the sheets with merged
-//! cells (`table:number-columns-spanned`, `…-rows-spanned`).
+//! One streamed pass over `content.xml` (OpenDocument 1.3 Part 3 §9.1.2
+//! `table:table`, §9.1.3 `table:table-row`, §9.1.4 `table:table-cell`), in
+//! bounded memory, that refuses what the cell reader ([`super::cells`])
+//! would be asked to hold past the limits: the used cells, with
+//! `table:number-rows-repeated` and `table:number-columns-repeated`
+//! expanded ([`Limits::max_sheet_cells`]), one cell's XML
+//! ([`Limits::max_cell_bytes`]), and a used cell past the sheet grid. It
+//! also lists the sheets (name, and hidden by their table style's
+//! `table:display="false"`, §17.15 `style:table-properties`), refuses two
+//! sheets of one name (a reader that looks sheets up by name would read
+//! one of them twice), and lists the sheets with merged cells
+//! (`table:number-columns-spanned`, `…-rows-spanned`).
+//!
+//! The bounding grid of a sheet is not limited: the cell reader holds the
+//! used cells only, so a far cell costs what it holds.
 
-use super::archive::{Budget, Exceeded};
-use super::xlsx::chunks::Chunks;
-use super::xlsx::xml::{self, next_tag};
-use super::{refusal, region_limit};
+use super::super::archive::{Budget, Exceeded};
+use super::super::xlsx::chunks::Chunks;
+use super::super::xlsx::xml::{self, next_tag};
+use super::super::{refusal, region_limit};
 use crate::matrix::Limits;
 use crate::matrix::error::{FileError, Location};
 use std::io::Cursor;
@@ -30,8 +32,24 @@ const MAX_COLUMNS: u64 = 16_384;
 /// What the scan found.
 #[derive(Debug, Default, PartialEq)]
 pub struct Scan {
+    /// The sheets, in workbook order.
+    pub sheets: Vec<Sheet>,
     /// Sheets with merged cells.
     pub merged: Vec<String>,
+    /// Table styles that hide their table (`table:display="false"`).
+    hiding_styles: Vec<String>,
+    /// The style being read (`style:style`), while inside it.
+    style: Option<String>,
+}
+
+/// A sheet of the workbook.
+#[derive(Debug, PartialEq)]
+pub struct Sheet {
+    pub name: String,
+    pub hidden: bool,
+    /// Its `table:style-name`, resolved to `hidden` when the table ends
+    /// (automatic styles come first in `content.xml`).
+    style: Option<String>,
 }
 
 /// The sheet being scanned.
@@ -45,10 +63,6 @@ struct Table {
     col: u64,
     /// The row's last used column, if it has a used cell.
     row_last: Option<u64>,
-    /// First and last used row, last used column.
-    first_row: Option<u64>,
-    last_row: u64,
-    last_col: u64,
     used: u64,
     merged: bool,
     /// The current cell's start (offset in the region) and column, when
@@ -63,21 +77,20 @@ enum Stop {
     Decline,
 }
 
-impl From<super::xlsx::Decline> for Stop {
-    fn from(_: super::xlsx::Decline) -> Self {
+impl From<super::super::xlsx::Decline> for Stop {
+    fn from(_: super::super::xlsx::Decline) -> Self {
         Stop::Decline
     }
 }
 
 /// Scan `content.xml` of an .ods package (already checked by
-/// [`super::archive`]).
+/// [`super::super::archive`]).
 pub fn scan(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Scan, FileError> {
-    let Ok(mut zip) = zip::ZipArchive::new(Cursor::new(bytes)) else {
-        return Ok(Scan::default()); // calamine says what is wrong
-    };
-    let Ok(part) = zip.by_name("content.xml") else {
-        return Ok(Scan::default());
-    };
+    let mut zip = zip::ZipArchive::new(Cursor::new(bytes))
+        .map_err(|e| super::super::unreadable(path, e.to_string()))?;
+    let part = zip
+        .by_name("content.xml")
+        .map_err(|e| super::super::unreadable(path, format!("content.xml: {e}")))?;
     let budget = Budget::new(limits);
     let mut chunks = Chunks::new(budget.reader(part, "content.xml"), b"</table:table-row>")
         .with_limit(region_limit(limits));
@@ -97,27 +110,30 @@ pub fn scan(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Scan, FileErro
                 return Err(long_cell(path, &t.name, at, limits));
             }
             Err(_) => {
-                return match chunks.error.take() {
+                return Err(match chunks.error.take() {
                     Some(e) => match Exceeded::of(&e) {
-                        Some(x) => Err(x.clone().file_error(path)),
-                        None => Ok(out), // calamine reports the broken part
+                        Some(x) => x.clone().file_error(path),
+                        None => super::super::unreadable(path, format!("content.xml: {e}")),
                     },
-                    None => Ok(out),
-                };
+                    None => declined(path),
+                });
             }
         }
         match step_all(chunks.region(), &mut table, &mut out, path, limits) {
             Ok(()) => {}
             Err(Stop::File(e)) => return Err(e),
-            Err(Stop::Decline) => {
-                return Err(FileError::new(
-                    path,
-                    "content.xml holds XML that casebook does not read (a DOCTYPE, an entity, CDATA or a malformed tag)",
-                )
-                .help("open the workbook in LibreOffice and save it again, or export each sheet as CSV UTF-8"));
-            }
+            Err(Stop::Decline) => return Err(declined(path)),
         }
     }
+}
+
+/// The error for XML this reader does not read.
+pub fn declined(path: &Path) -> FileError {
+    FileError::new(
+        path,
+        "content.xml holds XML that casebook does not read (a DOCTYPE, an entity, CDATA or a malformed tag)",
+    )
+    .help("open the workbook in LibreOffice and save it again, or export each sheet as CSV UTF-8")
 }
 
 /// Scan one region of whole rows.
@@ -131,20 +147,58 @@ fn step_all(
     let mut pos = 0;
     while let Some(t) = next_tag(region, &mut pos)? {
         match (t.local, t.end) {
-            (b"table", false) => {
+            (b"table", false) if table.is_none() => {
                 let mut name = String::new();
                 if let Some(v) = xml::attr(t.attrs, b"table:name")? {
                     xml::decode(v, &mut name)?;
+                }
+                let mut style = None;
+                if let Some(v) = xml::attr(t.attrs, b"table:style-name")? {
+                    let mut s = String::new();
+                    xml::decode(v, &mut s)?;
+                    style = Some(s);
+                }
+                // A table without a name is no sheet (as calamine reads).
+                if xml::attr(t.attrs, b"table:name")?.is_some() {
+                    if out.sheets.iter().any(|s| s.name == name) {
+                        return Err(Stop::File(
+                            FileError::new(path, "two sheets have this name")
+                                .in_sheet(&name)
+                                .help("rename one of them in LibreOffice and save it again"),
+                        ));
+                    }
+                    out.sheets.push(Sheet {
+                        name: name.clone(),
+                        hidden: false,
+                        style,
+                    });
                 }
                 *table = Some(Table {
                     name,
                     ..Table::default()
                 });
                 if t.empty {
-                    finish(table.take(), out, path, limits)?;
+                    finish(table.take(), out);
                 }
             }
-            (b"table", true) => finish(table.take(), out, path, limits)?,
+            // A table inside a cell (a sub-table): its cells are not read.
+            (b"table", false) => return Err(Stop::Decline),
+            (b"table", true) => finish(table.take(), out),
+            (b"style", false) if table.is_none() => {
+                let mut name = String::new();
+                if let Some(v) = xml::attr(t.attrs, b"style:name")? {
+                    xml::decode(v, &mut name)?;
+                }
+                out.style = (!t.empty).then_some(name);
+            }
+            (b"style", true) => out.style = None,
+            (b"table-properties", false) if table.is_none() => {
+                if let (Some(style), Some(v)) = (&out.style, xml::attr(t.attrs, b"table:display")?)
+                    && v == b"false"
+                {
+                    out.hiding_styles.push(style.clone());
+                }
+            }
             _ => {
                 if let Some(tb) = table.as_mut() {
                     tag(&t, pos, tb, path, limits)?;
@@ -214,9 +268,6 @@ fn tag(t: &xml::Tag, end: usize, tb: &mut Table, path: &Path, limits: &Limits) -
                 if last_row >= MAX_ROWS {
                     return Err(Stop::File(off_grid(path, &tb.name, (last_row, last))));
                 }
-                tb.first_row.get_or_insert(tb.row);
-                tb.last_row = last_row;
-                tb.last_col = tb.last_col.max(last);
             }
             tb.row = tb.row.saturating_add(tb.repeats);
         }
@@ -269,24 +320,20 @@ fn tag(t: &xml::Tag, end: usize, tb: &mut Table, path: &Path, limits: &Limits) -
     Ok(())
 }
 
-/// The end of a table: its grid must be one calamine can build.
-fn finish(table: Option<Table>, out: &mut Scan, path: &Path, limits: &Limits) -> Result<(), Stop> {
-    let Some(tb) = table else { return Ok(()) };
+/// The end of a table: whether it has merged cells, and whether its style
+/// hides it.
+fn finish(table: Option<Table>, out: &mut Scan) {
+    let Some(tb) = table else { return };
     if tb.merged {
         out.merged.push(tb.name.clone());
     }
-    let Some(first) = tb.first_row else {
-        return Ok(());
-    };
-    match refusal::grid(
-        path,
-        &tb.name,
-        ".ods",
-        (first, tb.last_row, tb.last_col),
-        limits,
-    ) {
-        Some(e) => Err(Stop::File(e)),
-        None => Ok(()),
+    if let Some(sheet) = out.sheets.last_mut()
+        && sheet.name == tb.name
+    {
+        sheet.hidden = sheet
+            .style
+            .as_ref()
+            .is_some_and(|s| out.hiding_styles.contains(s));
     }
 }
 
@@ -303,7 +350,7 @@ fn off_grid(path: &Path, sheet: &str, at: (u64, u64)) -> FileError {
     .help("open the workbook in LibreOffice and save it again (the reader would drop such a cell without a word)")
 }
 
-fn long_cell(path: &Path, sheet: &str, at: (u64, u64), limits: &Limits) -> FileError {
+pub(super) fn long_cell(path: &Path, sheet: &str, at: (u64, u64), limits: &Limits) -> FileError {
     FileError::new(
         path,
         format!("cell text longer than {} bytes", limits.max_cell_bytes),
@@ -330,7 +377,7 @@ mod tests {
         out.start_file("content.xml", o).unwrap();
         write!(
             out,
-            r#"<?xml version="1.0" encoding="UTF-8"?><office:document-content xmlns:office="o" xmlns:table="t" xmlns:text="x"><office:body><office:spreadsheet>{tables}</office:spreadsheet></office:body></office:document-content>"#
+            r#"<?xml version="1.0" encoding="UTF-8"?><office:document-content xmlns:office="o" xmlns:table="t" xmlns:text="x" xmlns:style="s"><office:body><office:spreadsheet>{tables}</office:spreadsheet></office:body></office:document-content>"#
         )
         .unwrap();
         out.finish().unwrap().into_inner()
@@ -354,42 +401,48 @@ mod tests {
     }
 
     #[test]
-    fn a_far_cell_is_refused_by_its_grid_not_built() {
-        // One empty row repeated a million times, then one used cell.
+    fn sheets_are_listed_hidden_by_their_style_and_unique() {
+        let t = format!(
+            r#"<office:automatic-styles><style:style style:name="ta1" style:family="table"><style:table-properties table:display="true"/></style:style><style:style style:name="ta2" style:family="table"><style:table-properties table:display="false"/></style:style></office:automatic-styles><table:table table:name="A" table:style-name="ta1"><table:table-row>{CELL}</table:table-row></table:table><table:table table:name="B" table:style-name="ta2"/><table:table><table:table-row>{CELL}</table:table-row></table:table><table:table table:name="C"/>"#
+        );
+        let scan = scanned(&t, &Limits::default()).unwrap();
+        let listed: Vec<(&str, bool)> = scan
+            .sheets
+            .iter()
+            .map(|s| (s.name.as_str(), s.hidden))
+            .collect();
+        // The unnamed table is no sheet.
+        assert_eq!(listed, [("A", false), ("B", true), ("C", false)]);
+        let twice = format!(
+            r#"<table:table table:name="A"><table:table-row>{CELL}</table:table-row></table:table><table:table table:name="A"/>"#
+        );
+        let e = scanned(&twice, &Limits::default()).unwrap_err();
+        assert_eq!(e.message, "two sheets have this name");
+        assert_eq!(e.position(), "b.ods[A]");
+    }
+
+    #[test]
+    fn a_far_cell_is_no_grid() {
+        // One empty row repeated a million times, then one used cell: the
+        // grid (a million rows) is not limited, the used cells are.
         let t = format!(
             r#"<table:table table:name="Far"><table:table-row>{CELL}</table:table-row><table:table-row table:number-rows-repeated="999998"><table:table-cell/></table:table-row><table:table-row>{CELL}</table:table-row></table:table>"#
         );
         let small = Limits {
-            max_grid_cells: 999_999,
+            max_grid_cells: 1,
+            max_sheet_cells: 2,
             ..Limits::default()
         };
-        let e = scanned(&t, &small).unwrap_err();
-        assert!(
-            e.message
-                .contains("span A1:A1000000, a grid of 1000000 cells"),
-            "{}",
-            e.message
-        );
-        assert_eq!(e.sheet.as_deref().map(String::as_str), Some("Far"));
-        // Within a limit one larger it passes: the same grid, allowed.
-        let big = Limits {
-            max_grid_cells: 1_000_000,
-            ..Limits::default()
-        };
-        assert!(scanned(&t, &big).is_ok());
-        // A far column counts from column A.
-        let t = format!(
-            r#"<table:table table:name="Wide"><table:table-row>{CELL}<table:table-cell table:number-columns-repeated="16000"/>{CELL}</table:table-row></table:table>"#
-        );
-        let small = Limits {
-            max_grid_cells: 16_001,
-            ..Limits::default()
+        assert!(scanned(&t, &small).is_ok());
+        let smaller = Limits {
+            max_sheet_cells: 1,
+            ..small
         };
         assert!(
-            scanned(&t, &small)
+            scanned(&t, &smaller)
                 .unwrap_err()
                 .message
-                .contains("16002 cells")
+                .contains("more than 1 cells")
         );
     }
 
