@@ -6,6 +6,7 @@ pub mod claims;
 pub mod diff;
 pub mod exit;
 pub mod format;
+pub mod formula;
 pub mod interrupt;
 pub mod matrix;
 pub mod physics;
