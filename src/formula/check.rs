@@ -152,11 +152,12 @@ impl Checker<'_> {
                 l.exps
             }
             BinOp::Mul | BinOp::Div => {
-                let sign = if op == BinOp::Mul { 1 } else { -1 };
+                let sign: i16 = if op == BinOp::Mul { 1 } else { -1 };
                 let mut out = [0i8; 5];
-                for i in 0..5 {
-                    out[i] = l.exps[i]
-                        .checked_add(sign * r.exps[i])
+                for (o, (a, b)) in out.iter_mut().zip(l.exps.iter().zip(r.exps)) {
+                    // In i16, so that no exponent a caller declares can overflow.
+                    *o = i8::try_from(i16::from(*a) + sign * i16::from(b))
+                        .ok()
                         .filter(|x| *x != i8::MIN)
                         .ok_or_else(|| {
                             FormulaError::new(

@@ -329,6 +329,22 @@ fn products_add_exponents() {
     let e = err("(x^100) * (x^100)");
     assert!(e.message.contains("out of range"), "{e}");
     assert!(err("(1/x^100) / (x^100)").message.contains("out of range"));
+    let mut s = Scope::new();
+    s.add("w", [-128, 0, 0, 0, 0]).unwrap();
+    assert_eq!(compile("w / w", &s).unwrap().dimension(), [0; 5]);
+    assert!(
+        compile("w / 1 [m]", &s)
+            .unwrap_err()
+            .message
+            .contains("out of range")
+    );
+    assert!(
+        compile("w * w", &s)
+            .unwrap_err()
+            .message
+            .contains("out of range")
+    );
+    assert_eq!(compile("w * 1 [m]", &s).unwrap().dimension()[0], -127);
 }
 
 #[test]
@@ -713,7 +729,8 @@ fn display_includes_the_help() {
 
 #[test]
 fn functions_match_std() {
-    let one: [(&str, fn(f64) -> f64); 17] = [
+    type F = fn(f64) -> f64;
+    let one: [(&str, F); 17] = [
         ("sqrt", f64::sqrt),
         ("cbrt", f64::cbrt),
         ("exp", f64::exp),
