@@ -1,4 +1,4 @@
-//! Formula evaluation: a compiled `a*b + c/d - e` over 1,000 cases per
+//! Formula evaluation: a compiled `a*b + c/d - f` (`e` is the constant) over 1,000 cases per
 //! iteration (target: at least 10^7 evaluations per second on one core),
 //! a formula with a function, a power and an `if`, and the cost of compiling.
 
@@ -10,7 +10,7 @@ const CASES: usize = 1000;
 
 fn scope() -> Scope {
     let mut s = Scope::new();
-    for n in ["a", "b", "c", "d", "e"] {
+    for n in ["a", "b", "c", "d", "f"] {
         s.add(n, [0; 5]).expect("distinct names");
     }
     s
@@ -32,8 +32,8 @@ fn formula(c: &mut Criterion) {
     let mut g = c.benchmark_group("formula");
     g.throughput(Throughput::Elements(CASES as u64));
     for (name, text) in [
-        ("four_operators_x1000", "a*b + c/d - e"),
-        ("sqrt_power_if_x1000", "sqrt(a*b) + c^2 - if(d > e, d, e)"),
+        ("four_operators_x1000", "a*b + c/d - f"),
+        ("sqrt_power_if_x1000", "sqrt(a*b) + c^2 - if(d > f, d, f)"),
     ] {
         let f = compile(text, &s).expect("compiles");
         g.bench_function(name, |bench| {
@@ -48,7 +48,7 @@ fn formula(c: &mut Criterion) {
     }
     g.finish();
     c.bench_function("formula/compile", |bench| {
-        bench.iter(|| compile(black_box("sqrt(a*b) + c^2 - if(d > e, d, e)"), &s).is_ok())
+        bench.iter(|| compile(black_box("sqrt(a*b) + c^2 - if(d > f, d, f)"), &s).is_ok())
     });
 }
 
