@@ -849,4 +849,95 @@ mod tests {
         while c.next_cell().map_err(at).unwrap().is_some() {}
         assert_eq!(c.formula_at, Some(((0, 1), Some("of:=[.A1]*2".into()))));
     }
+
+    #[test]
+    fn only_tables_are_sheets_and_a_table_inside_a_sheet_is_declined() {
+        // A named range of the sheet's name (after the tables, as
+        // LibreOffice writes them) is not a sheet.
+        let xml = content(
+            r#"<table:table table:name="S"><table:table-row><table:table-cell office:value-type="float" office:value="1"/></table:table-row></table:table><table:named-expressions><table:named-range table:name="R" table:base-cell-address="$S.$A$1" table:cell-range-address="$S.$A$1"/></table:named-expressions>"#,
+        );
+        let mut c = Content::new(Chunks::new(&xml[..], b"</table:table-row>"), 100);
+        assert!(!c.seek_table("R").map_err(at).unwrap());
+        // A table that starts inside a sheet (between its rows): declined,
+        // its rows not read as the sheet's.
+        let xml = content(
+            r#"<table:table table:name="S"><table:table-row><table:table-cell office:value-type="float" office:value="1"/></table:table-row><table:table table:name="T"><table:table-row><table:table-cell office:value-type="float" office:value="2"/></table:table-row></table:table></table:table>"#,
+        );
+        let mut c = Content::new(Chunks::new(&xml[..], b"</table:table-row>"), 100);
+        assert!(c.seek_table("S").map_err(at).unwrap());
+        let got = std::iter::from_fn(|| c.next_cell().transpose()).collect::<Result<Vec<_>, _>>();
+        assert!(
+            matches!(got.map_err(at), Err((_, m)) if m == "declined" ),
+            "a nested table"
+        );
+    }
+
+    #[test]
+    fn percentage_cells_are_kept_by_column() {
+        let xml = content(
+            r#"<table:table table:name="S"><table:table-row><table:table-cell office:value-type="float" office:value="2"/><table:table-cell office:value-type="percentage" office:value="0.25"/></table:table-row><table:table-row><table:table-cell office:value-type="percentage" office:value="0.5"/><table:table-cell office:value-type="percentage" office:value="0.75"/></table:table-row></table:table>"#,
+        );
+        let mut c = Content::new(Chunks::new(&xml[..], b"</table:table-row>"), 100);
+        assert!(c.seek_table("S").map_err(at).unwrap());
+        while c.next_cell().map_err(at).unwrap().is_some() {}
+        let got: Vec<_> = c.percent.iter().map(|(k, v)| (*k, *v)).collect();
+        // Column A's first percentage cell is A2; B's is B1.
+        assert_eq!(got, [(0, (1, 0.5)), (1, (0, 0.25))]);
+    }
+
+    /// A part whose reading fails after its first bytes (a corrupt
+    /// deflate stream, an inflate limit).
+    struct Failing<'a>(&'a [u8]);
+
+    impl Read for Failing<'_> {
+        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+            if self.0.is_empty() {
+                return Err(std::io::Error::other("inflate failed"));
+            }
+            let n = self.0.len().min(buf.len());
+            buf[..n].copy_from_slice(&self.0[..n]);
+            self.0 = &self.0[n..];
+            Ok(n)
+        }
+    }
+
+    #[test]
+    fn a_part_that_cannot_be_read_is_a_read_problem_with_its_error() {
+        let xml = content(r#"<table:table table:name="S"><table:table-row><table:table-cell/>"#);
+        let cut = &xml[..xml.len() - 60];
+        let mut c = Content::new(Chunks::new(Failing(cut), b"</table:table-row>"), 100);
+        let e = c.seek_table("S").err().map(at);
+        assert_eq!(e, Some(((0, 0), "read".to_string())));
+        assert_eq!(
+            c.read_error().map(|e| e.to_string()).as_deref(),
+            Some("inflate failed")
+        );
+        // A part that ends inside a sheet without a read error is declined.
+        let mut c = Content::new(Chunks::new(cut, b"</table:table-row>"), 100);
+        let got = c.seek_table("S").and_then(|_| c.next_cell().map(|_| ()));
+        assert!(matches!(got.map_err(at), Err((_, m)) if m == "declined"));
+        assert!(c.read_error().is_none());
+    }
+
+    #[test]
+    fn text_between_paragraphs_and_in_comments_is_not_content() {
+        let cell = |content: &str| {
+            one(&format!(
+                r#"<table:table-cell office:value-type="string">{content}</table:table-cell>"#
+            ))
+            .map_err(at)
+            .unwrap()
+        };
+        assert_eq!(cell("<text:p>a<!-- note -->b</text:p>"), r#"String("ab")"#);
+        assert_eq!(
+            cell("<text:p>a</text:p>\n  <text:p>b</text:p>"),
+            r#"String("a\nb")"#
+        );
+        assert_eq!(
+            cell("<office:annotation/><text:p>x</text:p>"),
+            r#"String("x")"#
+        );
+        assert_eq!(cell("<text:p>a<?pi x?>b</text:p>"), r#"String("ab")"#);
+    }
 }
