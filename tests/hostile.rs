@@ -502,12 +502,19 @@ fn duplicate_case_variant_and_overlapping_entries_are_refused() {
     );
 }
 
+/// A committed workbook of `tests/workbooks/`.
+fn workbook_fixture(name: &str) -> Vec<u8> {
+    std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/workbooks")
+            .join(name),
+    )
+    .unwrap()
+}
+
 /// An .ods package: the fixture's parts, with `content` as content.xml.
 fn ods(content: Content) -> Vec<u8> {
-    let fixture = std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/workbooks/libreoffice.ods"),
-    )
-    .unwrap();
+    let fixture = workbook_fixture("libreoffice.ods");
     let mut zip = zip::ZipArchive::new(std::io::Cursor::new(fixture)).unwrap();
     let mut parts: Vec<(String, Content)> = Vec::new();
     for i in 0..zip.len() {
@@ -784,11 +791,7 @@ fn an_xls_record_that_made_calamine_panic_is_a_file_error() {
     // Found by `workbook_xls` after 268k runs: a MERGECELLS record shorter
     // than its count of ranges, on which calamine 0.40 indexes past the
     // record and panics.
-    let bytes = std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/workbooks/fuzz-merge-cells-cut-short.xls"),
-    )
-    .unwrap();
+    let bytes = workbook_fixture("fuzz-merge-cells-cut-short.xls");
     refused(
         "cut.xls",
         &bytes,
@@ -803,10 +806,7 @@ fn an_sst_cut_short_found_by_the_fuzzer_is_a_file_error() {
     // 0.40 indexes past the record and panics. Read by casebook's own
     // reader, it ends in a file error at a cell of the workbook (here the
     // first the mutation left without its case id).
-    let bytes = std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/workbooks/fuzz-sst-cut-short.xls"),
-    )
-    .unwrap();
+    let bytes = workbook_fixture("fuzz-sst-cut-short.xls");
     refused("sst.xls", &bytes, "sst.xls[Cells]!A10", "empty case id");
     // A workbook this reader leaves to calamine (not BIFF8) whose table is
     // cut short: refused before calamine reads it.
@@ -856,10 +856,7 @@ fn an_obfuscated_xls_is_refused_not_read_as_plain_records() {
     // Found by `workbook_xls`: a FILEPASS record of XOR obfuscation
     // (wEncryptionType 0, [MS-XLS] §2.4.117), which calamine 0.40 reads
     // past as if the records after it were plain (here into a panic).
-    let bytes = std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/workbooks/fuzz-xor-obfuscated.xls"),
-    )
-    .unwrap();
+    let bytes = workbook_fixture("fuzz-xor-obfuscated.xls");
     refused(
         "xor.xls",
         &bytes,
@@ -875,10 +872,7 @@ fn an_old_xls_that_calamine_reads_is_bounded_by_its_grids() {
     // BOUNDSHEET offset the scan did not follow. calamine built a grid of
     // 41.5 million cells (2.5 GiB); the scan now walks every sheet as
     // calamine does and refuses it first.
-    let bytes = std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/workbooks/fuzz-biff5-far-cells.xls"),
-    )
-    .unwrap();
+    let bytes = workbook_fixture("fuzz-biff5-far-cells.xls");
     refused(
         "old.xls",
         &bytes,

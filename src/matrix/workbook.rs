@@ -839,6 +839,27 @@ fn percent_error(
     Ok(())
 }
 
+/// A sheet's matrix, unless a percentage cell lies in one of its `[%]`
+/// columns: `percent` holds the first percentage cell of each sheet column
+/// (0-based column → row and value), as the .ods and .xls readers find
+/// them; the first in sheet order is the error.
+fn without_percent_cells(
+    path: &Path,
+    sheet: &str,
+    m: SheetMatrix,
+    percent: &std::collections::BTreeMap<u32, (u32, f64)>,
+) -> Result<Matrix, FileError> {
+    let first = m
+        .percent_columns
+        .iter()
+        .filter_map(|c| percent.get(c).map(|&(r, v)| (r, *c, v)))
+        .min_by_key(|&(r, c, _)| (r, c));
+    match first {
+        Some((r, c, v)) => Err(percent_cell(path, sheet, (r, c), v)),
+        None => Ok(m.matrix),
+    }
+}
+
 /// The error for a numeric cell (0-based `at`) formatted as a percentage
 /// in a `[%]` column.
 fn percent_cell(path: &Path, sheet: &str, at: (u32, u32), v: f64) -> FileError {

@@ -3,11 +3,22 @@
 //! limit, whichever reader meets it.
 
 use crate::matrix::Limits;
-use crate::matrix::error::{FileError, cell_name};
+use crate::matrix::error::{FileError, Location, cell_name};
 use std::path::Path;
 
 /// What to do with a file no spreadsheet program writes.
 pub const RESAVE: &str = "open the workbook in Excel or LibreOffice and save it again (a program that writes this is not a spreadsheet program, or the file was altered)";
+
+/// An error at the 0-based cell `at` of `sheet` (its snippet left to the
+/// caller: these cells are not held).
+pub fn at_cell(path: &Path, sheet: &str, at: (u32, u32), message: impl Into<String>) -> FileError {
+    FileError::new(path, message).in_sheet(sheet).at(Location {
+        line: u64::from(at.0) + 1,
+        column: at.1 as usize + 1,
+        source_line: String::new(),
+        width: 0,
+    })
+}
 
 /// More used cells than `--max-sheet-cells`; `at` is the 0-based cell where
 /// the count passed it.

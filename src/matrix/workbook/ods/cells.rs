@@ -20,7 +20,7 @@
 use super::super::SheetCell;
 use super::super::xlsx::chunks::Chunks;
 use super::super::xlsx::xml::{self, Tag};
-use calamine::{CellErrorType, Data, DataRef};
+use calamine::{CellErrorType, DataRef};
 use std::io::Read;
 
 /// Why a sheet's cells stopped (the reader says where in `problem`).
@@ -41,7 +41,8 @@ pub enum Problem {
 struct Cell {
     column: u32,
     repeats: u32,
-    value: Data,
+    /// Owned: the row's cells are given once per repeat.
+    value: DataRef<'static>,
     formula: bool,
 }
 
@@ -182,7 +183,7 @@ impl<R: Read> Content<R> {
                     r.row,
                     SheetCell {
                         column: c.column + r.repeat,
-                        value: owned(&c.value),
+                        value: c.value.clone(),
                         formula: c.formula,
                     },
                 );
@@ -276,11 +277,11 @@ impl<R: Read> Content<R> {
                     {
                         *slot = attrs.formula.clone();
                     }
-                    if value != Data::Empty || formula {
+                    if value != DataRef::Empty || formula {
                         let c32 = u32::try_from(column).map_err(|_| Problem::Declined)?;
                         let reps = u32::try_from(repeats).map_err(|_| Problem::Declined)?;
                         if attrs.kind == Some(Kind::Percentage)
-                            && let Data::Float(v) = value
+                            && let DataRef::Float(v) = value
                         {
                             self.percent.entry(c32).or_insert((row32, v));
                         }
@@ -382,22 +383,6 @@ impl<R: Read> Content<R> {
 fn push(text: &mut Option<&mut String>, c: char) {
     if let Some(out) = text.as_deref_mut() {
         out.push(c);
-    }
-}
-
-/// A cell's value as the sheet reader takes it (owned: the row's cells are
-/// given once per repeat).
-fn owned(d: &Data) -> DataRef<'static> {
-    match d {
-        Data::Empty => DataRef::Empty,
-        Data::String(s) => DataRef::String(s.clone()),
-        Data::Float(v) => DataRef::Float(*v),
-        Data::Int(v) => DataRef::Int(*v),
-        Data::Bool(b) => DataRef::Bool(*b),
-        Data::DateTime(d) => DataRef::DateTime(*d),
-        Data::DateTimeIso(s) => DataRef::DateTimeIso(s.clone()),
-        Data::DurationIso(s) => DataRef::DurationIso(s.clone()),
-        Data::Error(e) => DataRef::Error(e.clone()),
     }
 }
 
@@ -507,7 +492,7 @@ impl CellAttrs {
     }
 
     /// The cell's value (`text`: its paragraphs, when [`Self::needs_text`]).
-    fn value(&self, text: Option<String>, at: (u32, u32)) -> Result<Data, Problem> {
+    fn value(&self, text: Option<String>, at: (u32, u32)) -> Result<DataRef<'static>, Problem> {
         let missing = |attr: &str| {
             Problem::Cell(
                 at,
@@ -516,11 +501,11 @@ impl CellAttrs {
         };
         if self.error {
             let s = text.or_else(|| self.string.clone()).unwrap_or_default();
-            return Ok(Data::Error(s.parse().unwrap_or(CellErrorType::Other(s))));
+            return Ok(DataRef::Error(s.parse().unwrap_or(CellErrorType::Other(s))));
         }
         let Some(kind) = self.kind else {
             if self.kind_text.is_empty() {
-                return Ok(Data::Empty); // no value type: an empty cell
+                return Ok(DataRef::Empty); // no value type: an empty cell
             }
             return Err(Problem::Cell(
                 at,
@@ -539,14 +524,14 @@ impl CellAttrs {
                 let v = raw.trim().parse::<f64>().map_err(|_| {
                     Problem::Cell(at, format!("office:value `{raw}` is not a number"))
                 })?;
-                Data::Float(v)
+                DataRef::Float(v)
             }
-            Kind::Date => Data::DateTimeIso(
+            Kind::Date => DataRef::DateTimeIso(
                 self.date
                     .clone()
                     .ok_or_else(|| missing("office:date-value"))?,
             ),
-            Kind::Time => Data::DurationIso(
+            Kind::Time => DataRef::DurationIso(
                 self.time
                     .clone()
                     .ok_or_else(|| missing("office:time-value"))?,
@@ -557,8 +542,8 @@ impl CellAttrs {
                     .as_deref()
                     .ok_or_else(|| missing("office:boolean-value"))?;
                 match raw.trim() {
-                    "true" | "TRUE" | "1" => Data::Bool(true),
-                    "false" | "FALSE" | "0" => Data::Bool(false),
+                    "true" | "TRUE" | "1" => DataRef::Bool(true),
+                    "false" | "FALSE" | "0" => DataRef::Bool(false),
                     _ => {
                         return Err(Problem::Cell(
                             at,
@@ -567,12 +552,12 @@ impl CellAttrs {
                     }
                 }
             }
-            Kind::String => Data::String(match &self.string {
+            Kind::String => DataRef::String(match &self.string {
                 Some(s) => s.clone(),
                 None => text.unwrap_or_default(),
             }),
             Kind::Error => unreachable!("error cells are read above"),
-            Kind::Void => Data::Empty,
+            Kind::Void => DataRef::Empty,
         })
     }
 }

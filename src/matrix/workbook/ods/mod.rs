@@ -12,9 +12,9 @@ use super::archive::Budget;
 use super::xlsx::chunks::Chunks;
 use super::{
     Grouped, SheetCell, SheetCells, SheetEntry, SheetInput, Stop, assemble, formula_without_value,
-    percent_cell, read_sheet, region_limit, unreadable,
+    read_sheet, refusal, region_limit, unreadable, without_percent_cells,
 };
-use crate::matrix::error::{FileError, Location};
+use crate::matrix::error::FileError;
 use crate::matrix::{Limits, Matrix};
 use std::io::{Cursor, Read};
 use std::path::Path;
@@ -77,18 +77,7 @@ pub(super) fn parse(
                 .help("unmerge them (Format › Merge and Unmerge Cells › Unmerge) and fill each cell: a merged cell's value belongs to its first cell only"));
         }
         match read {
-            Ok(Some(m)) => {
-                // A percentage cell in a `[%]` column holds the fraction.
-                let first = m
-                    .percent_columns
-                    .iter()
-                    .filter_map(|c| content.percent.get(c).map(|&(r, v)| (r, *c, v)))
-                    .min_by_key(|&(r, c, _)| (r, c));
-                match first {
-                    Some((r, c, v)) => Err(percent_cell(path, sheet, (r, c), v)),
-                    None => Ok(Some(m.matrix)),
-                }
-            }
+            Ok(Some(m)) => without_percent_cells(path, sheet, m, &content.percent).map(Some),
             Ok(None) => unreachable!("returned above"),
             Err(Stop::NoValue { row, column }) => {
                 let f = formula_of(path, bytes, sheet, (row, column), limits)?;
@@ -209,15 +198,7 @@ fn problem<R: Read>(
     limits: &Limits,
 ) -> FileError {
     match p {
-        Problem::Cell(at, message) => FileError::new(path, message)
-            .in_sheet(sheet)
-            .at(Location {
-                line: u64::from(at.0) + 1,
-                column: at.1 as usize + 1,
-                source_line: String::new(),
-                width: 0,
-            })
-            .help("open the workbook in LibreOffice and save it again (this cell's value cannot be read as it stands)"),
+        Problem::Cell(at, message) => refusal::at_cell(path, sheet, at, message).help("open the workbook in LibreOffice and save it again (this cell's value cannot be read as it stands)"),
         Problem::Long(at) => bounds::long_cell(
             path,
             sheet,

@@ -20,7 +20,7 @@
 use super::super::archive::{u16_at, u32_at};
 use super::super::{Limits, refusal};
 use super::biff::{Records, rt};
-use crate::matrix::error::{FileError, Location};
+use crate::matrix::error::FileError;
 use calamine::{Data, Range};
 use std::collections::HashMap;
 use std::path::Path;
@@ -278,16 +278,9 @@ fn finish(path: &Path, s: &Sheet, limits: &Limits, grids: &mut u64) -> Result<()
     Ok(())
 }
 
-fn at_cell(path: &Path, sheet: &str, at: (u32, u32), message: String) -> FileError {
-    FileError::new(path, message)
-        .in_sheet(sheet)
-        .at(Location {
-            line: u64::from(at.0) + 1,
-            column: at.1 as usize + 1,
-            source_line: String::new(),
-            width: 0,
-        })
-        .help(refusal::RESAVE)
+/// An error at a cell of a file no spreadsheet program writes.
+pub(super) fn at_cell(path: &Path, sheet: &str, at: (u32, u32), message: String) -> FileError {
+    refusal::at_cell(path, sheet, at, message).help(refusal::RESAVE)
 }
 
 pub(super) fn no_string(

@@ -13,9 +13,9 @@
 use super::xlsx::Fast;
 use super::{
     Grouped, SheetCell, SheetCells, SheetEntry, SheetInput, Stop, assemble, formula_without_value,
-    merged_cells, percent_cell, read_sheet, refusal,
+    merged_cells, read_sheet, refusal, without_percent_cells,
 };
-use crate::matrix::error::{FileError, Location};
+use crate::matrix::error::FileError;
 use crate::matrix::{Limits, Matrix};
 use std::io::{Cursor, Read};
 use std::path::Path;
@@ -92,17 +92,7 @@ pub(super) fn parse(
             return Err(merged_cells(path, name, ((r0, c0), (r1, c1)), content));
         }
         match read {
-            Ok(Some(m)) => {
-                let first = m
-                    .percent_columns
-                    .iter()
-                    .filter_map(|c| sheet.percent.get(c).map(|&(r, v)| (r, *c, v)))
-                    .min_by_key(|&(r, c, _)| (r, c));
-                match first {
-                    Some((r, c, v)) => Err(percent_cell(path, name, (r, c), v)),
-                    None => Ok(Some(m.matrix)),
-                }
-            }
+            Ok(Some(m)) => without_percent_cells(path, name, m, &sheet.percent).map(Some),
             Ok(None) => unreachable!("returned above"),
             Err(Stop::NoValue { row, column }) => {
                 let f = formula_text(path, bytes, name, (row, column), limits);
@@ -149,18 +139,6 @@ fn formula_text(path: &Path, bytes: &[u8], sheet: &str, at: (u32, u32), limits: 
         .unwrap_or_default()
 }
 
-fn at_cell(path: &Path, sheet: &str, at: (u32, u32), message: String) -> FileError {
-    FileError::new(path, message)
-        .in_sheet(sheet)
-        .at(Location {
-            line: u64::from(at.0) + 1,
-            column: at.1 as usize + 1,
-            source_line: String::new(),
-            width: 0,
-        })
-        .help(refusal::RESAVE)
-}
-
 /// The error for a problem of the cell reader.
 fn problem(
     path: &Path,
@@ -170,7 +148,7 @@ fn problem(
     limits: &Limits,
 ) -> FileError {
     match p {
-        Problem::Twice(at) => at_cell(
+        Problem::Twice(at) => bounds::at_cell(
             path,
             sheet,
             at,
@@ -183,7 +161,7 @@ fn problem(
             } else {
                 String::new()
             };
-            at_cell(
+            bounds::at_cell(
                 path,
                 sheet,
                 at,
@@ -195,7 +173,7 @@ fn problem(
         Problem::NoFormat(at, ixfe) => {
             bounds::no_format(path, sheet, at, ixfe, globals.formats.len() as u64)
         }
-        Problem::BadError(at, code) => at_cell(
+        Problem::BadError(at, code) => bounds::at_cell(
             path,
             sheet,
             at,
