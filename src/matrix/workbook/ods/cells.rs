@@ -20,7 +20,7 @@
 use super::super::SheetCell;
 use super::super::xlsx::chunks::Chunks;
 use super::super::xlsx::xml::{self, Tag};
-use calamine::{CellErrorType, Data, DataRef};
+use calamine::{CellErrorType, DataRef};
 use std::io::Read;
 
 /// Why a sheet's cells stopped (the reader says where in `problem`).
@@ -41,7 +41,8 @@ pub enum Problem {
 struct Cell {
     column: u32,
     repeats: u32,
-    value: Data,
+    /// Owned: the row's cells are given once per repeat.
+    value: DataRef<'static>,
     formula: bool,
 }
 
@@ -182,7 +183,7 @@ impl<R: Read> Content<R> {
                     r.row,
                     SheetCell {
                         column: c.column + r.repeat,
-                        value: owned(&c.value),
+                        value: c.value.clone(),
                         formula: c.formula,
                     },
                 );
@@ -276,11 +277,11 @@ impl<R: Read> Content<R> {
                     {
                         *slot = attrs.formula.clone();
                     }
-                    if value != Data::Empty || formula {
+                    if value != DataRef::Empty || formula {
                         let c32 = u32::try_from(column).map_err(|_| Problem::Declined)?;
                         let reps = u32::try_from(repeats).map_err(|_| Problem::Declined)?;
                         if attrs.kind == Some(Kind::Percentage)
-                            && let Data::Float(v) = value
+                            && let DataRef::Float(v) = value
                         {
                             self.percent.entry(c32).or_insert((row32, v));
                         }
@@ -382,22 +383,6 @@ impl<R: Read> Content<R> {
 fn push(text: &mut Option<&mut String>, c: char) {
     if let Some(out) = text.as_deref_mut() {
         out.push(c);
-    }
-}
-
-/// A cell's value as the sheet reader takes it (owned: the row's cells are
-/// given once per repeat).
-fn owned(d: &Data) -> DataRef<'static> {
-    match d {
-        Data::Empty => DataRef::Empty,
-        Data::String(s) => DataRef::String(s.clone()),
-        Data::Float(v) => DataRef::Float(*v),
-        Data::Int(v) => DataRef::Int(*v),
-        Data::Bool(b) => DataRef::Bool(*b),
-        Data::DateTime(d) => DataRef::DateTime(*d),
-        Data::DateTimeIso(s) => DataRef::DateTimeIso(s.clone()),
-        Data::DurationIso(s) => DataRef::DurationIso(s.clone()),
-        Data::Error(e) => DataRef::Error(e.clone()),
     }
 }
 
@@ -507,7 +492,7 @@ impl CellAttrs {
     }
 
     /// The cell's value (`text`: its paragraphs, when [`Self::needs_text`]).
-    fn value(&self, text: Option<String>, at: (u32, u32)) -> Result<Data, Problem> {
+    fn value(&self, text: Option<String>, at: (u32, u32)) -> Result<DataRef<'static>, Problem> {
         let missing = |attr: &str| {
             Problem::Cell(
                 at,
@@ -516,11 +501,11 @@ impl CellAttrs {
         };
         if self.error {
             let s = text.or_else(|| self.string.clone()).unwrap_or_default();
-            return Ok(Data::Error(s.parse().unwrap_or(CellErrorType::Other(s))));
+            return Ok(DataRef::Error(s.parse().unwrap_or(CellErrorType::Other(s))));
         }
         let Some(kind) = self.kind else {
             if self.kind_text.is_empty() {
-                return Ok(Data::Empty); // no value type: an empty cell
+                return Ok(DataRef::Empty); // no value type: an empty cell
             }
             return Err(Problem::Cell(
                 at,
@@ -539,14 +524,14 @@ impl CellAttrs {
                 let v = raw.trim().parse::<f64>().map_err(|_| {
                     Problem::Cell(at, format!("office:value `{raw}` is not a number"))
                 })?;
-                Data::Float(v)
+                DataRef::Float(v)
             }
-            Kind::Date => Data::DateTimeIso(
+            Kind::Date => DataRef::DateTimeIso(
                 self.date
                     .clone()
                     .ok_or_else(|| missing("office:date-value"))?,
             ),
-            Kind::Time => Data::DurationIso(
+            Kind::Time => DataRef::DurationIso(
                 self.time
                     .clone()
                     .ok_or_else(|| missing("office:time-value"))?,
@@ -557,8 +542,8 @@ impl CellAttrs {
                     .as_deref()
                     .ok_or_else(|| missing("office:boolean-value"))?;
                 match raw.trim() {
-                    "true" | "TRUE" | "1" => Data::Bool(true),
-                    "false" | "FALSE" | "0" => Data::Bool(false),
+                    "true" | "TRUE" | "1" => DataRef::Bool(true),
+                    "false" | "FALSE" | "0" => DataRef::Bool(false),
                     _ => {
                         return Err(Problem::Cell(
                             at,
@@ -567,12 +552,12 @@ impl CellAttrs {
                     }
                 }
             }
-            Kind::String => Data::String(match &self.string {
+            Kind::String => DataRef::String(match &self.string {
                 Some(s) => s.clone(),
                 None => text.unwrap_or_default(),
             }),
             Kind::Error => unreachable!("error cells are read above"),
-            Kind::Void => Data::Empty,
+            Kind::Void => DataRef::Empty,
         })
     }
 }
@@ -848,5 +833,96 @@ mod tests {
         assert!(c.seek_table("S").map_err(at).unwrap());
         while c.next_cell().map_err(at).unwrap().is_some() {}
         assert_eq!(c.formula_at, Some(((0, 1), Some("of:=[.A1]*2".into()))));
+    }
+
+    #[test]
+    fn only_tables_are_sheets_and_a_table_inside_a_sheet_is_declined() {
+        // A named range of the sheet's name (after the tables, as
+        // LibreOffice writes them) is not a sheet.
+        let xml = content(
+            r#"<table:table table:name="S"><table:table-row><table:table-cell office:value-type="float" office:value="1"/></table:table-row></table:table><table:named-expressions><table:named-range table:name="R" table:base-cell-address="$S.$A$1" table:cell-range-address="$S.$A$1"/></table:named-expressions>"#,
+        );
+        let mut c = Content::new(Chunks::new(&xml[..], b"</table:table-row>"), 100);
+        assert!(!c.seek_table("R").map_err(at).unwrap());
+        // A table that starts inside a sheet (between its rows): declined,
+        // its rows not read as the sheet's.
+        let xml = content(
+            r#"<table:table table:name="S"><table:table-row><table:table-cell office:value-type="float" office:value="1"/></table:table-row><table:table table:name="T"><table:table-row><table:table-cell office:value-type="float" office:value="2"/></table:table-row></table:table></table:table>"#,
+        );
+        let mut c = Content::new(Chunks::new(&xml[..], b"</table:table-row>"), 100);
+        assert!(c.seek_table("S").map_err(at).unwrap());
+        let got = std::iter::from_fn(|| c.next_cell().transpose()).collect::<Result<Vec<_>, _>>();
+        assert!(
+            matches!(got.map_err(at), Err((_, m)) if m == "declined" ),
+            "a nested table"
+        );
+    }
+
+    #[test]
+    fn percentage_cells_are_kept_by_column() {
+        let xml = content(
+            r#"<table:table table:name="S"><table:table-row><table:table-cell office:value-type="float" office:value="2"/><table:table-cell office:value-type="percentage" office:value="0.25"/></table:table-row><table:table-row><table:table-cell office:value-type="percentage" office:value="0.5"/><table:table-cell office:value-type="percentage" office:value="0.75"/></table:table-row></table:table>"#,
+        );
+        let mut c = Content::new(Chunks::new(&xml[..], b"</table:table-row>"), 100);
+        assert!(c.seek_table("S").map_err(at).unwrap());
+        while c.next_cell().map_err(at).unwrap().is_some() {}
+        let got: Vec<_> = c.percent.iter().map(|(k, v)| (*k, *v)).collect();
+        // Column A's first percentage cell is A2; B's is B1.
+        assert_eq!(got, [(0, (1, 0.5)), (1, (0, 0.25))]);
+    }
+
+    /// A part whose reading fails after its first bytes (a corrupt
+    /// deflate stream, an inflate limit).
+    struct Failing<'a>(&'a [u8]);
+
+    impl Read for Failing<'_> {
+        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+            if self.0.is_empty() {
+                return Err(std::io::Error::other("inflate failed"));
+            }
+            let n = self.0.len().min(buf.len());
+            buf[..n].copy_from_slice(&self.0[..n]);
+            self.0 = &self.0[n..];
+            Ok(n)
+        }
+    }
+
+    #[test]
+    fn a_part_that_cannot_be_read_is_a_read_problem_with_its_error() {
+        let xml = content(r#"<table:table table:name="S"><table:table-row><table:table-cell/>"#);
+        let cut = &xml[..xml.len() - 60];
+        let mut c = Content::new(Chunks::new(Failing(cut), b"</table:table-row>"), 100);
+        let e = c.seek_table("S").err().map(at);
+        assert_eq!(e, Some(((0, 0), "read".to_string())));
+        assert_eq!(
+            c.read_error().map(|e| e.to_string()).as_deref(),
+            Some("inflate failed")
+        );
+        // A part that ends inside a sheet without a read error is declined.
+        let mut c = Content::new(Chunks::new(cut, b"</table:table-row>"), 100);
+        let got = c.seek_table("S").and_then(|_| c.next_cell().map(|_| ()));
+        assert!(matches!(got.map_err(at), Err((_, m)) if m == "declined"));
+        assert!(c.read_error().is_none());
+    }
+
+    #[test]
+    fn text_between_paragraphs_and_in_comments_is_not_content() {
+        let cell = |content: &str| {
+            one(&format!(
+                r#"<table:table-cell office:value-type="string">{content}</table:table-cell>"#
+            ))
+            .map_err(at)
+            .unwrap()
+        };
+        assert_eq!(cell("<text:p>a<!-- note -->b</text:p>"), r#"String("ab")"#);
+        assert_eq!(
+            cell("<text:p>a</text:p>\n  <text:p>b</text:p>"),
+            r#"String("a\nb")"#
+        );
+        assert_eq!(
+            cell("<office:annotation/><text:p>x</text:p>"),
+            r#"String("x")"#
+        );
+        assert_eq!(cell("<text:p>a<?pi x?>b</text:p>"), r#"String("ab")"#);
     }
 }
