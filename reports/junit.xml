@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<testsuites name="casebook" tests="12171" failures="0" errors="0">
+<testsuites name="casebook" tests="12182" failures="0" errors="0">
   <testsuite name="claims" tests="18" failures="0" errors="0" skipped="5">
     <testcase classname="claims" name="parachute.M_between_1_and_2"></testcase>
     <testcase classname="claims" name="parachute.M_decreases_with_tf_T"></testcase>
@@ -12172,6 +12172,19 @@
     <testcase classname="parachute_opening_load" name="main_soft"/>
     <testcase classname="parachute_opening_load" name="main_n1"/>
     <testcase classname="parachute_opening_load" name="main_n4"/>
+  </testsuite>
+  <testsuite name="parachute_riser_margin" tests="11" failures="0" errors="0" skipped="0">
+    <testcase classname="parachute_riser_margin" name="check.riser"></testcase>
+    <testcase classname="parachute_riser_margin" name="margin.01"/>
+    <testcase classname="parachute_riser_margin" name="margin.02"/>
+    <testcase classname="parachute_riser_margin" name="margin.03"/>
+    <testcase classname="parachute_riser_margin" name="margin.04"/>
+    <testcase classname="parachute_riser_margin" name="margin.05"/>
+    <testcase classname="parachute_riser_margin" name="margin.06"/>
+    <testcase classname="parachute_riser_margin" name="margin.07"/>
+    <testcase classname="parachute_riser_margin" name="margin.08"/>
+    <testcase classname="parachute_riser_margin" name="margin.09"/>
+    <testcase classname="parachute_riser_margin" name="margin.10"/>
   </testsuite>
   <testsuite name="parachute_table1" tests="36" failures="0" errors="0" skipped="0">
     <testcase classname="parachute_table1" name="table1.1.1.1"/>

@@ -1,7 +1,7 @@
 //! Solving: every case of every matrix, in parallel, order preserved.
 
 use crate::matrix::Matrix;
-use crate::solver::{Inputs, Outcome, Series, Solver, Value};
+use crate::solver::{Inputs, Outcome, Series, Value};
 use crate::units::{self, Conversion};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -19,8 +19,22 @@ pub struct OutputColumn {
     pub unit: &'static str,
     /// From SI to `unit`.
     pub conversion: Conversion,
-    /// Per solver of the matrix: the index of this output in its outputs.
+    /// Per solver of the matrix: the index of this output in its outputs
+    /// (a let's index is after its solver's outputs).
     pub per_solver: Vec<Option<usize>>,
+    /// A `# let:` column (role `derived`) rather than a solver's output.
+    pub derived: bool,
+}
+
+impl OutputColumn {
+    /// The column's role in the results schema.
+    pub fn role(&self) -> crate::format::results::Role {
+        if self.derived {
+            crate::format::results::Role::Derived
+        } else {
+            crate::format::results::Role::Output
+        }
+    }
 }
 
 /// A column resolved for fast access (see [`MatrixResults::column`]).
@@ -147,20 +161,25 @@ pub fn output_columns(matrix: &Matrix) -> Vec<OutputColumn> {
                 .map(|(_, c)| c)
                 .unwrap_or(Conversion::IDENTITY),
             per_solver: o.per_solver,
+            derived: o.derived,
         })
         .collect()
 }
 
+/// Per-chunk scratch of [`solve_case`], reused across cases so that solving
+/// allocates nothing per case for it.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    inputs: Vec<Option<Value>>,
+    slots: Vec<f64>,
+}
+
 /// Solve one case: its reading error, the solver's error, a panic (reported
-/// as an internal error rather than killing the batch) or a non-finite output
-/// all become the case's error text. `inputs` is scratch for the case's
-/// inputs, reused across the cases of a chunk so that solving allocates
-/// nothing per case for them.
-pub fn solve_case(
-    matrix: &Matrix,
-    i: usize,
-    inputs: &mut Vec<Option<Value>>,
-) -> Result<Outcome, String> {
+/// as an internal error rather than killing the batch), a non-finite output
+/// or a non-finite let all become the case's error text. The case's lets
+/// follow its solver's outputs in the outcome's values.
+pub fn solve_case(matrix: &Matrix, i: usize, scratch: &mut Scratch) -> Result<Outcome, String> {
+    let Scratch { inputs, slots } = scratch;
     let cases = &matrix.cases;
     if let Some(e) = cases.error(i) {
         return Err(e.to_string());
@@ -195,6 +214,15 @@ pub fn solve_case(
             ));
         }
     }
+    let mut outcome = outcome;
+    if !matrix.formulas.lets.is_empty() {
+        let s = cases.solver(i);
+        // Lets sit after the solver's declared outputs.
+        outcome.values.resize(solver.outputs().len(), None);
+        matrix
+            .formulas
+            .apply(s, inputs.values, &mut outcome.values, slots)?;
+    }
     Ok(outcome)
 }
 
@@ -204,18 +232,18 @@ pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
     const CHUNK: usize = 256;
     let outcomes = OutcomeTable::fill_parallel(
         matrix.cases.len(),
-        output_width(&matrix.solvers),
+        matrix.output_width(),
         CHUNK,
         |part| {
             // After Ctrl-C the remaining chunks are skipped; the run is then
             // abandoned without writing a report.
             let stop = crate::interrupt::requested();
-            let mut inputs = Vec::new();
+            let mut scratch = Scratch::default();
             for k in 0..part.len() {
                 let outcome = if stop {
                     Err("interrupted".to_string())
                 } else {
-                    solve_case(&matrix, part.case(k), &mut inputs)
+                    solve_case(&matrix, part.case(k), &mut scratch)
                 };
                 part.set(k, outcome);
             }
@@ -228,12 +256,6 @@ pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
         outputs,
         outcomes,
     }
-}
-
-/// The most outputs any of `solvers` declares: the width of an
-/// [`OutcomeTable`] of their cases.
-pub fn output_width(solvers: &[&'static dyn Solver]) -> usize {
-    solvers.iter().map(|s| s.outputs().len()).max().unwrap_or(0)
 }
 
 /// Test helper for the layers above: a matrix parsed from CSV text (as the

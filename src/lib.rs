@@ -16,4 +16,5 @@ pub mod run;
 pub mod shard;
 pub mod solver;
 pub mod solvers;
+pub mod stats;
 pub mod units;

@@ -272,7 +272,7 @@ fn main() -> ExitCode {
     let code = match cli.command {
         Some(Command::Run(args)) => run_command(args, g),
         None => run_command(cli.run, g),
-        Some(Command::Check { paths, limits }) => check_command(&paths, &limits.limits()),
+        Some(Command::Check { paths, limits }) => check_command(&paths, &limits.limits(), g.strict),
         Some(Command::Solvers { name, format }) => solvers_command(name.as_deref(), format),
         Some(Command::Diff(args)) => diff_command(&args),
         Some(Command::Merge { dirs, report }) => merge_command(&dirs, &report, g),
@@ -316,9 +316,13 @@ fn print_file_errors(errors: &[casebook::matrix::FileError]) {
 
 /// Find and parse the matrices, printing every file error. `None` when the
 /// paths themselves are unusable.
+/// Discover and read the matrices of `paths`, printing file errors and
+/// warnings. With `strict`, a warning about the file itself (a `# word:`
+/// line that is no directive) is a file error.
 fn load_inputs(
     paths: &[PathBuf],
     limits: &Limits,
+    strict: bool,
 ) -> Option<(
     Vec<casebook::matrix::Matrix>,
     Vec<casebook::matrix::FileError>,
@@ -330,12 +334,30 @@ fn load_inputs(
             return None;
         }
     };
-    let (matrices, errors) = run::load_all(&files, limits);
+    let (mut matrices, mut errors) = run::load_all(&files, limits);
     if casebook::interrupt::requested() {
         eprintln!("interrupted: nothing was written");
         std::process::exit(i32::from(exit::INTERRUPTED));
     }
+    if strict {
+        let (bad, good): (Vec<_>, Vec<_>) = matrices
+            .into_iter()
+            .partition(|m| !m.unknown_directives.is_empty());
+        matrices = good;
+        for m in bad {
+            errors.extend(m.unknown_directives);
+        }
+    }
     print_file_errors(&errors);
+    for m in &matrices {
+        for w in &m.warnings {
+            eprintln!(
+                "warning: {}: {}",
+                from_input(&m.source_name()),
+                from_input(w)
+            );
+        }
+    }
     Some((matrices, errors))
 }
 
@@ -370,7 +392,7 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
             return exit::USAGE;
         }
     }
-    let Some((matrices, errors)) = load_inputs(&args.paths, &args.limits.limits()) else {
+    let Some((matrices, errors)) = load_inputs(&args.paths, &args.limits.limits(), g.strict) else {
         return exit::USAGE;
     };
     if !errors.is_empty() && !args.keep_going {
@@ -379,15 +401,6 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
             errors.len()
         );
         return exit::USAGE;
-    }
-    for m in &matrices {
-        for w in &m.warnings {
-            eprintln!(
-                "warning: {}: {}",
-                from_input(&m.source_name()),
-                from_input(w)
-            );
-        }
     }
     if let Some(spec) = args.shard {
         let shard = match spec.resolve(args.shards, |k| std::env::var(k).ok()) {
@@ -449,21 +462,35 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
         let pass = result
             .claims
             .iter()
-            .filter(|c| c.status == casebook::claims::Status::Pass)
+            .filter(|c| c.user.is_none() && c.status == casebook::claims::Status::Pass)
             .count();
+        let checks = result.claims.iter().filter(|c| c.user.is_some()).count();
+        let checks = if checks == 0 {
+            String::new()
+        } else {
+            format!(
+                "; checks: {} pass, {} fail",
+                result
+                    .claims
+                    .iter()
+                    .filter(|c| c.user.is_some() && c.status == casebook::claims::Status::Pass)
+                    .count(),
+                result.failed_checks()
+            )
+        };
         let differ = result
             .claims
             .iter()
             .filter(|c| c.status == casebook::claims::Status::Differs)
             .count();
         eprintln!(
-            "wrote {}: {} cases, {} ok, {} failed; claims: {} pass, {} fail, {} differ ({:.2} s)",
+            "wrote {}: {} cases, {} ok, {} failed; claims: {} pass, {} fail, {} differ{checks} ({:.2} s)",
             from_input(&args.report.output.join("index.html").display().to_string()),
             result.case_count(),
             result.case_count() - result.error_count(),
             result.error_count(),
             pass,
-            result.failed_claims(),
+            result.failed_claims() - result.failed_checks(),
             differ,
             start.elapsed().as_secs_f64()
         );
@@ -472,8 +499,12 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
             .iter()
             .filter(|c| c.status == casebook::claims::Status::Fail)
         {
+            let what = match &c.user {
+                Some(_) => format!("check failed: {} ({})", c.id, c.source),
+                None => "claim failed".to_string(),
+            };
             eprintln!(
-                "claim failed: {} — {}",
+                "{what}: {} — {}",
                 from_input(c.statement),
                 from_input(&c.detail)
             );
@@ -556,8 +587,8 @@ fn merge_command(dirs: &[PathBuf], args: &ReportArgs, g: GlobalArgs) -> u8 {
     code
 }
 
-fn check_command(paths: &[PathBuf], limits: &Limits) -> u8 {
-    let Some((matrices, errors)) = load_inputs(paths, limits) else {
+fn check_command(paths: &[PathBuf], limits: &Limits, strict: bool) -> u8 {
+    let Some((matrices, errors)) = load_inputs(paths, limits, strict) else {
         return exit::USAGE;
     };
     let mut case_errors = 0;

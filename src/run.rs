@@ -46,7 +46,8 @@ impl Run {
         options: RunOptions,
         check: FigureCheck,
     ) -> Run {
-        let claims = claims::evaluate(&matrices);
+        let mut claims = claims::evaluate(&matrices);
+        claims.extend(claims::user::evaluate(&matrices));
         let figure_errors = check(&matrices, options.units);
         Run {
             matrices,
@@ -69,12 +70,22 @@ impl Run {
             .filter(|c| c.status == claims::Status::Fail)
             .count()
     }
-    /// The exit code: 2 unreadable input, 1 a failed case, a figure that
-    /// cannot be drawn (or a failed claim with `--strict`), 0 otherwise.
+    /// The user's `# check:` requirements that failed.
+    pub fn failed_checks(&self) -> usize {
+        self.claims
+            .iter()
+            .filter(|c| c.user.is_some() && c.status == claims::Status::Fail)
+            .count()
+    }
+
+    /// The exit code: 2 unreadable input, 1 a failed case, a failed
+    /// `# check:`, a figure that cannot be drawn (or a failed claim with
+    /// `--strict`), 0 otherwise.
     pub fn exit_code(&self) -> u8 {
         if !self.failed_files.is_empty() {
             crate::exit::USAGE
         } else if self.error_count() > 0
+            || self.failed_checks() > 0
             || !self.figure_errors.is_empty()
             || (self.options.strict && self.failed_claims() > 0)
         {

@@ -190,10 +190,10 @@ pub fn solve_shard(
             let outcomes = picked
                 .par_chunks(256)
                 .flat_map_iter(|chunk| {
-                    let mut inputs = Vec::new();
+                    let mut scratch = batch::Scratch::default();
                     let v: Vec<_> = chunk
                         .iter()
-                        .map(|&i| (i, batch::solve_case(&matrix, i, &mut inputs)))
+                        .map(|&i| (i, batch::solve_case(&matrix, i, &mut scratch)))
                         .collect();
                     tick(chunk.len() as u64);
                     v
@@ -492,7 +492,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
     let mut results = Vec::new();
     for matrix in matrices {
         let total = matrix.cases.len();
-        let mut table = batch::TableBuilder::new(total, batch::output_width(&matrix.solvers));
+        let mut table = batch::TableBuilder::new(total, matrix.output_width());
         for (d, shard, _) in &manifests {
             let path = d
                 .join(folder_name(&matrix.name))

@@ -100,6 +100,7 @@ fn claim(
         .collect::<Vec<_>>()
         .join("; ");
     Claim {
+        user: None,
         id,
         source: table::source(id),
         statement,
@@ -141,6 +142,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         ));
     } else {
         claims.push(Claim {
+            user: None,
             id,
             source: table::source(id),
             statement,

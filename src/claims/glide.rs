@@ -156,6 +156,7 @@ fn altitude_claim(pts: &[Pt], (id, st, check): Text, z: impl Fn(&Pt) -> Option<f
         ));
     }
     let claim = Claim {
+        user: None,
         id,
         source: table::source(id),
         statement: st,
@@ -202,6 +203,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 }
             }
             claims.push(Claim {
+                user: None,
                 id,
                 source: table::source(id),
                 statement: st,
@@ -237,6 +239,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             let min = spreads.iter().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
             let above = spreads.iter().filter(|s| s.1 > 200.0).count();
             claims.push(Claim {
+                user: None,
                 id,
                 source: table::source(id),
                 statement: st,
@@ -277,6 +280,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 .count();
             let dt_max = pts.iter().filter_map(|p| p.dt_ref).fold(f64::NAN, f64::max);
             claims.push(Claim {
+                user: None,
                 id,
                 source: table::source(id),
                 statement: st,
@@ -330,6 +334,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         } else {
             let max = at50.iter().map(|p| p.corr3d).fold(f64::MIN, f64::max);
             claims.push(Claim {
+                user: None,
                 id,
                 source: table::source(id),
                 statement: st,

@@ -8,6 +8,7 @@ pub mod glide;
 pub mod parachute;
 pub mod table;
 pub mod two_body;
+pub mod user;
 pub mod view;
 
 use crate::batch::MatrixResults;
@@ -61,6 +62,9 @@ pub struct Claim {
     /// Why the model does not reproduce the statement (set with status
     /// [`Status::Differs`]).
     pub reason: Option<&'static str>,
+    /// For a user's `# check:` requirement: its matrix and the columns it
+    /// reads (`None` for the Notes' claims).
+    pub user: Option<user::UserCheck>,
 }
 
 impl Claim {
@@ -80,6 +84,7 @@ impl Claim {
         why: &str,
     ) -> Claim {
         Claim {
+            user: None,
             id,
             source,
             statement,
@@ -204,7 +209,7 @@ pub(crate) mod testing {
             .collect();
         MatrixResults {
             outputs: batch::output_columns(&m),
-            outcomes: batch::OutcomeTable::from_outcomes(batch::output_width(&m.solvers), outcomes),
+            outcomes: batch::OutcomeTable::from_outcomes(m.output_width(), outcomes),
             matrix: m,
         }
     }

@@ -90,6 +90,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             let lo = points(results).min_by(|a, b| a.m.total_cmp(&b.m)).unwrap();
             let ok = lo.m >= 1.0 && hi.m <= 2.0;
             claims.push(Claim {
+                user: None,
                 id,
                 source: table::source(id),
                 statement: st,
@@ -155,6 +156,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 ));
             }
             claims.push(Claim {
+                user: None,
                 id,
                 source: table::source(id),
                 statement: st,
@@ -176,6 +178,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         if let Some(w) = w {
             let dev = (w.dt_t - 0.25).abs();
             claims.push(Claim {
+                user: None,
                 id,
                 source: table::source(id),
                 statement: st,
@@ -212,6 +215,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             ));
         } else {
             claims.push(Claim {
+                user: None,
                 id: n1_id,
                 source: table::source(n1_id),
                 statement: n1_st,
@@ -235,6 +239,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         );
         if let Some(w) = w {
             claims.push(Claim {
+                user: None,
                 id,
                 source: table::source(id),
                 statement: st,

@@ -259,6 +259,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
             ),
         };
         claims.push(Claim {
+            user: None,
             id: hi_id,
             source: table::source(hi_id),
             statement: hi_st,

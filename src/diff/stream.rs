@@ -387,7 +387,7 @@ impl Comparer {
         let both_ok = os == b"ok" && ns == b"ok";
         for p in &self.pairs {
             let (a, b) = (o.field(p.old), n.field(p.new));
-            if a == b || (p.role == Role::Output && !both_ok) {
+            if a == b || (matches!(p.role, Role::Output | Role::Derived) && !both_ok) {
                 continue;
             }
             let (va, vb) = (Value::parse(a, p.role), Value::parse(b, p.role));

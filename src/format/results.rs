@@ -47,6 +47,8 @@ pub enum Role {
     Input,
     /// A solver output.
     Output,
+    /// A `# let:` column, computed from a case's inputs and outputs.
+    Derived,
 }
 
 impl Role {
@@ -55,6 +57,7 @@ impl Role {
             Role::Meta => "meta",
             Role::Input => "input",
             Role::Output => "output",
+            Role::Derived => "derived",
         }
     }
 }

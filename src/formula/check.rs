@@ -58,6 +58,10 @@ const ANGLE: [i8; 5] = units::dims::ANGLE.exps;
 
 pub(super) struct Checker<'s> {
     pub scope: &'s Scope,
+    /// Where the statistics of a requirement (`p99(F_max)`, `mean(x)`) are
+    /// collected; `None` where they are not allowed (a `let`, or a matrix
+    /// without samples), which `statistics_allowed` explains.
+    pub statistics: Option<&'s std::cell::RefCell<Vec<super::StatRef>>>,
 }
 
 impl Checker<'_> {
@@ -193,6 +197,9 @@ impl Checker<'_> {
         if name == "if" {
             return self.if_(args, span, reading);
         }
+        if let Some(statistic) = super::Statistic::named(name, args.len()) {
+            return self.statistic(statistic, name, name_span, args, span);
+        }
         let Some(f) = builtins::function(name) else {
             let err = FormulaError::new(name_span, format!("unknown function `{name}`"));
             if self.scope.get(name).is_some() || builtins::constant(name).is_some() {
@@ -306,6 +313,60 @@ impl Checker<'_> {
             }
         }
         Ok(Checked { node, exps })
+    }
+
+    /// `pNN(COL)`, `mean(COL)`, `sd(COL)`, `min(COL)` or `max(COL)`: a
+    /// statistic of a column over the samples of a row, given its own slot
+    /// after the scope's (one per distinct statistic and column).
+    fn statistic(
+        &self,
+        statistic: super::Statistic,
+        name: &str,
+        name_span: (usize, usize),
+        args: &[Expr],
+        span: (usize, usize),
+    ) -> Result<Checked, FormulaError> {
+        let Some(cell) = self.statistics else {
+            return Err(FormulaError::new(
+                name_span,
+                format!("`{name}(…)` is a statistic over a row's samples, and this formula has none"),
+            )
+            .help("statistics are for `# check:` lines of a matrix with `# samples:`; a `# let:` is computed per case"));
+        };
+        let column = match &args[0].kind {
+            Kind::Name(n) => n,
+            _ => {
+                return Err(FormulaError::new(
+                    args[0].span,
+                    format!("`{name}(…)` takes a column name"),
+                )
+                .help(format!("write e.g. `{name}(F_max)`; for an expression, declare it with `# let:` first")));
+            }
+        };
+        let Some((column_slot, exps)) = self.scope.get(column) else {
+            return self.name(column, args[0].span);
+        };
+        let mut list = cell.borrow_mut();
+        let k = match list
+            .iter()
+            .position(|s| s.statistic == statistic && s.column == column_slot)
+        {
+            Some(k) => k,
+            None => {
+                list.push(super::StatRef {
+                    statistic,
+                    column: column_slot,
+                    label: format!("{name}({column})"),
+                    span,
+                });
+                list.len() - 1
+            }
+        };
+        let slot = Slot(u32::try_from(self.scope.len() + k).expect("fewer than 2^32 names"));
+        Ok(Checked {
+            node: Node::Load(slot),
+            exps,
+        })
     }
 
     fn if_(

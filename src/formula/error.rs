@@ -61,35 +61,9 @@ pub(super) fn quantity(exps: [i8; 5]) -> String {
     }
 }
 
-/// The SI unit of an exponent vector, written in the header grammar of
-/// `crate::units` (so it can be pasted into a header): `m^2/s`, `kg/(m s^2)`.
+/// The SI unit of an exponent vector ([`crate::units::si_symbol`]).
 pub(super) fn si_symbol(exps: [i8; 5]) -> String {
-    const SYMBOLS: [&str; 5] = ["m", "kg", "s", "K", "rad"];
-    let side = |positive: bool| -> Vec<String> {
-        SYMBOLS
-            .iter()
-            .zip(exps)
-            .filter(|&(_, e)| if positive { e > 0 } else { e < 0 })
-            .map(|(s, e)| match e.unsigned_abs() {
-                1 => (*s).to_string(),
-                n => format!("{s}^{n}"),
-            })
-            .collect()
-    };
-    let (num, den) = (side(true), side(false));
-    let num = if num.is_empty() {
-        if den.is_empty() {
-            return "-".to_string();
-        }
-        "1".to_string()
-    } else {
-        num.join(" ")
-    };
-    match den.len() {
-        0 => num,
-        1 => format!("{num}/{}", den[0]),
-        _ => format!("{num}/({})", den.join(" ")),
-    }
+    crate::units::si_symbol(exps)
 }
 
 /// Optimal-string-alignment distance (Damerau–Levenshtein with adjacent
@@ -125,7 +99,7 @@ pub(super) fn edit_distance(a: &str, b: &str) -> usize {
 /// else the nearest within edit distance 2 that is also shorter than `typed`
 /// (so a one-letter typo such as `x` does not "suggest" every other one-letter
 /// name). Ties go to the first candidate, so the caller's order decides.
-pub(super) fn did_you_mean<'c>(
+pub fn did_you_mean<'c>(
     typed: &str,
     candidates: impl IntoIterator<Item = &'c str> + Clone,
 ) -> Option<&'c str> {

@@ -70,7 +70,7 @@ mod eval;
 mod lexer;
 mod parser;
 
-pub use error::FormulaError;
+pub use error::{FormulaError, did_you_mean};
 pub use parser::CmpOp;
 
 use crate::units::{self, Conversion};
@@ -161,7 +161,9 @@ impl Scope {
     }
 }
 
-fn is_name(s: &str) -> bool {
+/// Whether `s` is a name formulas can use: a letter or `_`, then letters,
+/// digits or `_`.
+pub fn is_name(s: &str) -> bool {
     let mut b = s.bytes();
     b.next()
         .is_some_and(|c| c.is_ascii_alphabetic() || c == b'_')
@@ -230,7 +232,11 @@ impl Comparison {
 pub fn compile(text: &str, scope: &Scope) -> Result<Compiled, FormulaError> {
     let tokens = tokens(text)?;
     let expr = parser::parse_expr(&tokens)?;
-    let checked = Checker { scope }.check(&expr, true)?;
+    let checked = Checker {
+        scope,
+        statistics: None,
+    }
+    .check(&expr, true)?;
     finish(&checked.node, checked.exps, expr.span)
 }
 
@@ -239,6 +245,82 @@ pub fn compile(text: &str, scope: &Scope) -> Result<Compiled, FormulaError> {
 /// exactly equal, and a requirement that passes by rounding luck is worse
 /// than none.
 pub fn compile_comparison(text: &str, scope: &Scope) -> Result<Comparison, FormulaError> {
+    compile_requirement(text, scope, false).map(|r| r.comparison)
+}
+
+/// A statistic of a column over the samples of one row at one sweep point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Statistic {
+    /// `pNN`: the quantile at probability `0.NN…` (`p99865` = 0.99865), as
+    /// `# design:` writes it.
+    Percentile(f64),
+    Mean,
+    /// The sample standard deviation (n − 1).
+    Sd,
+    Min,
+    Max,
+}
+
+impl Statistic {
+    /// The statistic a call `name(…)` with `args` arguments stands for:
+    /// `mean`, `sd`, `pNN` (two digits or more) with one argument, and `min`,
+    /// `max` with exactly one (with two or more they are the functions).
+    pub fn named(name: &str, args: usize) -> Option<Statistic> {
+        if args != 1 {
+            return None;
+        }
+        match name {
+            "mean" => Some(Statistic::Mean),
+            "sd" => Some(Statistic::Sd),
+            "min" => Some(Statistic::Min),
+            "max" => Some(Statistic::Max),
+            _ => percentile_label(name).map(Statistic::Percentile),
+        }
+    }
+}
+
+/// The probability of a percentile label `pNN…`: the digits after `p` read
+/// with the decimal point after the second (`p05` = 0.05, `p99865` =
+/// 0.99865); `None` unless there are two digits or more and the value lies
+/// strictly between 0 and 1.
+pub fn percentile_label(label: &str) -> Option<f64> {
+    let digits = label.strip_prefix('p')?;
+    if digits.len() < 2 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let p: f64 = format!("0.{digits}").parse().ok()?;
+    (p > 0.0 && p < 1.0).then_some(p)
+}
+
+/// One statistic a requirement reads: of the values of `column` over a
+/// row's samples, placed in the values slice at `scope.len() + k` for the
+/// `k`-th entry of [`Requirement::statistics`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct StatRef {
+    pub statistic: Statistic,
+    pub column: Slot,
+    /// As written, e.g. `p99865(F_max)`.
+    pub label: String,
+    /// The bytes of the call in the requirement's text.
+    pub span: (usize, usize),
+}
+
+/// A requirement and the statistics it reads (none unless compiled with
+/// statistics allowed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Requirement {
+    pub comparison: Comparison,
+    pub statistics: Vec<StatRef>,
+}
+
+/// Compile a requirement `A OP B` ([`compile_comparison`]); with
+/// `statistics`, calls such as `p99(F_max)` or `mean(x)` of a scope name are
+/// allowed and given the slots after the scope's.
+pub fn compile_requirement(
+    text: &str,
+    scope: &Scope,
+    statistics: bool,
+) -> Result<Requirement, FormulaError> {
     let tokens = tokens(text)?;
     let expr = parser::parse_comparison(&tokens)?;
     let parser::Kind::Compare {
@@ -260,12 +342,19 @@ pub fn compile_comparison(text: &str, scope: &Scope) -> Result<Comparison, Formu
         )
         .help("use <, <=, > or >=; for equality within a tolerance, `abs(a - b) <= 1e-6 [m]`"));
     }
-    let checker = Checker { scope };
+    let collected = std::cell::RefCell::new(Vec::new());
+    let checker = Checker {
+        scope,
+        statistics: statistics.then_some(&collected),
+    };
     let (l, r) = checker.compared(lhs, rhs, *op, expr.span)?;
-    Ok(Comparison {
-        lhs: finish(&l.node, l.exps, lhs.span)?,
-        op: *op,
-        rhs: finish(&r.node, r.exps, rhs.span)?,
+    Ok(Requirement {
+        comparison: Comparison {
+            lhs: finish(&l.node, l.exps, lhs.span)?,
+            op: *op,
+            rhs: finish(&r.node, r.exps, rhs.span)?,
+        },
+        statistics: collected.into_inner(),
     })
 }
 

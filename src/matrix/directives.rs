@@ -110,6 +110,63 @@ pub struct UnitChoice {
     pub unit: String,
 }
 
+/// A `# let: NAME [UNIT] = EXPR` directive, as written: compiled once the
+/// matrix's solvers are known ([`super::formulas`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LetSpec {
+    pub name: String,
+    /// The declared unit (`lbf`, `-`), `None` when the brackets are missing.
+    pub unit: Option<String>,
+    pub expr: String,
+    pub line: u64,
+    /// 1-based character columns of the name and of the expression's first
+    /// character in the line.
+    pub name_column: usize,
+    pub expr_column: usize,
+}
+
+/// A `# check: ID | A OP B | STATEMENT` requirement, as written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckSpec {
+    pub id: String,
+    pub expr: String,
+    /// The requirement in words; the expression when none is given.
+    pub statement: String,
+    pub line: u64,
+    pub expr_column: usize,
+}
+
+/// A `# word:` line whose word is not a directive: read as a comment, and
+/// reported (a warning; an error with `--strict`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnknownDirective {
+    pub word: String,
+    pub line: u64,
+    pub column: usize,
+    /// The directive it most resembles.
+    pub suggestion: Option<&'static str>,
+}
+
+/// Every directive key, for the did-you-mean of an unknown one. `delimiter`
+/// and `decimal` are read by [`super::dialect`] before the rest.
+pub const KEYS: &[&str] = &[
+    "title",
+    "description",
+    "include",
+    "chart",
+    "columns",
+    "group",
+    "units",
+    "samples",
+    "seed",
+    "sampling",
+    "design",
+    "let",
+    "check",
+    "delimiter",
+    "decimal",
+];
+
 /// Everything the directives of one matrix say.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Directives {
@@ -132,6 +189,12 @@ pub struct Directives {
     pub seed: Option<u64>,
     pub sampling: Sampling,
     pub design: Vec<DesignSpec>,
+    /// `# let:` derived columns, in file order.
+    pub lets: Vec<LetSpec>,
+    /// `# check:` requirements, in file order.
+    pub checks: Vec<CheckSpec>,
+    /// `# word:` lines whose word is no directive.
+    pub unknown: Vec<UnknownDirective>,
 }
 
 /// Parse one directive line (without the leading `#`). `Ok(false)` means the
@@ -222,9 +285,120 @@ pub fn parse_line_at(
             }
         }
         "design" => d.design.push(parse_design(value, line)?),
-        _ => return Ok(false),
+        "let" => {
+            let spec = parse_let(value, at)?;
+            if d.lets.iter().any(|l| l.name == spec.name) {
+                return Err(format!(
+                    "`{}` is defined by an earlier `# let:`; each let names a new column",
+                    spec.name
+                ));
+            }
+            d.lets.push(spec);
+        }
+        "check" => {
+            let spec = parse_check(value, at)?;
+            if d.checks.iter().any(|c| c.id == spec.id) {
+                return Err(format!(
+                    "check id `{}` is used by an earlier `# check:`; ids name the check in junit.xml and must differ",
+                    spec.id
+                ));
+            }
+            d.checks.push(spec);
+        }
+        "delimiter" | "decimal" => return Ok(false),
+        word => {
+            // `# Word: text` with one word before the colon reads as a
+            // directive meant; a sentence with a colon is a comment.
+            let word = word.trim();
+            let looks_like_key = !word.is_empty()
+                && word.len() <= 32
+                && word
+                    .bytes()
+                    .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-');
+            if looks_like_key {
+                let lower = word.to_ascii_lowercase();
+                let suggestion = KEYS
+                    .iter()
+                    .copied()
+                    .find(|k| *k == lower)
+                    .or_else(|| crate::formula::did_you_mean(&lower, KEYS.iter().copied()));
+                let at_word = at.name(word, NameKind::Column);
+                d.unknown.push(UnknownDirective {
+                    word: word.to_string(),
+                    line,
+                    column: at_word.column,
+                    suggestion,
+                });
+            }
+            return Ok(false);
+        }
     }
     Ok(true)
+}
+
+/// `NAME [UNIT] = EXPR`.
+fn parse_let(value: &str, at: Pos<'_>) -> Result<LetSpec, String> {
+    let bad = |why: &str| {
+        format!("`# let: {value}`: {why}; expected `# let: NAME [UNIT] = EXPRESSION`, e.g. `# let: F_lbf [lbf] = F_max`")
+    };
+    let (left, expr) = value.split_once('=').ok_or_else(|| bad("no `=`"))?;
+    let left = left.trim();
+    let (name, unit) = match left.find('[') {
+        Some(open) if left.ends_with(']') => (
+            left[..open].trim(),
+            Some(left[open + 1..left.len() - 1].trim().to_string()),
+        ),
+        Some(_) => return Err(bad("the unit's brackets are not closed")),
+        None => (left, None),
+    };
+    if name.is_empty() {
+        return Err(bad("no name before `=`"));
+    }
+    if !crate::formula::is_name(name) {
+        return Err(format!(
+            "`{name}` cannot name a let: a name is a letter or `_` followed by letters, digits or `_`"
+        ));
+    }
+    let expr_trimmed = expr.trim();
+    if expr_trimmed.is_empty() {
+        return Err(bad("no expression after `=`"));
+    }
+    Ok(LetSpec {
+        name: name.to_string(),
+        unit,
+        expr: expr_trimmed.to_string(),
+        line: at.line,
+        name_column: at.name(name, NameKind::Column).column,
+        expr_column: at.name(expr_trimmed, NameKind::Column).column,
+    })
+}
+
+/// `ID | A OP B | STATEMENT` (the statement may be left out).
+fn parse_check(value: &str, at: Pos<'_>) -> Result<CheckSpec, String> {
+    let mut parts = value.splitn(3, '|');
+    let id = parts.next().unwrap_or("").trim();
+    let expr = parts.next().map(str::trim).unwrap_or("");
+    let statement = parts.next().map(str::trim).unwrap_or("");
+    let ok_id = !id.is_empty()
+        && id
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-' || b == b'.');
+    if !ok_id || expr.is_empty() {
+        return Err(format!(
+            "`# check: {value}`: expected `# check: ID | A OP B | STATEMENT`, with an ID of letters, digits, `_`, `-` or `.`, e.g. `# check: riser | F_max <= 1300 [lbf] / 1.5 | the riser holds at a factor of 1.5`"
+        ));
+    }
+    Ok(CheckSpec {
+        id: id.to_string(),
+        expr: expr.to_string(),
+        statement: if statement.is_empty() {
+            expr.to_string()
+        } else {
+            statement.to_string()
+        },
+        line: at.line,
+        expr_column: at.name(expr, NameKind::Column).column,
+    })
 }
 
 /// Positions inside one directive's text.
@@ -283,14 +457,10 @@ fn parse_design(value: &str, line: u64) -> Result<DesignSpec, String> {
     // The last `:`, so a qualified output `SOLVER:OUTPUT` may be named.
     let (output, label) = value.rsplit_once(':').ok_or_else(bad)?;
     let (output, label) = (output.trim(), label.trim());
-    let digits = label.strip_prefix('p').ok_or_else(bad)?;
-    if output.is_empty() || digits.len() < 2 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+    if output.is_empty() {
         return Err(bad());
     }
-    let probability = format!("0.{digits}").parse::<f64>().map_err(|_| bad())?;
-    if !(probability > 0.0 && probability < 1.0) {
-        return Err(bad());
-    }
+    let probability = crate::formula::percentile_label(label).ok_or_else(bad)?;
     Ok(DesignSpec {
         output: output.to_string(),
         label: label.to_string(),

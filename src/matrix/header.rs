@@ -100,8 +100,14 @@ impl<'a> Parser<'a> {
         if let Some(i) = self.solvers.iter().position(|s| s.name() == name) {
             return Ok(i);
         }
-        let Some(solver) = self.registry.iter().copied().find(|s| s.name() == name) else {
-            let known: Vec<&str> = self.registry.iter().map(|s| s.name()).collect();
+        let found = if name == crate::solvers::formula::NAME {
+            Some(self.formula_solver()?)
+        } else {
+            self.registry.iter().copied().find(|s| s.name() == name)
+        };
+        let Some(solver) = found else {
+            let mut known: Vec<&str> = self.registry.iter().map(|s| s.name()).collect();
+            known.push(crate::solvers::formula::NAME);
             return Err(self
                 .cell_error(
                     line,
@@ -155,6 +161,31 @@ impl<'a> Parser<'a> {
         self.solvers.push(solver);
         self.bindings.push(binding);
         Ok(self.solvers.len() - 1)
+    }
+
+    /// The `formula` solver of this header: every column but `case` and
+    /// `solver` is one of its inputs.
+    fn formula_solver(&self) -> Result<&'static dyn Solver, FileError> {
+        let columns: Vec<(&str, Option<&str>)> = self
+            .header
+            .iter()
+            .filter(|h| h.name != "case" && h.name != "solver")
+            .map(|h| (h.name.as_str(), h.unit.as_deref()))
+            .collect();
+        crate::solvers::formula::for_columns(&columns).map_err(|(k, message)| {
+            let h = self
+                .header
+                .iter()
+                .filter(|h| h.name != "case" && h.name != "solver")
+                .nth(k)
+                .expect("the column the error is about");
+            self.cell_error(
+                self.header_line(),
+                h.field,
+                format!("column `{}`: {message}", h.name),
+            )
+            .help("a formula row's column takes a unit such as `[lbf]`, `[ft]`, `[m^2/s]`, or `[-]` (or none) for a plain number")
+        })
     }
 
     pub(super) fn header_line(&self) -> u64 {

@@ -43,6 +43,7 @@ pub mod dialect;
 pub mod directives;
 pub mod distribution;
 pub mod error;
+pub mod formulas;
 pub mod record;
 pub mod references;
 pub mod sweep;
@@ -121,8 +122,11 @@ pub struct OutputName {
     pub output: &'static str,
     /// The declared (reporting) unit.
     pub unit: &'static str,
-    /// Per solver of the matrix: the index of this output in its outputs.
+    /// Per solver of the matrix: the index of this output in its outputs
+    /// (a let's index is after its solver's outputs).
     pub per_solver: Vec<Option<usize>>,
+    /// A `# let:` column rather than a solver's output.
+    pub derived: bool,
 }
 
 /// The output columns of a matrix whose input columns are `columns`: the
@@ -150,6 +154,7 @@ pub fn output_names(columns: &[InputColumn], solvers: &[&'static dyn Solver]) ->
                         output: o.name,
                         unit: o.unit,
                         per_solver: vec![None; solvers.len()],
+                        derived: false,
                     });
                     cols.len() - 1
                 }
@@ -212,6 +217,11 @@ pub struct Matrix {
     /// Rows with distribution cells, one group per sweep point (empty for
     /// matrices without samples).
     pub sample_groups: Vec<SampleGroup>,
+    /// `# let:` columns and `# check:` requirements, compiled.
+    pub formulas: formulas::Formulas,
+    /// `# word:` lines whose word is no directive, as errors for `--strict`
+    /// (each is also one of `warnings`).
+    pub unknown_directives: Vec<FileError>,
 }
 
 impl Matrix {
@@ -224,9 +234,35 @@ impl Matrix {
         }
     }
 
-    /// The output columns of the results table (see [`output_names`]).
+    /// The output columns of the results table: the solvers' outputs (see
+    /// [`output_names`]), then the `# let:` columns.
     pub fn output_names(&self) -> Vec<OutputName> {
-        output_names(&self.columns, &self.solvers)
+        let mut names = output_names(&self.columns, &self.solvers);
+        for (j, l) in self.formulas.lets.iter().enumerate() {
+            names.push(OutputName {
+                name: l.name,
+                output: l.name,
+                unit: l.unit,
+                per_solver: self
+                    .solvers
+                    .iter()
+                    .map(|s| Some(s.outputs().len() + j))
+                    .collect(),
+                derived: true,
+            });
+        }
+        names
+    }
+
+    /// The values a case of this matrix holds: its solver's outputs and its
+    /// lets, for the widest solver.
+    pub fn output_width(&self) -> usize {
+        self.solvers
+            .iter()
+            .map(|s| s.outputs().len())
+            .max()
+            .unwrap_or(0)
+            + self.formulas.lets.len()
     }
 
     /// The position in [`Matrix::columns`] of each parameter of solver `s`.
@@ -452,19 +488,72 @@ impl<'a> Parser<'a> {
         origin: Origin,
     ) -> Result<Matrix, FileError> {
         let (path, source) = (self.path, self.source);
+        let located = |l: formulas::Located| {
+            let e = match source {
+                Source::Sheet(grid) => grid.cell_error(path, l.line, 0, l.message),
+                Source::Text { text, .. } => FileError::new(path, l.message).at(Location {
+                    line: l.line,
+                    column: l.column,
+                    source_line: source_line_of(text, l.line).to_string(),
+                    width: l.width,
+                }),
+            };
+            match l.help {
+                Some(h) => e.help(h),
+                None => e,
+            }
+        };
+        let mut directives = self.directives;
+        let formulas = formulas::compile(
+            &mut directives,
+            &self.solvers,
+            !self.sample_groups.is_empty(),
+        )
+        .map_err(located)?;
+        let mut warnings = self.warnings;
+        let mut unknown_directives = Vec::new();
+        for u in &directives.unknown {
+            let message = match u.suggestion {
+                Some(s) => format!(
+                    "`# {}:` is not a directive (did you mean `# {s}:`?); the line is read as a comment",
+                    u.word
+                ),
+                None => format!(
+                    "`# {}:` is not a directive; the line is read as a comment",
+                    u.word
+                ),
+            };
+            let help = format!(
+                "directives: {}; to keep a comment with a colon, start it with `##`",
+                directives::KEYS.join(", ")
+            );
+            warnings.push(format!("line {}: {message}", u.line));
+            unknown_directives.push(
+                located(formulas::Located {
+                    line: u.line,
+                    column: u.column,
+                    width: u.word.chars().count().max(1),
+                    message,
+                    help: None,
+                })
+                .help(help),
+            );
+        }
         let mut cases = self.cases;
         cases.shrink_to_fit();
         let matrix = Matrix {
             name,
             path: path.to_path_buf(),
             sha256,
-            directives: self.directives,
-            warnings: self.warnings,
+            directives,
+            warnings,
             solvers: self.solvers,
             columns,
             cases,
             origin,
             sample_groups: self.sample_groups,
+            formulas,
+            unknown_directives,
         };
         // Names in directives (charts, `# units:`, `# columns:`) must exist.
         if let Err(p) = references::check(&matrix) {

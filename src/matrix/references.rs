@@ -4,7 +4,7 @@
 //! anything is solved — not a gap discovered while drawing the report.
 
 use super::directives::{NameAt, NameKind};
-use super::{InputColumn, Matrix};
+use super::Matrix;
 use crate::solver::{ParamKind, Solver};
 use crate::units;
 
@@ -18,11 +18,9 @@ pub struct Problem {
 
 /// The columns a directive may name and each one's dimension (exponents), or
 /// `None` for a non-numeric column (choice, integer, bool).
-fn known_columns(
-    columns: &[InputColumn],
-    solvers: &[&'static dyn Solver],
-) -> Vec<(&'static str, Option<[i8; 5]>)> {
-    let mut out: Vec<(&'static str, Option<[i8; 5]>)> = columns
+fn known_columns(m: &Matrix) -> Vec<(&'static str, Option<[i8; 5]>)> {
+    let mut out: Vec<(&'static str, Option<[i8; 5]>)> = m
+        .columns
         .iter()
         .map(|c| {
             let exps = match c.kind {
@@ -32,7 +30,7 @@ fn known_columns(
             (c.name, exps)
         })
         .collect();
-    for o in super::output_names(columns, solvers) {
+    for o in m.output_names() {
         out.push((o.name, units::parse(o.unit).ok().map(|(e, _)| e)));
     }
     out
@@ -41,7 +39,7 @@ fn known_columns(
 /// Check every name the matrix's directives refer to; the first problem in
 /// file order, if any.
 pub fn check(m: &Matrix) -> Result<(), Problem> {
-    let known = known_columns(&m.columns, &m.solvers);
+    let known = known_columns(m);
     let names: Vec<&str> = known.iter().map(|(n, _)| *n).collect();
     let series: Vec<&str> = m
         .solvers

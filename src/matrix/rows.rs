@@ -449,12 +449,13 @@ impl<'a> Parser<'a> {
     /// of this matrix; `# samples:` without distribution cells is a warning.
     pub(super) fn check_sampling(&mut self) -> Result<(), FileError> {
         for d in &self.directives.design {
-            let known = self.solvers.iter().any(|s| {
-                s.outputs().iter().any(|o| {
-                    o.name == d.output
-                        || d.output == crate::format::results::qualified(s.name(), o.name)
-                })
-            });
+            let known = self.directives.lets.iter().any(|l| l.name == d.output)
+                || self.solvers.iter().any(|s| {
+                    s.outputs().iter().any(|o| {
+                        o.name == d.output
+                            || d.output == crate::format::results::qualified(s.name(), o.name)
+                    })
+                });
             if !known {
                 let outputs: Vec<&str> = self
                     .solvers

@@ -99,9 +99,10 @@ pub fn junit(run: &Run, generated: Option<&str>, style: JunitStyle) -> String {
     });
     let mut suites = String::new();
     let mut totals = (0usize, 0usize, 0usize, 0usize); // tests, failures, errors, skipped
-    let claim_fail = run.failed_claims();
-    let claim_skip = run
-        .claims
+    // The Notes' claims; a user's checks go in their matrix's suite.
+    let notes: Vec<&crate::claims::Claim> = run.claims.iter().filter(|c| c.user.is_none()).collect();
+    let claim_fail = notes.iter().filter(|c| c.status == Status::Fail).count();
+    let claim_skip = notes
         .iter()
         .filter(|c| {
             matches!(
@@ -113,12 +114,12 @@ pub fn junit(run: &Run, generated: Option<&str>, style: JunitStyle) -> String {
     let _ = writeln!(
         suites,
         "  <testsuite name=\"claims\" tests=\"{}\" failures=\"{claim_fail}\" errors=\"0\" skipped=\"{claim_skip}\"{stamp}>",
-        run.claims.len()
+        notes.len()
     );
-    totals.0 += run.claims.len();
+    totals.0 += notes.len();
     totals.1 += claim_fail;
     totals.3 += claim_skip;
-    for c in &run.claims {
+    for c in &notes {
         let _ = write!(
             suites,
             "    <testcase classname=\"claims\" name=\"{}\">",
@@ -179,6 +180,44 @@ pub fn junit(run: &Run, generated: Option<&str>, style: JunitStyle) -> String {
                 xml(msg)
             );
         }
+        let mut skipped = 0;
+        for c in run
+            .claims
+            .iter()
+            .filter(|c| c.user.as_ref().is_some_and(|u| u.matrix == k))
+        {
+            tests += 1;
+            let _ = write!(
+                body,
+                "    <testcase classname=\"{name}\" name=\"{}\"{file_attr}{}>",
+                xml(c.id),
+                line_attr(c.user.as_ref().map_or(0, |u| u.line))
+            );
+            match c.status {
+                Status::Fail => {
+                    failures += 1;
+                    let _ = write!(
+                        body,
+                        "<failure message=\"{}\" type=\"check\">{}: {}\n{}</failure>",
+                        xml(&c.detail),
+                        xml(c.source),
+                        xml(c.check),
+                        xml(&c.detail)
+                    );
+                }
+                Status::Pass => {}
+                _ => {
+                    skipped += 1;
+                    let _ = write!(
+                        body,
+                        "<skipped message=\"{}: {}\"/>",
+                        c.status.as_str(),
+                        xml(&c.detail)
+                    );
+                }
+            }
+            body.push_str("</testcase>\n");
+        }
         totals.1 += failures;
         let (mut more_ok, mut more_err) = (0usize, 0usize);
         let cases = &m.matrix.cases;
@@ -230,9 +269,10 @@ pub fn junit(run: &Run, generated: Option<&str>, style: JunitStyle) -> String {
         }
         totals.0 += tests;
         totals.2 += errors;
+        totals.3 += skipped;
         let _ = writeln!(
             suites,
-            "  <testsuite name=\"{name}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\" skipped=\"0\"{stamp}>"
+            "  <testsuite name=\"{name}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\" skipped=\"{skipped}\"{stamp}>"
         );
         suites.push_str(&body);
         suites.push_str("  </testsuite>\n");
@@ -260,20 +300,33 @@ pub fn summary(run: &Run) -> String {
     let mut s = String::from("# casebook report\n\n");
     let _ = writeln!(
         s,
-        "{} cases in {} matrices: {} ok, {} failed. Claims: {} pass, {} fail, {} differ from the Note.\n",
+        "{} cases in {} matrices: {} ok, {} failed. Claims: {} pass, {} fail, {} differ from the Note.{}\n",
         run.case_count(),
         run.matrices.len(),
         run.case_count() - run.error_count(),
         run.error_count(),
         run.claims
             .iter()
-            .filter(|c| c.status == Status::Pass)
+            .filter(|c| c.user.is_none() && c.status == Status::Pass)
             .count(),
-        run.failed_claims(),
+        run.failed_claims() - run.failed_checks(),
         run.claims
             .iter()
             .filter(|c| c.status == Status::Differs)
-            .count()
+            .count(),
+        match run.claims.iter().filter(|c| c.user.is_some()).count() {
+            0 => String::new(),
+            n => format!(
+                " Checks: {} pass, {} fail.",
+                n - run.failed_checks()
+                    - run
+                        .claims
+                        .iter()
+                        .filter(|c| c.user.is_some() && c.status == Status::NotEvaluated)
+                        .count(),
+                run.failed_checks()
+            ),
+        }
     );
     s.push_str("| matrix | cases | ok | failed |\n|---|---:|---:|---:|\n");
     for m in &run.matrices {
@@ -302,8 +355,34 @@ pub fn summary(run: &Run) -> String {
             );
         }
     }
+    let checks: Vec<&crate::claims::Claim> =
+        run.claims.iter().filter(|c| c.user.is_some()).collect();
+    if !checks.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Checks\n\nThe matrices' own `# check:` requirements: {} pass, {} fail.\n",
+            checks.iter().filter(|c| c.status == Status::Pass).count(),
+            run.failed_checks()
+        );
+        s.push_str("| status | matrix | check | requirement | measured |\n|---|---|---|---|---|\n");
+        for c in &checks {
+            let matrix = c
+                .user
+                .as_ref()
+                .map_or("", |u| run.matrices[u.matrix].matrix.name.as_str());
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} |",
+                c.status.as_str(),
+                markdown_cell(matrix),
+                markdown_cell(&format!("{}: {}", c.id, c.check)),
+                markdown_cell(c.statement),
+                markdown_cell(&c.detail)
+            );
+        }
+    }
     s.push_str("\n## Claims\n\n| status | claim | measured |\n|---|---|---|\n");
-    for c in &run.claims {
+    for c in run.claims.iter().filter(|c| c.user.is_none()) {
         let _ = writeln!(
             s,
             "| {} | {} | {} |",

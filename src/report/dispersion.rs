@@ -104,13 +104,18 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
             // The input ranks of the previous output, reused when the same
             // samples have this output (the usual case).
             let mut ranked: Option<(Vec<usize>, Vec<Vec<f64>>)> = None;
-            for (k, o) in solver.outputs().iter().enumerate() {
+            // The solver's outputs, then the matrix's lets.
+            let width = solver.outputs().len() + r.matrix.formulas.lets.len();
+            for k in 0..width {
+                let Some(column) = r.outputs.iter().find(|c| c.per_solver[g.solver] == Some(k))
+                else {
+                    continue;
+                };
                 // Values in the output's reporting unit, as in results.csv
                 // (converting each value first keeps an affine unit's SD an interval).
-                let column = r.outputs.iter().find(|c| c.per_solver[g.solver] == Some(k));
-                let unit = column.map_or(crate::units::Conversion::IDENTITY, |c| c.conversion);
+                let unit = column.conversion;
                 // Named as its column of results.csv (qualified when it must be).
-                let name = column.map_or(o.name, |c| c.name);
+                let name = column.name;
                 // The samples that have this output, and its values.
                 let mut used = Vec::with_capacity(g.count);
                 let mut y = Vec::with_capacity(g.count);
@@ -157,7 +162,7 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 let ci = CI_PERCENTILES.map(|(_, p)| stats::quantile_ci(&sorted, p));
                 outputs.push(OutputStats {
                     output: name,
-                    unit: o.unit,
+                    unit: column.unit,
                     n: sorted.len(),
                     n_failed,
                     mean,

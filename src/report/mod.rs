@@ -14,7 +14,7 @@ pub mod escape;
 pub mod pages;
 pub mod parquet;
 pub mod results;
-pub mod stats;
+pub use crate::stats;
 pub mod table;
 pub mod xlsx;
 

@@ -126,6 +126,18 @@ fn charts_output(spec: &ChartSpec, outputs: &[&str]) -> bool {
 pub fn claim_homes(run: &Run) -> Vec<Vec<ClaimHome>> {
     let mut homes = vec![Vec::new(); run.matrices.len()];
     for (ci, c) in run.claims.iter().enumerate() {
+        // A user's check: on its matrix's page, beside the first figure
+        // that charts a column it reads (x, y or by), else in the Checks
+        // section.
+        if let Some(u) = &c.user {
+            let charts = &run.matrices[u.matrix].matrix.directives.charts;
+            let reads = |col: &str| u.columns.contains(&col);
+            let chart = charts.iter().position(|spec| {
+                spec.y.iter().any(|y| reads(y)) || reads(&spec.x) || spec.by.as_deref().is_some_and(reads)
+            });
+            homes[u.matrix].push(ClaimHome { claim: ci, chart });
+            continue;
+        }
         let Some(subject) = claims::subject(c.id) else {
             continue;
         };
@@ -310,7 +322,7 @@ fn column_displays(cols: &[table::Column], units: &DisplayUnits) -> Vec<Display>
     cols.iter()
         .map(|c| match c.role {
             Role::Meta => Display::PLAIN,
-            Role::Input | Role::Output => units.of(c.name),
+            Role::Input | Role::Output | Role::Derived => units.of(c.name),
         })
         .collect()
 }
@@ -512,7 +524,7 @@ fn shown_columns(r: &MatrixResults, cols: &[table::Column], st: &ColumnStats) ->
             && match cols[k].role {
                 Role::Meta => false,
                 Role::Input => st.changes[k] > 0,
-                Role::Output => true,
+                Role::Output | Role::Derived => true,
             }
     }));
     shown
@@ -612,7 +624,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
         .iter()
         .map(|&k| {
             let c = &cols[k];
-            context! { name => c.name, unit => unit_text(c, &displays[k]), key => c.role != Role::Output }
+            context! { name => c.name, unit => unit_text(c, &displays[k]), key => !matches!(c.role, Role::Output | Role::Derived) }
         })
         .collect();
     let mut cells = Vec::with_capacity(cols.len());
@@ -903,6 +915,12 @@ pub fn matrix_page(
                 includes => d.includes.clone(),
                 file => r.matrix.source_name(),
                 read_as => r.matrix.origin.read_as.clone(),
+                warnings => r.matrix.warnings.clone(),
+                lets => d.lets.iter().map(|l| context! {
+                    name => l.name.clone(),
+                    unit => l.unit.clone().unwrap_or_default(),
+                    expr => l.expr.clone(),
+                }).collect::<Vec<_>>(),
                 cases => n,
                 ok => r.ok_count(),
                 error => r.error_count(),

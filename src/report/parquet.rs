@@ -169,7 +169,7 @@ pub fn write_parquet<W: Write + Send>(r: &MatrixResults, w: W) -> io::Result<()>
     // input); for numbers that are mostly distinct the writer would build the
     // dictionary and then fall back to plain encoding, at twice the cost.
     for (c, kind) in cols.iter().zip(&kinds) {
-        if *kind == Kind::Double && c.role == Role::Output {
+        if *kind == Kind::Double && matches!(c.role, Role::Output | Role::Derived) {
             props =
                 props.set_column_dictionary_enabled(ColumnPath::from(c.header().as_str()), false);
         }

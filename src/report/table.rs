@@ -37,7 +37,7 @@ pub fn columns(r: &MatrixResults) -> Vec<Column> {
     cols.extend(r.outputs.iter().map(|o| Column {
         name: o.name,
         unit: Some(o.unit),
-        role: Role::Output,
+        role: o.role(),
     }));
     cols
 }

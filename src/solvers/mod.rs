@@ -4,6 +4,7 @@
 
 pub mod atmosphere;
 pub mod boom;
+pub mod formula;
 pub mod gas;
 pub mod heating;
 pub mod parachute;

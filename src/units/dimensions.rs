@@ -262,6 +262,37 @@ pub fn format_exps(exps: [i8; 5]) -> String {
     }
 }
 
+/// The SI unit of an exponent vector, written in the header grammar of
+/// [`crate::units`] (so it can be pasted into a header; `-` for none): `m^2/s`, `kg/(m s^2)`.
+pub fn si_symbol(exps: [i8; 5]) -> String {
+    const SYMBOLS: [&str; 5] = ["m", "kg", "s", "K", "rad"];
+    let side = |positive: bool| -> Vec<String> {
+        SYMBOLS
+            .iter()
+            .zip(exps)
+            .filter(|&(_, e)| if positive { e > 0 } else { e < 0 })
+            .map(|(s, e)| match e.unsigned_abs() {
+                1 => (*s).to_string(),
+                n => format!("{s}^{n}"),
+            })
+            .collect()
+    };
+    let (num, den) = (side(true), side(false));
+    let num = if num.is_empty() {
+        if den.is_empty() {
+            return "-".to_string();
+        }
+        "1".to_string()
+    } else {
+        num.join(" ")
+    };
+    match den.len() {
+        0 => num,
+        1 => format!("{num}/{}", den[0]),
+        _ => format!("{num}/({})", den.join(" ")),
+    }
+}
+
 /// The name of the known dimension with these exponents (e.g. `pressure`),
 /// else `quantity of dimension length^2/time`.
 pub fn describe(exps: [i8; 5]) -> String {

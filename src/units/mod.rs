@@ -158,7 +158,7 @@ mod grammar;
 
 pub use atoms::{BTU, FOOT, HOUR, INCH, MINUTE, POUND, RANKINE, atom_symbols};
 pub use conversion::{conversion, parse};
-pub use dimensions::{describe, dims, format_exps};
+pub use dimensions::{describe, dims, format_exps, si_symbol};
 
 /// A preset for `run --units`: which unit system the pages use where no
 /// directive chooses.

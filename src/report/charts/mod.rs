@@ -569,6 +569,8 @@ mod tests {
                 sha256: String::new(),
                 directives: Default::default(),
                 warnings: vec![],
+                formulas: Default::default(),
+                unknown_directives: vec![],
                 solvers: vec![&HistorySolver],
                 columns: vec![],
                 cases: [case("low"), case("high"), case("bad")]

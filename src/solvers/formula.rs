@@ -1,0 +1,134 @@
+//! `solver = formula`: a row with no physics. Every other column of the row
+//! is an input whose dimension comes from its header's unit (no unit:
+//! dimensionless), and the row's outputs are the matrix's `# let:` columns.
+//! A quick trade study, and the test bed for analytic functions (Ishigami's,
+//! for the sensitivity indices).
+//!
+//! The parameters depend on the header, so the solver is built per header
+//! ([`for_columns`]) and kept for the life of the process, one per distinct
+//! header (the solver contract hands out `&'static` specs).
+
+use crate::solver::{CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence};
+use crate::solver::{Range, Solver, intern};
+use crate::units::{self, Dimension, dims};
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
+
+/// What the `solver` column says.
+pub const NAME: &str = "formula";
+
+/// One line for `casebook solvers` and the README.
+pub const TITLE: &str = "No physics: the row's columns are inputs (dimension from the header's unit), its outputs the matrix's `# let:` columns";
+
+/// The formula solver of one header.
+struct FormulaSolver {
+    params: &'static [ParamSpec],
+}
+
+impl Solver for FormulaSolver {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+    fn title(&self) -> &'static str {
+        TITLE
+    }
+    fn params(&self) -> &'static [ParamSpec] {
+        self.params
+    }
+    fn outputs(&self) -> &'static [OutputSpec] {
+        &[]
+    }
+    fn solve(&self, _inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
+        Ok(Outcome::default())
+    }
+}
+
+/// The formula solver for the header columns `columns` (name, unit as
+/// written; `case` and `solver` left out). `Err((k, message))` when the
+/// unit of column `k` cannot be read.
+pub fn for_columns(columns: &[(&str, Option<&str>)]) -> Result<&'static dyn Solver, (usize, String)> {
+    type Key = Vec<(String, Option<String>)>;
+    static MADE: OnceLock<Mutex<HashMap<Key, &'static FormulaSolver>>> = OnceLock::new();
+    let key: Key = columns
+        .iter()
+        .map(|(n, u)| (n.to_string(), u.map(str::to_string)))
+        .collect();
+    let mut made = MADE
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    if let Some(&s) = made.get(&key) {
+        return Ok(s);
+    }
+    let mut params = Vec::with_capacity(columns.len());
+    for (k, (name, unit)) in columns.iter().enumerate() {
+        params.push(ParamSpec {
+            name: intern(name),
+            kind: ParamKind::Number(dimension_of(unit.unwrap_or("")).map_err(|e| (k, e))?),
+            presence: Presence::Optional,
+            range: Range::ANY,
+            doc: "an input of the formula rows",
+        });
+    }
+    let solver: &'static FormulaSolver = Box::leak(Box::new(FormulaSolver {
+        params: Box::leak(params.into_boxed_slice()),
+    }));
+    made.insert(key, solver);
+    Ok(solver)
+}
+
+/// The dimension a header unit gives a formula input: none (or `-`) is
+/// dimensionless; a unit of a dimension casebook names gives that
+/// dimension; any other (`m^2/s`) a dimension made for it.
+fn dimension_of(unit: &str) -> Result<&'static Dimension, String> {
+    let unit = unit.trim();
+    if unit.is_empty() || unit == "-" {
+        return Ok(&dims::DIMENSIONLESS);
+    }
+    let (exps, _) = units::parse(unit).map_err(|e| e.to_string())?;
+    if let Some(d) = dims::by_exps(exps) {
+        return Ok(d);
+    }
+    let si = intern(&units::si_symbol(exps));
+    Ok(Box::leak(Box::new(Dimension {
+        name: intern(&units::format_exps(exps)),
+        exps,
+        absolute_temperature: false,
+        si_unit: si,
+        default_unit: si,
+        common_units: Box::leak(vec![si].into_boxed_slice()),
+    })))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn columns_take_the_dimension_of_their_unit() {
+        let s = for_columns(&[("F", Some("lbf")), ("n", None), ("nu", Some("m^2/s"))]).unwrap();
+        let exps: Vec<[i8; 5]> = s
+            .params()
+            .iter()
+            .map(|p| match p.kind {
+                ParamKind::Number(d) => d.exps,
+                _ => panic!("formula inputs are numbers"),
+            })
+            .collect();
+        assert_eq!(exps, vec![[1, 1, -2, 0, 0], [0; 5], [2, 0, -1, 0, 0]]);
+        let names: Vec<&str> = s.params().iter().map(|p| p.name).collect();
+        assert_eq!(names, ["F", "n", "nu"]);
+        assert!(s.outputs().is_empty());
+        let again = for_columns(&[("F", Some("lbf")), ("n", None), ("nu", Some("m^2/s"))]).unwrap();
+        assert!(std::ptr::eq(s.params(), again.params()), "one solver per header");
+        let other = for_columns(&[("F", Some("N"))]).unwrap();
+        assert_eq!(other.params().len(), 1);
+    }
+
+    #[test]
+    fn an_unreadable_unit_names_its_column() {
+        let e = for_columns(&[("a", Some("m")), ("b", Some("furlong"))]).err().unwrap();
+        assert_eq!(e.0, 1);
+        assert!(e.1.contains("furlong"), "{}", e.1);
+    }
+}
