@@ -230,11 +230,8 @@ pub fn solve_case(matrix: &Matrix, i: usize, scratch: &mut Scratch) -> Result<Ou
 /// with the number of cases finished in each chunk (for a progress bar).
 pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
     const CHUNK: usize = 256;
-    let outcomes = OutcomeTable::fill_parallel(
-        matrix.cases.len(),
-        matrix.output_width(),
-        CHUNK,
-        |part| {
+    let outcomes =
+        OutcomeTable::fill_parallel(matrix.cases.len(), matrix.output_width(), CHUNK, |part| {
             // After Ctrl-C the remaining chunks are skipped; the run is then
             // abandoned without writing a report.
             let stop = crate::interrupt::requested();
@@ -248,8 +245,7 @@ pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
                 part.set(k, outcome);
             }
             tick(part.len() as u64);
-        },
-    );
+        });
     let outputs = output_columns(&matrix);
     MatrixResults {
         matrix,

@@ -288,7 +288,11 @@ fn junit_of_the_default_job_follows_the_schema() {
     for m in manifest["matrices"].as_array().unwrap() {
         let n = m["cases"].as_u64().unwrap() as usize;
         assert_eq!(m["error"].as_u64(), Some(0), "{m}");
-        let listed = if n <= 10_000 { n } else { 10_000 + 1 };
+        // A matrix's own checks are testcases of its suite too.
+        let checks: usize = m["checks"].as_object().map_or(0, |c| {
+            c.values().map(|v| v.as_u64().unwrap() as usize).sum()
+        });
+        let listed = checks + if n <= 10_000 { n } else { 10_000 + 1 };
         assert_eq!(
             count(suite(m["name"].as_str().unwrap()), "tests"),
             listed,

@@ -100,7 +100,11 @@ fn evaluate_check(mi: usize, r: &MatrixResults, check: &Check) -> Claim {
     let unit = |v: f64| {
         let u = check.unit.as_str();
         let shown = fmt_sig(check.conversion.from_si(v));
-        if u == "-" { shown } else { format!("{shown} {u}") }
+        if u == "-" {
+            shown
+        } else {
+            format!("{shown} {u}")
+        }
     };
     let what = if check.per_solver[0].statistics.is_empty() {
         "cases"
@@ -140,11 +144,7 @@ fn evaluate_check(mi: usize, r: &MatrixResults, check: &Check) -> Claim {
         detail.push_str(&format!(
             "; worst {}: {lhs} {} {rhs}; {margin_text}",
             w.at,
-            if w.holds {
-                op.symbol()
-            } else {
-                negated(op)
-            },
+            if w.holds { op.symbol() } else { negated(op) },
         ));
     }
     claim.detail = detail;
@@ -198,10 +198,7 @@ fn split_sides(expr: &str, op: CmpOp) -> (String, String) {
                 if sym.len() == 1 && rest.starts_with('=') {
                     continue;
                 }
-                return (
-                    expr[..i].trim().to_string(),
-                    rest.trim().to_string(),
-                );
+                return (expr[..i].trim().to_string(), rest.trim().to_string());
             }
             _ => {}
         }

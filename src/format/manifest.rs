@@ -51,6 +51,19 @@ pub struct ManifestMatrix {
     pub cases: u64,
     pub ok: u64,
     pub error: u64,
+    /// The matrix's own `# check:` requirements (absent when it has none;
+    /// the Notes' claims are counted in [`Manifest::claims`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checks: Option<CheckCounts>,
+}
+
+/// How many of a matrix's `# check:` requirements pass, fail, or could not
+/// be evaluated (no ok case).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CheckCounts {
+    pub pass: u64,
+    pub fail: u64,
+    pub not_evaluated: u64,
 }
 
 /// A matrix file that could not be read (`--keep-going`).

@@ -197,7 +197,11 @@ impl Checker<'_> {
         if name == "if" {
             return self.if_(args, span, reading);
         }
-        if let Some(statistic) = super::Statistic::named(name, args.len()) {
+        // `min(x)` outside a sampled check is the function, short of an
+        // argument; `mean(x)` or `p99(x)` there is a statistic out of place.
+        if let Some(statistic) = super::Statistic::named(name, args.len())
+            && (self.statistics.is_some() || builtins::function(name).is_none())
+        {
             return self.statistic(statistic, name, name_span, args, span);
         }
         let Some(f) = builtins::function(name) else {
@@ -340,7 +344,9 @@ impl Checker<'_> {
                     args[0].span,
                     format!("`{name}(…)` takes a column name"),
                 )
-                .help(format!("write e.g. `{name}(F_max)`; for an expression, declare it with `# let:` first")));
+                .help(format!(
+                    "write e.g. `{name}(F_max)`; for an expression, declare it with `# let:` first"
+                )));
             }
         };
         let Some((column_slot, exps)) = self.scope.get(column) else {

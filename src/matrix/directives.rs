@@ -339,7 +339,9 @@ pub fn parse_line_at(
 /// `NAME [UNIT] = EXPR`.
 fn parse_let(value: &str, at: Pos<'_>) -> Result<LetSpec, String> {
     let bad = |why: &str| {
-        format!("`# let: {value}`: {why}; expected `# let: NAME [UNIT] = EXPRESSION`, e.g. `# let: F_lbf [lbf] = F_max`")
+        format!(
+            "`# let: {value}`: {why}; expected `# let: NAME [UNIT] = EXPRESSION`, e.g. `# let: F_lbf [lbf] = F_max`"
+        )
     };
     let (left, expr) = value.split_once('=').ok_or_else(|| bad("no `=`"))?;
     let left = left.trim();

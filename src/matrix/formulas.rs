@@ -134,7 +134,11 @@ impl Formulas {
                     "let `{}` (line {}) is {} for this case{}",
                     l.name,
                     l.line,
-                    if v.is_nan() { "not a number" } else { "infinite" },
+                    if v.is_nan() {
+                        "not a number"
+                    } else {
+                        "infinite"
+                    },
                     if read.is_empty() {
                         String::new()
                     } else {
@@ -254,7 +258,9 @@ pub fn compile(
             per_solver.push(code);
         }
         for scope in &mut scopes {
-            scope.add(&spec.name, exps).map_err(|e| at_name(e.to_string(), None))?;
+            scope
+                .add(&spec.name, exps)
+                .map_err(|e| at_name(e.to_string(), None))?;
         }
         for layout in &mut out.layouts {
             layout.names.push(intern(&spec.name));

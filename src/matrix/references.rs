@@ -3,8 +3,8 @@
 //! the matrix does not have is a file error, found by `casebook check` before
 //! anything is solved — not a gap discovered while drawing the report.
 
-use super::directives::{NameAt, NameKind};
 use super::Matrix;
+use super::directives::{NameAt, NameKind};
 use crate::solver::{ParamKind, Solver};
 use crate::units;
 

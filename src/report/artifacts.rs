@@ -10,7 +10,27 @@ use std::fmt::Write;
 /// (see [`crate::format::manifest::Manifest`]).
 pub fn manifest(run: &Run, generated: Option<&str>) -> String {
     use crate::format::manifest::*;
-    let count = |st: Status| run.claims.iter().filter(|c| c.status == st).count() as u64;
+    // The Notes' claims; each matrix counts its own checks.
+    let count = |st: Status| {
+        run.claims
+            .iter()
+            .filter(|c| c.user.is_none() && c.status == st)
+            .count() as u64
+    };
+    let checks = |k: usize| {
+        let of = |st: Status| {
+            run.claims
+                .iter()
+                .filter(|c| c.user.as_ref().is_some_and(|u| u.matrix == k) && c.status == st)
+                .count() as u64
+        };
+        let counts = CheckCounts {
+            pass: of(Status::Pass),
+            fail: of(Status::Fail),
+            not_evaluated: of(Status::NotEvaluated),
+        };
+        (counts.pass + counts.fail + counts.not_evaluated > 0).then_some(counts)
+    };
     let m = Manifest {
         format: crate::format::REPORT_FORMAT.into(),
         format_version: u64::from(crate::format::FORMAT_VERSION),
@@ -32,12 +52,14 @@ pub fn manifest(run: &Run, generated: Option<&str>) -> String {
         matrices: run
             .matrices
             .iter()
-            .map(|m| ManifestMatrix {
+            .enumerate()
+            .map(|(k, m)| ManifestMatrix {
                 name: m.matrix.name.clone(),
                 folder: folder_name(&m.matrix.name),
                 cases: m.matrix.cases.len() as u64,
                 ok: m.ok_count() as u64,
                 error: m.error_count() as u64,
+                checks: checks(k),
             })
             .collect(),
         unreadable: run
@@ -100,7 +122,8 @@ pub fn junit(run: &Run, generated: Option<&str>, style: JunitStyle) -> String {
     let mut suites = String::new();
     let mut totals = (0usize, 0usize, 0usize, 0usize); // tests, failures, errors, skipped
     // The Notes' claims; a user's checks go in their matrix's suite.
-    let notes: Vec<&crate::claims::Claim> = run.claims.iter().filter(|c| c.user.is_none()).collect();
+    let notes: Vec<&crate::claims::Claim> =
+        run.claims.iter().filter(|c| c.user.is_none()).collect();
     let claim_fail = notes.iter().filter(|c| c.status == Status::Fail).count();
     let claim_skip = notes
         .iter()

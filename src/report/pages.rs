@@ -133,7 +133,9 @@ pub fn claim_homes(run: &Run) -> Vec<Vec<ClaimHome>> {
             let charts = &run.matrices[u.matrix].matrix.directives.charts;
             let reads = |col: &str| u.columns.contains(&col);
             let chart = charts.iter().position(|spec| {
-                spec.y.iter().any(|y| reads(y)) || reads(&spec.x) || spec.by.as_deref().is_some_and(reads)
+                spec.y.iter().any(|y| reads(y))
+                    || reads(&spec.x)
+                    || spec.by.as_deref().is_some_and(reads)
             });
             homes[u.matrix].push(ClaimHome { claim: ci, chart });
             continue;

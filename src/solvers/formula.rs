@@ -46,7 +46,9 @@ impl Solver for FormulaSolver {
 /// The formula solver for the header columns `columns` (name, unit as
 /// written; `case` and `solver` left out). `Err((k, message))` when the
 /// unit of column `k` cannot be read.
-pub fn for_columns(columns: &[(&str, Option<&str>)]) -> Result<&'static dyn Solver, (usize, String)> {
+pub fn for_columns(
+    columns: &[(&str, Option<&str>)],
+) -> Result<&'static dyn Solver, (usize, String)> {
     type Key = Vec<(String, Option<String>)>;
     static MADE: OnceLock<Mutex<HashMap<Key, &'static FormulaSolver>>> = OnceLock::new();
     let key: Key = columns
@@ -120,14 +122,19 @@ mod tests {
         assert_eq!(names, ["F", "n", "nu"]);
         assert!(s.outputs().is_empty());
         let again = for_columns(&[("F", Some("lbf")), ("n", None), ("nu", Some("m^2/s"))]).unwrap();
-        assert!(std::ptr::eq(s.params(), again.params()), "one solver per header");
+        assert!(
+            std::ptr::eq(s.params(), again.params()),
+            "one solver per header"
+        );
         let other = for_columns(&[("F", Some("N"))]).unwrap();
         assert_eq!(other.params().len(), 1);
     }
 
     #[test]
     fn an_unreadable_unit_names_its_column() {
-        let e = for_columns(&[("a", Some("m")), ("b", Some("furlong"))]).err().unwrap();
+        let e = for_columns(&[("a", Some("m")), ("b", Some("furlong"))])
+            .err()
+            .unwrap();
         assert_eq!(e.0, 1);
         assert!(e.1.contains("furlong"), "{}", e.1);
     }
