@@ -190,7 +190,7 @@ pub fn solve_case(matrix: &Matrix, i: usize, scratch: &mut Scratch) -> Result<Ou
         specs: solver.params(),
         values: inputs,
     };
-    let outcome = catch_unwind(AssertUnwindSafe(|| solver.solve(&inputs)))
+    let mut outcome = catch_unwind(AssertUnwindSafe(|| solver.solve(&inputs)))
         .map_err(|p| {
             let what = p
                 .downcast_ref::<&str>()
@@ -214,7 +214,6 @@ pub fn solve_case(matrix: &Matrix, i: usize, scratch: &mut Scratch) -> Result<Ou
             ));
         }
     }
-    let mut outcome = outcome;
     if !matrix.formulas.lets.is_empty() {
         let s = cases.solver(i);
         // Lets sit after the solver's declared outputs.

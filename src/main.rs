@@ -459,30 +459,18 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
         print!("{}", casebook::ci::github_annotations(&result));
     }
     if !g.quiet || code != exit::OK {
-        let pass = result
-            .claims
-            .iter()
-            .filter(|c| c.user.is_none() && c.status == casebook::claims::Status::Pass)
-            .count();
-        let checks = result.claims.iter().filter(|c| c.user.is_some()).count();
-        let checks = if checks == 0 {
-            String::new()
-        } else {
+        use casebook::claims::Status;
+        let pass = result.notes_with(Status::Pass);
+        let checks = if result.claims.iter().any(|c| c.user.is_some()) {
             format!(
                 "; checks: {} pass, {} fail",
-                result
-                    .claims
-                    .iter()
-                    .filter(|c| c.user.is_some() && c.status == casebook::claims::Status::Pass)
-                    .count(),
+                result.checks_with(Status::Pass),
                 result.failed_checks()
             )
+        } else {
+            String::new()
         };
-        let differ = result
-            .claims
-            .iter()
-            .filter(|c| c.status == casebook::claims::Status::Differs)
-            .count();
+        let differ = result.notes_with(Status::Differs);
         eprintln!(
             "wrote {}: {} cases, {} ok, {} failed; claims: {} pass, {} fail, {} differ{checks} ({:.2} s)",
             from_input(&args.report.output.join("index.html").display().to_string()),
@@ -490,7 +478,7 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
             result.case_count() - result.error_count(),
             result.error_count(),
             pass,
-            result.failed_claims() - result.failed_checks(),
+            result.notes_with(Status::Fail),
             differ,
             start.elapsed().as_secs_f64()
         );

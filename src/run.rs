@@ -70,12 +70,26 @@ impl Run {
             .filter(|c| c.status == claims::Status::Fail)
             .count()
     }
-    /// The user's `# check:` requirements that failed.
-    pub fn failed_checks(&self) -> usize {
+    /// The Notes' claims with status `status` (the matrices' own checks
+    /// not counted).
+    pub fn notes_with(&self, status: claims::Status) -> usize {
         self.claims
             .iter()
-            .filter(|c| c.user.is_some() && c.status == claims::Status::Fail)
+            .filter(|c| c.user.is_none() && c.status == status)
             .count()
+    }
+
+    /// The matrices' `# check:` requirements with status `status`.
+    pub fn checks_with(&self, status: claims::Status) -> usize {
+        self.claims
+            .iter()
+            .filter(|c| c.user.is_some() && c.status == status)
+            .count()
+    }
+
+    /// The user's `# check:` requirements that failed.
+    pub fn failed_checks(&self) -> usize {
+        self.checks_with(claims::Status::Fail)
     }
 
     /// The exit code: 2 unreadable input, 1 a failed case, a failed

@@ -11,7 +11,11 @@
 //! The margin (pytest's "by how much"): for `A <= B` (or `<`) with A and B
 //! positive in every evaluated case, the margin of safety B/A − 1; for `>=`
 //! (or `>`) A/B − 1; otherwise the difference B − A (or A − B), in the
-//! check's unit. The worst case is the one with the smallest margin.
+//! check's unit. The worst case is the one with the smallest margin. The
+//! margin of safety is the structural one, MS = allowable/(FS × limit
+//! load) − 1 (NASA-STD-5001B, "Structural Design and Test Factors of Safety
+//! for Spaceflight Hardware", §3 definitions), with A the factored load and B
+//! the allowable: `F_design <= 1300 [lbf]` with `F_design = 1.5 * F_max`.
 
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
@@ -55,7 +59,7 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
 
 fn evaluate_check(mi: usize, r: &MatrixResults, check: &Check) -> Claim {
     let points = if check.per_solver[0].statistics.is_empty() {
-        per_case(r, check)
+        Ok(per_case(r, check))
     } else {
         per_sample_group(r, check)
     };
@@ -123,18 +127,18 @@ fn evaluate_check(mi: usize, r: &MatrixResults, check: &Check) -> Claim {
         ));
     }
     if let Some(w) = worst {
-        let (lhs, rhs) = split_sides(&check.expr, op);
-        // A side that reads no column is shown by its value alone.
+        // Each side as written, with its value; a side that reads no
+        // column is shown by its value alone.
         let comparison = &check.per_solver[0].comparison;
-        let side = |text: String, reads: bool, v: f64| {
-            if reads {
-                format!("{text} = {}", unit(v))
-            } else {
-                unit(v)
+        let side = |f: &crate::formula::Compiled, v: f64| {
+            let (start, end) = f.span();
+            match check.expr.get(start..end) {
+                Some(text) if !f.slots().is_empty() => format!("{text} = {}", unit(v)),
+                _ => unit(v),
             }
         };
-        let lhs = side(lhs, !comparison.lhs.slots().is_empty(), w.a);
-        let rhs = side(rhs, !comparison.rhs.slots().is_empty(), w.b);
+        let lhs = side(&comparison.lhs, w.a);
+        let rhs = side(&comparison.rhs, w.b);
         let m = margin(w);
         let margin_text = if ratio {
             format!("margin of safety {}", fmt_sig(m))
@@ -183,31 +187,8 @@ fn negated(op: CmpOp) -> &'static str {
     }
 }
 
-/// The two sides of the requirement's text, around its top-level operator.
-fn split_sides(expr: &str, op: CmpOp) -> (String, String) {
-    let sym = op.symbol();
-    let mut depth = 0i32;
-    let bytes = expr.as_bytes();
-    for (i, &b) in bytes.iter().enumerate() {
-        match b {
-            b'(' | b'[' => depth += 1,
-            b')' | b']' => depth -= 1,
-            _ if depth == 0 && expr[i..].starts_with(sym) => {
-                // `<` must not be the start of `<=`.
-                let rest = &expr[i + sym.len()..];
-                if sym.len() == 1 && rest.starts_with('=') {
-                    continue;
-                }
-                return (expr[..i].trim().to_string(), rest.trim().to_string());
-            }
-            _ => {}
-        }
-    }
-    ("A".into(), "B".into())
-}
-
 /// The check on every ok case.
-fn per_case(r: &MatrixResults, check: &Check) -> Result<Vec<Point>, String> {
+fn per_case(r: &MatrixResults, check: &Check) -> Vec<Point> {
     let m = &r.matrix;
     let (mut inputs, mut slots) = (Vec::new(), Vec::new());
     let mut points = Vec::new();
@@ -223,7 +204,7 @@ fn per_case(r: &MatrixResults, check: &Check) -> Result<Vec<Point>, String> {
         let req = &check.per_solver[s];
         points.push(point(m.cases.id(i).to_string(), req, &slots));
     }
-    Ok(points)
+    points
 }
 
 fn point(at: String, req: &Requirement, slots: &[f64]) -> Point {

@@ -121,7 +121,8 @@ impl Checker<'_> {
         if let Some(c) = builtins::constant(name) {
             return Ok(constant(c.value, c.exps));
         }
-        let err = FormulaError::new(span, format!("unknown name `{name}`"));
+        let mut err = FormulaError::new(span, format!("unknown name `{name}`"));
+        err.unknown_name = Some(name.to_string());
         if builtins::function(name).is_some() || name == "if" {
             return Err(err.help(format!("`{name}` is a function: call it as `{name}(…)`")));
         }

@@ -3,7 +3,7 @@
 //! `FileError` (file, line, column and snippet); this module knows nothing of
 //! files, so the span is relative to the formula text alone.
 
-use crate::units::{dims, format_exps};
+use crate::units::{dims, format_exps, si_symbol};
 use std::fmt;
 
 /// A formula that does not compile: syntax, an unknown name or function, a
@@ -17,6 +17,9 @@ pub struct FormulaError {
     pub span: (usize, usize),
     /// What would be accepted, or the name the user probably meant.
     pub help: Option<String>,
+    /// The name, when the error is a name the scope does not hold, so that
+    /// the caller can say where it is defined (a later `let`).
+    pub unknown_name: Option<String>,
 }
 
 impl FormulaError {
@@ -25,6 +28,7 @@ impl FormulaError {
             message: message.into(),
             span,
             help: None,
+            unknown_name: None,
         }
     }
 
@@ -59,11 +63,6 @@ pub(super) fn quantity(exps: [i8; 5]) -> String {
         Some(d) => format!("{} [{}]", d.name, d.si_unit),
         None => format!("{} [{}]", format_exps(exps), si_symbol(exps)),
     }
-}
-
-/// The SI unit of an exponent vector ([`crate::units::si_symbol`]).
-pub(super) fn si_symbol(exps: [i8; 5]) -> String {
-    crate::units::si_symbol(exps)
 }
 
 /// Optimal-string-alignment distance (Damerau–Levenshtein with adjacent

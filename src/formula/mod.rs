@@ -189,6 +189,12 @@ impl Compiled {
         self.dimension
     }
 
+    /// The bytes `(start, end)` of the formula text this expression covers
+    /// (one side of a requirement, for a [`Comparison`]).
+    pub fn span(&self) -> (usize, usize) {
+        self.span
+    }
+
     /// The slots the formula reads, ascending and without repeats (for
     /// ordering `let`s by their dependencies).
     pub fn slots(&self) -> &[Slot] {
@@ -375,7 +381,7 @@ pub fn check_declared(compiled: &Compiled, unit_text: &str) -> Result<Conversion
         )
         .help(format!(
             "declare the unit in brackets: `[{}]`",
-            error::si_symbol(dimension)
+            units::si_symbol(dimension)
         )));
     }
     let (exps, conv) = units::parse(unit).map_err(|e| {
@@ -384,7 +390,7 @@ pub fn check_declared(compiled: &Compiled, unit_text: &str) -> Result<Conversion
     if exps != dimension {
         let accepted = match units::dims::by_exps(dimension) {
             Some(d) => d.common_units.join(", "),
-            None => error::si_symbol(dimension),
+            None => units::si_symbol(dimension),
         };
         return Err(FormulaError::new(
             compiled.span,

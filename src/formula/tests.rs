@@ -701,7 +701,8 @@ fn edit_distance_and_suggestions() {
 
 #[test]
 fn quantities_in_words() {
-    use super::error::{quantity, si_symbol};
+    use super::error::quantity;
+    use crate::units::si_symbol;
     assert_eq!(quantity(dims::FORCE.exps), "force [N]");
     assert_eq!(quantity([0; 5]), "dimensionless quantity [-]");
     assert_eq!(quantity([2, 0, -1, 0, 0]), "length^2/time [m^2/s]");

@@ -250,7 +250,7 @@ pub fn compile(
         let mut exps = [0i8; 5];
         for (s, scope) in scopes.iter().enumerate() {
             let code = formula::compile(&spec.expr, scope)
-                .map_err(|e| later_let(e, &spec.expr, directives, spec.line))
+                .map_err(|e| later_let(e, directives, spec.line))
                 .map_err(|e| at_expr(e, &spec.expr, spec.line, spec.expr_column, &prefix(s)))?;
             formula::check_declared(&code, unit)
                 .map_err(|e| at_expr(e, &spec.expr, spec.line, spec.expr_column, &prefix(s)))?;
@@ -288,7 +288,7 @@ pub fn compile(
         let mut per_solver = Vec::with_capacity(solvers.len());
         for (s, scope) in scopes.iter().enumerate() {
             let r = formula::compile_requirement(&spec.expr, scope, sampled)
-                .map_err(|e| later_let(e, &spec.expr, directives, spec.line))
+                .map_err(|e| later_let(e, directives, spec.line))
                 .map_err(|e| at_expr(e, &spec.expr, spec.line, spec.expr_column, &prefix(s)))?;
             if !r.statistics.is_empty() {
                 let layout = &out.layouts[s];
@@ -418,9 +418,8 @@ fn check_unit(exps: [i8; 5], columns: &[&str], d: &Directives) -> (String, Conve
 }
 
 /// An unknown name that a later `# let:` defines gets a message that says so.
-fn later_let(e: FormulaError, text: &str, d: &Directives, line: u64) -> FormulaError {
-    let name = e.snippet(text);
-    if e.message == format!("unknown name `{name}`")
+fn later_let(e: FormulaError, d: &Directives, line: u64) -> FormulaError {
+    if let Some(name) = e.unknown_name.as_deref()
         && let Some(l) = d.lets.iter().find(|l| l.name == name && l.line >= line)
     {
         return FormulaError {

@@ -166,19 +166,17 @@ impl<'a> Parser<'a> {
     /// The `formula` solver of this header: every column but `case` and
     /// `solver` is one of its inputs.
     fn formula_solver(&self) -> Result<&'static dyn Solver, FileError> {
-        let columns: Vec<(&str, Option<&str>)> = self
+        let inputs: Vec<&HeaderColumn> = self
             .header
             .iter()
             .filter(|h| h.name != "case" && h.name != "solver")
+            .collect();
+        let columns: Vec<(&str, Option<&str>)> = inputs
+            .iter()
             .map(|h| (h.name.as_str(), h.unit.as_deref()))
             .collect();
         crate::solvers::formula::for_columns(&columns).map_err(|(k, message)| {
-            let h = self
-                .header
-                .iter()
-                .filter(|h| h.name != "case" && h.name != "solver")
-                .nth(k)
-                .expect("the column the error is about");
+            let h = inputs[k];
             self.cell_error(
                 self.header_line(),
                 h.field,

@@ -488,6 +488,8 @@ impl<'a> Parser<'a> {
         origin: Origin,
     ) -> Result<Matrix, FileError> {
         let (path, source) = (self.path, self.source);
+        // A problem at a place in a directive, as a file error: at the
+        // line and column of CSV text, or at the directive's cell.
         let located = |l: formulas::Located| {
             let e = match source {
                 Source::Sheet(grid) => grid.cell_error(path, l.line, 0, l.message),
@@ -557,16 +559,13 @@ impl<'a> Parser<'a> {
         };
         // Names in directives (charts, `# units:`, `# columns:`) must exist.
         if let Err(p) = references::check(&matrix) {
-            let e = match source {
-                Source::Sheet(grid) => grid.cell_error(path, p.at.line, 0, p.message),
-                Source::Text { text, .. } => FileError::new(path, p.message).at(Location {
-                    line: p.at.line,
-                    column: p.at.column,
-                    source_line: source_line_of(text, p.at.line).to_string(),
-                    width: p.at.name.chars().count().max(1),
-                }),
-            };
-            return Err(e.help(p.help));
+            return Err(located(formulas::Located {
+                line: p.at.line,
+                column: p.at.column,
+                width: p.at.name.chars().count().max(1),
+                message: p.message,
+                help: Some(p.help),
+            }));
         }
         Ok(matrix)
     }

@@ -11,12 +11,7 @@ use std::fmt::Write;
 pub fn manifest(run: &Run, generated: Option<&str>) -> String {
     use crate::format::manifest::*;
     // The Notes' claims; each matrix counts its own checks.
-    let count = |st: Status| {
-        run.claims
-            .iter()
-            .filter(|c| c.user.is_none() && c.status == st)
-            .count() as u64
-    };
+    let count = |st: Status| run.notes_with(st) as u64;
     let checks = |k: usize| {
         let of = |st: Status| {
             run.claims
@@ -328,27 +323,17 @@ pub fn summary(run: &Run) -> String {
         run.matrices.len(),
         run.case_count() - run.error_count(),
         run.error_count(),
-        run.claims
-            .iter()
-            .filter(|c| c.user.is_none() && c.status == Status::Pass)
-            .count(),
-        run.failed_claims() - run.failed_checks(),
-        run.claims
-            .iter()
-            .filter(|c| c.status == Status::Differs)
-            .count(),
-        match run.claims.iter().filter(|c| c.user.is_some()).count() {
-            0 => String::new(),
-            n => format!(
+        run.notes_with(Status::Pass),
+        run.notes_with(Status::Fail),
+        run.notes_with(Status::Differs),
+        if run.claims.iter().any(|c| c.user.is_some()) {
+            format!(
                 " Checks: {} pass, {} fail.",
-                n - run.failed_checks()
-                    - run
-                        .claims
-                        .iter()
-                        .filter(|c| c.user.is_some() && c.status == Status::NotEvaluated)
-                        .count(),
+                run.checks_with(Status::Pass),
                 run.failed_checks()
-            ),
+            )
+        } else {
+            String::new()
         }
     );
     s.push_str("| matrix | cases | ok | failed |\n|---|---:|---:|---:|\n");
@@ -384,7 +369,7 @@ pub fn summary(run: &Run) -> String {
         let _ = writeln!(
             s,
             "\n## Checks\n\nThe matrices' own `# check:` requirements: {} pass, {} fail.\n",
-            checks.iter().filter(|c| c.status == Status::Pass).count(),
+            run.checks_with(Status::Pass),
             run.failed_checks()
         );
         s.push_str("| status | matrix | check | requirement | measured |\n|---|---|---|---|---|\n");
