@@ -16,5 +16,16 @@ fuzz_target!(|data: &[u8]| {
             assert_eq!(c.values.len(), m.solvers[c.solver].params().len());
         }
         assert!(m.cases.len() <= limits.max_cases);
+        // A matrix of formula rows is cheap to solve: its lets and checks
+        // are evaluated as a run would (no physics), and must not panic.
+        let formula_only = m.solvers.iter().all(|s| s.name() == "formula");
+        if formula_only && !m.formulas.is_empty() && m.cases.len() <= 1_000 {
+            let width = m.output_width();
+            let r = casebook::batch::solve(m, &|_| {});
+            for i in 0..r.outcomes.len() {
+                assert!(r.outcomes.outputs(i).len() <= width);
+            }
+            let _ = casebook::claims::user::evaluate(std::slice::from_ref(&r));
+        }
     }
 });

@@ -219,13 +219,19 @@ pub fn index(
             .and_then(|f| f.charts.first())
             .map(|c| format!("{href}{}", c.file));
         let figure_errors = fig.map_or(0, |f| f.errors.len());
-        let count = |st: Status| {
+        // The Notes' claims shown on the page, and the matrix's own checks.
+        let of = |user: bool, st: Status| {
             homes[mi]
                 .iter()
-                .filter(|h| run.claims[h.claim].status == st)
+                .map(|h| &run.claims[h.claim])
+                .filter(|c| c.user.is_some() == user && c.status == st)
                 .count()
         };
-        let failed = m.error_count() > 0 || figure_errors > 0 || count(Status::Fail) > 0;
+        let count = |st: Status| of(false, st);
+        let failed = m.error_count() > 0
+            || figure_errors > 0
+            || count(Status::Fail) > 0
+            || of(true, Status::Fail) > 0;
         let entry = context! {
             name => m.matrix.name.clone(),
             href => href,
@@ -241,6 +247,8 @@ pub fn index(
             claims_fail => count(Status::Fail),
             claims_differ => count(Status::Differs),
             claims_other => count(Status::Info) + count(Status::NotEvaluated),
+            checks_pass => of(true, Status::Pass),
+            checks_fail => of(true, Status::Fail),
         };
         let g = group_of(m);
         match groups.iter_mut().find(|(name, _)| name == g) {
@@ -290,7 +298,7 @@ pub fn index(
     };
     let skipped_sheets = sheets(|o| &o.skipped_sheets);
     let hidden_sheets = sheets(|o| &o.hidden_sheets);
-    let count = |s: Status| run.claims.iter().filter(|c| c.status == s).count();
+    let count = |s: Status| run.notes_with(s);
     let figure_errors: usize = figures.iter().map(|f| f.errors.len()).sum();
     env.get_template("index.html")
         .and_then(|t| {
@@ -310,6 +318,8 @@ pub fn index(
                 claims_fail => count(Status::Fail),
                 claims_differ => count(Status::Differs),
                 claims_other => count(Status::Info) + count(Status::NotEvaluated),
+                checks_pass => run.checks_with(Status::Pass),
+                checks_fail => run.failed_checks(),
                 total_cases => run.case_count(),
                 total_ok => run.case_count() - run.error_count(),
                 total_error => run.error_count(),
