@@ -270,6 +270,36 @@ fn a_check_reads_the_statistics_of_a_sampled_row() {
         c.detail
     );
     assert_eq!(run.exit_code(), casebook::exit::FAILED);
+    // The side that reads a column is shown as written with its value; the
+    // constant side by its value alone.
+    assert!(c.detail.contains("worst r: p90(y) = "), "{}", c.detail);
+    assert_eq!(c.detail.matches(" = ").count(), 1, "{}", c.detail);
+    // sd, min and max, against the sample's own statistics computed here:
+    // each check passes at its value's side of the bound and fails 1 % past it.
+    let n = ys.len() as f64;
+    let mean = ys.iter().sum::<f64>() / n;
+    let sd = (ys.iter().map(|y| (y - mean) * (y - mean)).sum::<f64>() / (n - 1.0)).sqrt();
+    let (lo, hi) = (ys[0], ys[ys.len() - 1]);
+    for (check, holds) in [
+        (format!("sd(y) <= {}", sd * 1.01), true),
+        (format!("sd(y) <= {}", sd * 0.99), false),
+        (format!("min(y) >= {}", lo * 0.99), true),
+        (format!("min(y) >= {}", lo * 1.01), false),
+        (format!("max(y) <= {}", hi * 1.01), true),
+        (format!("max(y) <= {}", hi * 0.99), false),
+    ] {
+        let r = solve(&format!(
+            "# samples: 400\n# seed: 7\n# check: s | {check} | s\n# let: y [-] = x\ncase,solver,x\nr,formula,uniform:0:1\n"
+        ));
+        let run = casebook::run::Run::new(vec![r], vec![], Default::default(), |_, _| vec![]);
+        let c = run.claims.iter().find(|c| c.id == "check.s").unwrap();
+        assert_eq!(
+            c.status == casebook::claims::Status::Pass,
+            holds,
+            "{check}: {}",
+            c.detail
+        );
+    }
     // A per-sample value beside a statistic is refused when read.
     let e = error(
         "# samples: 10\n# let: y [-] = x\n# check: p | p90(y) <= y | no\ncase,solver,x\nr,formula,uniform:0:1\n",
