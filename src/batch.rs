@@ -1,6 +1,7 @@
 //! Solving: every case of every matrix, in parallel, order preserved.
 
 use crate::matrix::Matrix;
+use crate::solver::Text;
 use crate::solver::{Inputs, Outcome, Series, Value};
 use crate::units::{self, Conversion};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -13,10 +14,10 @@ pub use outcomes::{ChunkFill, OutcomeTable, TableBuilder};
 #[derive(Debug, Clone)]
 pub struct OutputColumn {
     /// The column's name in the results table (unique among its columns).
-    pub name: &'static str,
+    pub name: Text,
     /// The output's name as its solvers declare it.
-    pub output: &'static str,
-    pub unit: &'static str,
+    pub output: Text,
+    pub unit: Text,
     /// From SI to `unit`.
     pub conversion: Conversion,
     /// Per solver of the matrix: the index of this output in its outputs
@@ -154,12 +155,12 @@ pub fn output_columns(matrix: &Matrix) -> Vec<OutputColumn> {
         .output_names()
         .into_iter()
         .map(|o| OutputColumn {
+            conversion: units::parse(&o.unit)
+                .map(|(_, c)| c)
+                .unwrap_or(Conversion::IDENTITY),
             name: o.name,
             output: o.output,
             unit: o.unit,
-            conversion: units::parse(o.unit)
-                .map(|(_, c)| c)
-                .unwrap_or(Conversion::IDENTITY),
             per_solver: o.per_solver,
             derived: o.derived,
         })
@@ -184,7 +185,7 @@ pub fn solve_case(matrix: &Matrix, i: usize, scratch: &mut Scratch) -> Result<Ou
     if let Some(e) = cases.error(i) {
         return Err(e.to_string());
     }
-    let solver = matrix.solvers[cases.solver(i)];
+    let solver = &*matrix.solvers[cases.solver(i)];
     cases.values_into(i, inputs);
     let inputs = Inputs {
         specs: solver.params(),

@@ -7,7 +7,7 @@ use crate::solver::{ParamKind, ParamSpec, Presence, Solver, Value};
 use std::fmt::Write;
 
 fn unit_of(p: &ParamSpec) -> String {
-    match p.kind {
+    match &p.kind {
         ParamKind::Number(d) => d.default_unit.to_string(),
         ParamKind::Integer => "-".into(),
         ParamKind::Bool => "true/false".into(),
@@ -19,24 +19,22 @@ fn default_of(p: &ParamSpec) -> String {
     match p.presence {
         Presence::Required => "required".into(),
         Presence::Optional => "optional".into(),
-        Presence::Default(v) => match (v, p.kind) {
+        Presence::Default(v) => match (v, &p.kind) {
             (Value::Number(x), ParamKind::Number(d)) => crate::units::conversion(d.default_unit, d)
                 .map(|c| crate::format::number::fmt_num(c.from_si(x)))
                 .unwrap_or_default(),
             (Value::Number(x), _) => crate::format::number::fmt_num(x),
             (Value::Integer(i), _) => i.to_string(),
             (Value::Bool(b), _) => b.to_string(),
-            (Value::Choice(k), ParamKind::Choice(names)) => {
-                names.get(k).copied().unwrap_or("").into()
-            }
+            (Value::Choice(k), ParamKind::Choice(names)) => names.get(k).unwrap_or("").into(),
             (Value::Choice(k), _) => k.to_string(),
         },
     }
 }
 
 fn range_of(p: &ParamSpec) -> String {
-    match p.kind {
-        ParamKind::Number(_) | ParamKind::Integer => describe_range(&p.range, p.kind),
+    match &p.kind {
+        ParamKind::Number(_) | ParamKind::Integer => describe_range(&p.range, &p.kind),
         _ => String::new(),
     }
 }

@@ -20,7 +20,7 @@ use crate::format::{self, FormatError};
 use crate::matrix::{FileError, Limits, Matrix};
 use crate::report::{self, ReportError, io_err, write_file};
 use crate::run::{Run, RunOptions, display_path};
-use crate::solver::{self, Outcome, Series};
+use crate::solver::{Outcome, Series};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -250,9 +250,9 @@ pub fn write_shard(
                                 .series
                                 .iter()
                                 .map(|s| SeriesData {
-                                    name: s.name.into(),
-                                    x_label: s.x_label.into(),
-                                    y_label: s.y_label.into(),
+                                    name: s.name.to_string(),
+                                    x_label: s.x_label.to_string(),
+                                    y_label: s.y_label.to_string(),
                                     points: s.points.clone(),
                                 })
                                 .collect(),
@@ -516,9 +516,9 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
                             .series
                             .into_iter()
                             .map(|s| Series {
-                                name: solver::intern(&s.name),
-                                x_label: solver::intern(&s.x_label),
-                                y_label: solver::intern(&s.y_label),
+                                name: s.name.into(),
+                                x_label: s.x_label.into(),
+                                y_label: s.y_label.into(),
                                 points: s.points,
                             })
                             .collect(),

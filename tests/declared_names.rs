@@ -44,7 +44,8 @@ fn every_claim_row_names_a_declared_solver_and_outputs() {
             .unwrap_or_else(|| panic!("claim {}: no solver {}", row.id, row.solver));
         for o in row.outputs {
             assert!(
-                solver.outputs().iter().any(|d| d.name == *o) || solver.series().contains(o),
+                solver.outputs().iter().any(|d| d.name == *o)
+                    || solver.series().iter().any(|s| s == o),
                 "claim {}: {} declares no output {o}",
                 row.id,
                 row.solver

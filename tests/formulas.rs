@@ -50,7 +50,7 @@ fn lets_are_computed_from_outputs_and_earlier_lets_in_si() {
         .outputs
         .iter()
         .filter(|o| o.derived)
-        .map(|o| (o.name, o.unit))
+        .map(|o| (&*o.name, &*o.unit))
         .collect();
     assert_eq!(derived, [("F_lbf", "N"), ("F_design", "N"), ("MS", "-")]);
     // The declared unit is the page's display unit.

@@ -77,7 +77,7 @@ fn bundled_cases_keep_the_groups_and_breaking_one_is_a_case_error() {
     for m in bundled() {
         let mut seen = vec![false; m.solvers.len()];
         for case in m.cases.iter() {
-            let solver = m.solvers[case.solver];
+            let solver = &*m.solvers[case.solver];
             if case.error.is_some() {
                 continue;
             }

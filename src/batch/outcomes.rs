@@ -267,9 +267,9 @@ mod tests {
         Ok(Outcome {
             values: vec![Some(1.0)],
             series: vec![Series {
-                name,
-                x_label: "x",
-                y_label: "y",
+                name: name.into(),
+                x_label: "x".into(),
+                y_label: "y".into(),
                 points: vec![(0.0, 1.0)],
             }],
         })

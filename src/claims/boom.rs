@@ -21,7 +21,7 @@ const INPUT_MATCH: f64 = 1e-9;
 struct Example<'a> {
     matrix: &'a str,
     case: &'a str,
-    sigma: &'static str,
+    sigma: &'a str,
     /// σT_av⁴ [Btu/(hr ft²)], σT_av³ [Btu/(hr ft² °R)], T_av [°R].
     s4: f64,
     s3: f64,

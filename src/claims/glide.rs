@@ -19,8 +19,8 @@ const FT: f64 = 0.3048;
 
 struct Pt<'a> {
     matrix: &'a str,
-    method: &'static str,
-    gas: &'static str,
+    method: &'a str,
+    gas: &'a str,
     alpha_deg: f64,
     t_peak: f64,
     v_peak: f64,

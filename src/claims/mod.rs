@@ -146,8 +146,8 @@ mod subject_tests {
                 .find(|x| x.name() == s.solver)
                 .unwrap_or_else(|| panic!("claim {}: unknown solver {}", c.id, s.solver));
             for o in s.outputs {
-                let declared =
-                    solver.outputs().iter().any(|d| d.name == *o) || solver.series().contains(o);
+                let declared = solver.outputs().iter().any(|d| d.name == *o)
+                    || solver.series().iter().any(|s| s == o);
                 assert!(
                     declared,
                     "claim {}: {} declares no output {o}",
@@ -200,9 +200,13 @@ pub(crate) mod testing {
         .expect("test matrix parses");
         let outcomes = (0..m.cases.len())
             .map(|i| {
-                let solver = m.solvers[m.cases.solver(i)];
+                let solver = &m.solvers[m.cases.solver(i)];
                 Ok(Outcome {
-                    values: solver.outputs().iter().map(|o| output(i, o.name)).collect(),
+                    values: solver
+                        .outputs()
+                        .iter()
+                        .map(|o| output(i, &o.name))
+                        .collect(),
                     series: vec![],
                 })
             })

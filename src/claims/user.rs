@@ -22,7 +22,6 @@ use crate::batch::MatrixResults;
 use crate::format::number::fmt_sig;
 use crate::formula::{CmpOp, Requirement, Statistic};
 use crate::matrix::formulas::Check;
-use crate::solver::intern;
 use crate::stats;
 
 /// What ties a user's check to its matrix.
@@ -33,7 +32,7 @@ pub struct UserCheck {
     /// The id as written (`riser`); the claim's id is `check.riser`.
     pub id: String,
     /// The columns the check reads, for placing it beside a figure.
-    pub columns: Vec<&'static str>,
+    pub columns: Vec<String>,
     pub line: u64,
 }
 
@@ -290,4 +289,25 @@ fn statistic(st: Statistic, values: &mut [f64]) -> f64 {
         Statistic::Min => values[0],
         Statistic::Max => values[values.len() - 1],
     }
+}
+
+/// Text interned once per distinct value: a [`Claim`]'s text fields are
+/// `&'static str` (the Notes' claims table), and a user's check is shown as
+/// one. Each distinct text is allocated once for the life of the process,
+/// bounded by the checks in the input files. (The solver contract holds no
+/// such text: solvers own their declarations.)
+fn intern(s: &str) -> &'static str {
+    use std::collections::HashSet;
+    use std::sync::{Mutex, OnceLock};
+    static TABLE: OnceLock<Mutex<HashSet<&'static str>>> = OnceLock::new();
+    let mut t = TABLE
+        .get_or_init(Default::default)
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    if let Some(&x) = t.get(s) {
+        return x;
+    }
+    let x: &'static str = Box::leak(s.to_string().into_boxed_str());
+    t.insert(x);
+    x
 }

@@ -15,7 +15,7 @@ pub struct CaseView<'a> {
     pub matrix: &'a str,
     /// The case id.
     pub id: &'a str,
-    solver: &'static dyn Solver,
+    solver: &'a dyn Solver,
     /// The matrix's cases and this one's index in them.
     cases: &'a Cases,
     i: usize,
@@ -31,7 +31,7 @@ pub fn cases_of<'a>(
     results.iter().flat_map(move |r| {
         let cases = &r.matrix.cases;
         (0..cases.len()).filter_map(move |i| {
-            let s = r.matrix.solvers[cases.solver(i)];
+            let s: &'a dyn Solver = &*r.matrix.solvers[cases.solver(i)];
             (s.name() == solver && r.is_ok(i)).then(|| CaseView {
                 matrix: &r.matrix.name,
                 id: cases.id(i),
@@ -45,14 +45,15 @@ pub fn cases_of<'a>(
 }
 
 impl<'a> CaseView<'a> {
-    fn param(&self, name: &str) -> (Option<Value>, ParamKind) {
+    fn param(&self, name: &str) -> (Option<Value>, &'a ParamKind) {
         let k = self
             .solver
             .params()
             .iter()
             .position(|p| p.name == name)
             .unwrap_or_else(|| panic!("{} declares no parameter `{name}`", self.solver.name()));
-        (self.cases.value(self.i, k), self.solver.params()[k].kind)
+        let solver: &'a dyn Solver = self.solver;
+        (self.cases.value(self.i, k), &solver.params()[k].kind)
     }
 
     /// A numeric input (SI), `None` when empty.
@@ -65,21 +66,22 @@ impl<'a> CaseView<'a> {
     }
 
     /// The chosen name of a choice input, `None` when empty.
-    pub fn choice(&self, name: &str) -> Option<&'static str> {
+    pub fn choice(&self, name: &str) -> Option<&'a str> {
         match self.param(name) {
-            (Some(Value::Choice(k)), ParamKind::Choice(names)) => names.get(k).copied(),
+            (Some(Value::Choice(k)), ParamKind::Choice(names)) => names.get(k),
             _ => None,
         }
     }
 
     /// Every parameter of the solver with this case's value (SI), in the
     /// solver's order: for claims that group cases by "all inputs equal but…".
-    pub fn inputs(&self) -> impl Iterator<Item = (&'static str, Option<Value>)> + '_ {
-        self.solver
+    pub fn inputs(&self) -> impl Iterator<Item = (&'a str, Option<Value>)> + '_ {
+        let solver: &'a dyn Solver = self.solver;
+        solver
             .params()
             .iter()
             .enumerate()
-            .map(|(k, p)| (p.name, self.cases.value(self.i, k)))
+            .map(|(k, p)| (&*p.name, self.cases.value(self.i, k)))
     }
 
     /// An output (SI), `None` where it does not apply to this case.

@@ -15,7 +15,7 @@ impl<'a> Parser<'a> {
         col: usize,
     ) -> Result<Cow<'c, str>, FileError> {
         if !self.dialect.decimal_comma
-            || !matches!(spec.kind, ParamKind::Number(_) | ParamKind::Integer)
+            || !matches!(&spec.kind, ParamKind::Number(_) | ParamKind::Integer)
         {
             return Ok(Cow::Borrowed(cell));
         }
@@ -57,7 +57,7 @@ impl<'a> Parser<'a> {
         line: u64,
         col: usize,
     ) -> Result<(Option<Value>, Option<String>), FileError> {
-        match (field, spec.kind) {
+        match (field, &spec.kind) {
             (Field::Number(v), ParamKind::Number(_) | ParamKind::Integer) => {
                 self.typed(&sweep::Item::Number(*v), spec, conversion, line, col)
             }
@@ -119,11 +119,11 @@ impl<'a> Parser<'a> {
             if !v.is_finite() {
                 Some(format!("{}: {} is not a finite number", here(), shown()))
             } else if !spec.range.contains(v) {
-                let range = match (spec.kind, self.header[col].unit.as_deref()) {
+                let range = match (&spec.kind, self.header[col].unit.as_deref()) {
                     (ParamKind::Number(_), Some(u)) if !u.is_empty() => {
                         describe_range_in(&spec.range, conversion, u)
                     }
-                    _ => describe_range(&spec.range, spec.kind),
+                    _ => describe_range(&spec.range, &spec.kind),
                 };
                 Some(format!(
                     "{}: {} is out of range; {} must be {range}",
@@ -147,7 +147,7 @@ impl<'a> Parser<'a> {
             )
             .help(accepted)
         };
-        match (spec.kind, item) {
+        match (&spec.kind, item) {
             (ParamKind::Number(_), sweep::Item::Number(raw)) => {
                 let si = conversion.to_si(*raw);
                 match not_allowed(si, &|| fmt_num(*raw)) {
@@ -219,7 +219,7 @@ pub(super) fn item_text(item: &sweep::Item) -> String {
 }
 
 /// Describe a range in the parameter's default unit, e.g. `> 0 kg`.
-pub fn describe_range(r: &Range, kind: ParamKind) -> String {
+pub fn describe_range(r: &Range, kind: &ParamKind) -> String {
     match kind {
         ParamKind::Number(dim) => match units::conversion(dim.default_unit, dim) {
             Ok(c) => describe_range_in(r, c, dim.default_unit),

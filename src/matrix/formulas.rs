@@ -11,7 +11,7 @@
 
 use super::directives::{Directives, UnitChoice};
 use crate::formula::{self, Compiled, FormulaError, Requirement, Scope};
-use crate::solver::{ParamKind, Solver, Value, intern};
+use crate::solver::{ParamKind, Solver, SolverRef, Text, Value};
 use crate::units::{self, Conversion};
 
 /// A formula problem at a place in the file: 1-based line, character
@@ -37,15 +37,15 @@ pub struct Layout {
     /// Slots in all: `lets_from` + the number of lets.
     pub width: usize,
     /// The name in each slot, for messages.
-    pub names: Vec<&'static str>,
+    pub names: Vec<Text>,
 }
 
 /// One `# let:` column.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Let {
-    pub name: &'static str,
+    pub name: Text,
     /// The unit of its results column: the SI (default) unit of its dimension.
-    pub unit: &'static str,
+    pub unit: Text,
     /// The unit written in the directive (the page's display unit).
     pub declared: String,
     pub line: u64,
@@ -65,7 +65,7 @@ pub struct Check {
     pub per_solver: Vec<Requirement>,
     /// The columns it reads (inputs, outputs, lets), in slot order, for
     /// placing it beside the figure that charts them.
-    pub columns: Vec<&'static str>,
+    pub columns: Vec<String>,
     /// The unit its values and margin are shown in, and from SI to it.
     pub unit: String,
     pub conversion: Conversion,
@@ -116,7 +116,7 @@ impl Formulas {
                 .slots()
                 .iter()
                 .filter(|k| slots[k.index()].is_nan())
-                .map(|k| layout.names[k.index()])
+                .map(|k| &*layout.names[k.index()])
                 .collect();
             if absent.is_empty() {
                 let read: Vec<String> = code
@@ -201,7 +201,7 @@ impl Formulas {
 /// display unit of its column unless `# units:` chose one.
 pub fn compile(
     directives: &mut Directives,
-    solvers: &[&'static dyn Solver],
+    solvers: &[SolverRef],
     sampled: bool,
 ) -> Result<Formulas, Located> {
     let mut out = Formulas::default();
@@ -210,7 +210,7 @@ pub fn compile(
     }
     let mut scopes = Vec::with_capacity(solvers.len());
     for solver in solvers {
-        let (scope, layout) = solver_scope(*solver);
+        let (scope, layout) = solver_scope(&**solver);
         scopes.push(scope);
         out.layouts.push(layout);
     }
@@ -263,12 +263,12 @@ pub fn compile(
                 .map_err(|e| at_name(e.to_string(), None))?;
         }
         for layout in &mut out.layouts {
-            layout.names.push(intern(&spec.name));
+            layout.names.push(Text::Owned(spec.name.clone()));
             layout.width += 1;
         }
         let results_unit = results_unit(exps);
         if !unit.is_empty()
-            && unit != results_unit
+            && unit != &*results_unit
             && !directives.units.iter().any(|u| u.column == spec.name)
         {
             directives.units.push(UnitChoice {
@@ -277,8 +277,8 @@ pub fn compile(
             });
         }
         out.lets.push(Let {
-            name: intern(&spec.name),
-            unit: intern(results_unit),
+            name: Text::Owned(spec.name.clone()),
+            unit: results_unit,
             declared: unit.to_string(),
             line: spec.line,
             per_solver,
@@ -302,7 +302,7 @@ pub fn compile(
                     .map(|k| k.index())
                     .find(|&k| k < stat_from && !layout.inputs.iter().any(|&(_, i)| i == k));
                 if let Some(k) = plain {
-                    let name = layout.names[k];
+                    let name = &layout.names[k];
                     return Err(Located {
                         line: spec.line,
                         column: spec.expr_column,
@@ -321,7 +321,7 @@ pub fn compile(
         }
         let first = &per_solver[0];
         let names = &out.layouts[0].names;
-        let mut columns: Vec<&'static str> = Vec::new();
+        let mut columns: Vec<String> = Vec::new();
         let read = first
             .comparison
             .lhs
@@ -331,10 +331,10 @@ pub fn compile(
             .map(|k| k.index())
             .chain(first.statistics.iter().map(|st| st.column.index()));
         for k in read {
-            if let Some(&n) = names.get(k)
-                && !columns.contains(&n)
+            if let Some(n) = names.get(k)
+                && !columns.iter().any(|c| c == n)
             {
-                columns.push(n);
+                columns.push(n.to_string());
             }
         }
         let exps = first.comparison.lhs.dimension();
@@ -357,25 +357,25 @@ pub fn compile(
 /// that hold numbers (a choice is not a value), then outputs. Names a
 /// formula cannot use (`t_f/T`, or the constant names `e`, `pi`, `g0`,
 /// `sigma`) are left out.
-fn solver_scope(solver: &'static dyn Solver) -> (Scope, Layout) {
+fn solver_scope(solver: &dyn Solver) -> (Scope, Layout) {
     let mut scope = Scope::new();
     let mut layout = Layout::default();
     for (p, spec) in solver.params().iter().enumerate() {
-        let exps = match spec.kind {
+        let exps = match &spec.kind {
             ParamKind::Number(d) => d.exps,
             ParamKind::Integer | ParamKind::Bool => [0; 5],
             ParamKind::Choice(_) => continue,
         };
-        if let Ok(slot) = scope.add(spec.name, exps) {
+        if let Ok(slot) = scope.add(&spec.name, exps) {
             layout.inputs.push((p, slot.index()));
-            layout.names.push(spec.name);
+            layout.names.push(spec.name.clone());
         }
     }
     for (k, o) in solver.outputs().iter().enumerate() {
-        let exps = units::parse(o.unit).map_or([0; 5], |(e, _)| e);
-        if let Ok(slot) = scope.add(o.name, exps) {
+        let exps = units::parse(&o.unit).map_or([0; 5], |(e, _)| e);
+        if let Ok(slot) = scope.add(&o.name, exps) {
             layout.outputs.push((k, slot.index()));
-            layout.names.push(o.name);
+            layout.names.push(o.name.clone());
         }
     }
     layout.lets_from = scope.len();
@@ -386,17 +386,17 @@ fn solver_scope(solver: &'static dyn Solver) -> (Scope, Layout) {
 /// The unit of a let's results column: its dimension's default unit (SI,
 /// degrees for angles, as for inputs), or the SI unit built from the
 /// exponents for a dimension casebook has no name for.
-pub fn results_unit(exps: [i8; 5]) -> &'static str {
+pub fn results_unit(exps: [i8; 5]) -> Text {
     match units::dims::by_exps(exps) {
-        Some(d) => d.default_unit,
-        None => intern(&units::si_symbol(exps)),
+        Some(d) => Text::Borrowed(d.default_unit),
+        None => Text::Owned(units::si_symbol(exps)),
     }
 }
 
 /// The unit a check's values are shown in: the declared unit of the first
 /// let it reads of its dimension, else the display unit `# units:` gives
 /// such a column, else the SI unit.
-fn check_unit(exps: [i8; 5], columns: &[&str], d: &Directives) -> (String, Conversion) {
+fn check_unit(exps: [i8; 5], columns: &[String], d: &Directives) -> (String, Conversion) {
     let of_dimension = |u: &str| {
         units::parse(u)
             .ok()
@@ -414,7 +414,7 @@ fn check_unit(exps: [i8; 5], columns: &[&str], d: &Directives) -> (String, Conve
         }
     }
     let si = results_unit(exps);
-    of_dimension(si).unwrap_or((si.to_string(), Conversion::IDENTITY))
+    of_dimension(&si).unwrap_or((si.to_string(), Conversion::IDENTITY))
 }
 
 /// An unknown name that a later `# let:` defines gets a message that says so.

@@ -103,11 +103,10 @@ impl<'a> Parser<'a> {
         let found = if name == crate::solvers::formula::NAME {
             Some(self.formula_solver()?)
         } else {
-            self.registry.iter().copied().find(|s| s.name() == name)
+            self.registry.find(name)
         };
         let Some(solver) = found else {
-            let mut known: Vec<&str> = self.registry.iter().map(|s| s.name()).collect();
-            known.push(crate::solvers::formula::NAME);
+            let known = self.registry.names();
             return Err(self
                 .cell_error(
                     line,
@@ -165,7 +164,7 @@ impl<'a> Parser<'a> {
 
     /// The `formula` solver of this header: every column but `case` and
     /// `solver` is one of its inputs.
-    fn formula_solver(&self) -> Result<&'static dyn Solver, FileError> {
+    fn formula_solver(&self) -> Result<SolverRef, FileError> {
         let inputs: Vec<&HeaderColumn> = self
             .header
             .iter()
@@ -222,7 +221,7 @@ impl<'a> Parser<'a> {
         for solver in &self.solvers {
             for p in solver.params() {
                 if let Some(c) = cols.iter().find(|c| c.name == p.name) {
-                    if !same_kind(c.kind, p.kind) {
+                    if !same_kind(&c.kind, &p.kind) {
                         return Err(FileError::new(
                             self.path,
                             format!(
@@ -234,17 +233,17 @@ impl<'a> Parser<'a> {
                     }
                     continue;
                 }
-                let (unit, conversion) = match p.kind {
+                let (unit, conversion) = match &p.kind {
                     ParamKind::Number(dim) => (
-                        dim.default_unit,
+                        Text::Borrowed(dim.default_unit),
                         units::conversion(dim.default_unit, dim).unwrap_or(Conversion::IDENTITY),
                     ),
-                    ParamKind::Integer => ("-", Conversion::IDENTITY),
-                    _ => ("", Conversion::IDENTITY),
+                    ParamKind::Integer => (Text::Borrowed("-"), Conversion::IDENTITY),
+                    _ => (Text::Borrowed(""), Conversion::IDENTITY),
                 };
                 cols.push(InputColumn {
-                    name: p.name,
-                    kind: p.kind,
+                    name: p.name.clone(),
+                    kind: p.kind.clone(),
                     unit,
                     conversion,
                 });
@@ -260,8 +259,8 @@ impl<'a> Parser<'a> {
                 let mut accepted: Vec<&str> = Vec::new();
                 for s in &self.solvers {
                     for p in s.params() {
-                        if !accepted.contains(&p.name) {
-                            accepted.push(p.name);
+                        if !accepted.contains(&&*p.name) {
+                            accepted.push(&p.name);
                         }
                     }
                 }
@@ -277,7 +276,7 @@ impl<'a> Parser<'a> {
     }
 }
 
-pub(super) fn same_kind(a: ParamKind, b: ParamKind) -> bool {
+pub(super) fn same_kind(a: &ParamKind, b: &ParamKind) -> bool {
     match (a, b) {
         (ParamKind::Number(x), ParamKind::Number(y)) => x.exps == y.exps,
         (ParamKind::Integer, ParamKind::Integer) | (ParamKind::Bool, ParamKind::Bool) => true,
@@ -287,5 +286,9 @@ pub(super) fn same_kind(a: ParamKind, b: ParamKind) -> bool {
 }
 
 pub(super) fn param_names(specs: &[ParamSpec]) -> String {
-    specs.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+    specs
+        .iter()
+        .map(|p| &*p.name)
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -50,7 +50,8 @@ pub mod sweep;
 pub mod workbook;
 
 use crate::format::number::{fmt_num, parse_number};
-use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, Registry, Solver, Value};
+use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, SolverRef, Text, Value};
+use crate::solvers::Catalogue;
 use crate::units::{self, Conversion};
 pub use cases::{Case, Cases};
 pub use cells::{describe_range, describe_range_in};
@@ -100,12 +101,12 @@ impl Default for Limits {
 }
 
 /// One resolved input column of the results table.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct InputColumn {
-    pub name: &'static str,
+    pub name: Text,
     pub kind: ParamKind,
     /// Unit values are reported in (the dimension's default unit).
-    pub unit: &'static str,
+    pub unit: Text,
     pub conversion: Conversion,
 }
 
@@ -117,11 +118,11 @@ pub struct InputColumn {
 pub struct OutputName {
     /// The column's name in the results table: the output's own name, or
     /// `SOLVER:OUTPUT`.
-    pub name: &'static str,
+    pub name: Text,
     /// The output's name as its solvers declare it.
-    pub output: &'static str,
+    pub output: Text,
     /// The declared (reporting) unit.
-    pub unit: &'static str,
+    pub unit: Text,
     /// Per solver of the matrix: the index of this output in its outputs
     /// (a let's index is after its solver's outputs).
     pub per_solver: Vec<Option<usize>>,
@@ -132,7 +133,7 @@ pub struct OutputName {
 /// The output columns of a matrix whose input columns are `columns`: the
 /// union of `solvers`' outputs in first-appearance order, named by the rule of
 /// [`crate::format::results::qualified`].
-pub fn output_names(columns: &[InputColumn], solvers: &[&'static dyn Solver]) -> Vec<OutputName> {
+pub fn output_names(columns: &[InputColumn], solvers: &[SolverRef]) -> Vec<OutputName> {
     let declared = || solvers.iter().flat_map(|s| s.outputs());
     let must_qualify = |name: &str, unit: &str| {
         columns.iter().any(|c| c.name == name)
@@ -141,18 +142,18 @@ pub fn output_names(columns: &[InputColumn], solvers: &[&'static dyn Solver]) ->
     let mut cols: Vec<OutputName> = Vec::new();
     for (s, solver) in solvers.iter().enumerate() {
         for (k, o) in solver.outputs().iter().enumerate() {
-            let name = if must_qualify(o.name, o.unit) {
-                crate::solver::intern(&crate::format::results::qualified(solver.name(), o.name))
+            let name: Text = if must_qualify(&o.name, &o.unit) {
+                crate::format::results::qualified(solver.name(), &o.name).into()
             } else {
-                o.name
+                o.name.clone()
             };
             let i = match cols.iter().position(|c| c.name == name) {
                 Some(i) => i,
                 None => {
                     cols.push(OutputName {
                         name,
-                        output: o.name,
-                        unit: o.unit,
+                        output: o.name.clone(),
+                        unit: o.unit.clone(),
                         per_solver: vec![None; solvers.len()],
                         derived: false,
                     });
@@ -209,7 +210,7 @@ pub struct Matrix {
     pub directives: Directives,
     pub warnings: Vec<String>,
     /// Distinct solvers in first-appearance order.
-    pub solvers: Vec<&'static dyn Solver>,
+    pub solvers: Vec<SolverRef>,
     /// Input columns of the results table (union over `solvers`).
     pub columns: Vec<InputColumn>,
     pub cases: Cases,
@@ -240,9 +241,9 @@ impl Matrix {
         let mut names = output_names(&self.columns, &self.solvers);
         for (j, l) in self.formulas.lets.iter().enumerate() {
             names.push(OutputName {
-                name: l.name,
-                output: l.name,
-                unit: l.unit,
+                name: l.name.clone(),
+                output: l.name.clone(),
+                unit: l.unit.clone(),
                 per_solver: self
                     .solvers
                     .iter()
@@ -283,13 +284,24 @@ impl Matrix {
 /// Read and validate one matrix file: a CSV file gives one matrix, a
 /// workbook ([`workbook::is_workbook`]) one per sheet that holds one.
 pub fn load_file(path: &Path, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
+    load_file_with(path, limits, &Catalogue::builtin())
+}
+
+/// [`load_file`] with the solvers of `solvers` (the built-ins and those
+/// declared for the run).
+pub fn load_file_with(
+    path: &Path,
+    limits: &Limits,
+    solvers: &Catalogue,
+) -> Result<Vec<Matrix>, FileError> {
     if let Some(e) = workbook::unread_format(path) {
         return Err(e);
     }
     if workbook::is_workbook(path) {
-        workbook::load(path, limits)
+        workbook::load(path, limits, solvers)
     } else {
-        load(path, limits).map(|m| vec![m])
+        let bytes = read_bounded(path, limits, "split the matrix into several files")?;
+        parse_with(path, &bytes, limits, solvers).map(|m| vec![m])
     }
 }
 
@@ -320,16 +332,16 @@ pub(crate) fn read_bounded(path: &Path, limits: &Limits, help: &str) -> Result<V
 
 /// Parse matrix bytes; `path` names the file in messages and gives the matrix name.
 pub fn parse(path: &Path, bytes: &[u8], limits: &Limits) -> Result<Matrix, FileError> {
-    parse_with(path, bytes, limits, crate::solvers::REGISTRY)
+    parse_with(path, bytes, limits, &Catalogue::builtin())
 }
 
 /// [`parse`] against a given set of solvers: the `solver` column names one of
-/// `registry`.
+/// `registry` (or `formula`).
 pub fn parse_with(
     path: &Path,
     bytes: &[u8],
     limits: &Limits,
-    registry: &'static Registry,
+    registry: &Catalogue,
 ) -> Result<Matrix, FileError> {
     let text = decode(path, bytes)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -426,10 +438,10 @@ struct Parser<'a> {
     dialect: Dialect,
     limits: &'a Limits,
     /// The solvers a `solver` cell may name.
-    registry: &'static Registry,
+    registry: &'a Catalogue,
     directives: Directives,
     warnings: Vec<String>,
-    solvers: Vec<&'static dyn Solver>,
+    solvers: Vec<SolverRef>,
     /// Per solver (aligned with `solvers`), per header column.
     bindings: Vec<Vec<Binding>>,
     header: Vec<HeaderColumn>,
@@ -458,7 +470,7 @@ impl<'a> Parser<'a> {
         source: Source<'a>,
         dialect: Dialect,
         limits: &'a Limits,
-        registry: &'static Registry,
+        registry: &'a Catalogue,
     ) -> Self {
         Parser {
             path,

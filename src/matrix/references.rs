@@ -5,7 +5,7 @@
 
 use super::Matrix;
 use super::directives::{NameAt, NameKind};
-use crate::solver::{ParamKind, Solver};
+use crate::solver::{ParamKind, SolverRef, Text};
 use crate::units;
 
 /// One bad reference: where, what is wrong, and what would be accepted.
@@ -18,20 +18,21 @@ pub struct Problem {
 
 /// The columns a directive may name and each one's dimension (exponents), or
 /// `None` for a non-numeric column (choice, integer, bool).
-fn known_columns(m: &Matrix) -> Vec<(&'static str, Option<[i8; 5]>)> {
-    let mut out: Vec<(&'static str, Option<[i8; 5]>)> = m
+fn known_columns(m: &Matrix) -> Vec<(Text, Option<[i8; 5]>)> {
+    let mut out: Vec<(Text, Option<[i8; 5]>)> = m
         .columns
         .iter()
         .map(|c| {
-            let exps = match c.kind {
+            let exps = match &c.kind {
                 ParamKind::Number(d) => Some(d.exps),
                 _ => None,
             };
-            (c.name, exps)
+            (c.name.clone(), exps)
         })
         .collect();
     for o in m.output_names() {
-        out.push((o.name, units::parse(o.unit).ok().map(|(e, _)| e)));
+        let exps = units::parse(&o.unit).ok().map(|(e, _)| e);
+        out.push((o.name, exps));
     }
     out
 }
@@ -40,11 +41,11 @@ fn known_columns(m: &Matrix) -> Vec<(&'static str, Option<[i8; 5]>)> {
 /// file order, if any.
 pub fn check(m: &Matrix) -> Result<(), Problem> {
     let known = known_columns(m);
-    let names: Vec<&str> = known.iter().map(|(n, _)| *n).collect();
+    let names: Vec<&str> = known.iter().map(|(n, _)| &**n).collect();
     let series: Vec<&str> = m
         .solvers
         .iter()
-        .flat_map(|s| s.series().iter().copied())
+        .flat_map(|s| s.series().iter().map(|n| &**n))
         .collect();
     let mut refs: Vec<&NameAt> = m
         .directives
@@ -124,7 +125,7 @@ pub fn check(m: &Matrix) -> Result<(), Problem> {
     Ok(())
 }
 
-fn solver_names(solvers: &[&'static dyn Solver]) -> String {
+fn solver_names(solvers: &[SolverRef]) -> String {
     solvers
         .iter()
         .map(|s| s.name())

@@ -200,7 +200,7 @@ impl<'a> Parser<'a> {
                 .help("name the solver for this row, e.g. `parachute.linear`"));
         }
         let s = self.solver_index(solver_name, line, r.solver)?;
-        let solver = self.solvers[s];
+        let solver = self.solvers[s].clone();
         let specs = solver.params();
         let mut values: Vec<Option<Value>> = vec![None; specs.len()];
         let mut given = std::mem::take(&mut self.given);
@@ -403,7 +403,7 @@ impl<'a> Parser<'a> {
         line: u64,
         col: usize,
     ) -> Result<DispersedColumn, FileError> {
-        if !matches!(spec.kind, ParamKind::Number(_)) {
+        if !matches!(&spec.kind, ParamKind::Number(_)) {
             return Err(self
                 .cell_error(
                     line,
@@ -430,7 +430,7 @@ impl<'a> Parser<'a> {
                 .help("add a line `# samples: N` (e.g. `# samples: 1000`) above the header; `# seed: S` and `# sampling: random|lhs` are optional"));
         };
         let seed = self.directives.seed.unwrap_or(distribution::DEFAULT_SEED);
-        let raw = distribution::samples(&dist, seed, row, spec.name, n, self.directives.sampling);
+        let raw = distribution::samples(&dist, seed, row, &spec.name, n, self.directives.sampling);
         let mut values = Vec::with_capacity(n);
         let mut errors = Vec::with_capacity(n);
         for x in raw {
@@ -453,14 +453,14 @@ impl<'a> Parser<'a> {
                 || self.solvers.iter().any(|s| {
                     s.outputs().iter().any(|o| {
                         o.name == d.output
-                            || d.output == crate::format::results::qualified(s.name(), o.name)
+                            || d.output == crate::format::results::qualified(s.name(), &o.name)
                     })
                 });
             if !known {
                 let outputs: Vec<&str> = self
                     .solvers
                     .iter()
-                    .flat_map(|s| s.outputs().iter().map(|o| o.name))
+                    .flat_map(|s| s.outputs().iter().map(|o| &*o.name))
                     .collect();
                 return Err(self
                     .line_error(

@@ -27,6 +27,7 @@
 use super::error::{FileError, Location, cell_name, quote};
 use super::record::{Field, Record};
 use super::{Limits, Matrix, Origin, Parser, Source, file_stem, hex};
+use crate::solvers::Catalogue;
 use calamine::{
     Data, DataRef, Dimensions, Range, Reader, SheetType, SheetVisible, Xls, Xlsx, XlsxCellReader,
 };
@@ -555,9 +556,9 @@ fn unreadable(path: &Path, e: String) -> FileError {
 }
 
 /// Read every matrix sheet of a workbook.
-pub fn load(path: &Path, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
+pub fn load(path: &Path, limits: &Limits, solvers: &Catalogue) -> Result<Vec<Matrix>, FileError> {
     let bytes = super::read_bounded(path, limits, "split the matrices into several workbooks")?;
-    parse(path, bytes, limits)
+    parse_with(path, bytes, limits, solvers)
 }
 
 /// What every sheet of one workbook is read with.
@@ -567,16 +568,28 @@ struct SheetInput<'i> {
     sheet: &'i str,
     sha256: &'i str,
     limits: &'i Limits,
+    solvers: &'i Catalogue,
 }
 
 /// Parse workbook bytes; `path` names the file in messages and, with each
 /// sheet's name, the matrices. An .xlsx/.xlsm file is first read by
 /// [`xlsx`], which gives calamine's reading faster or declines it.
 pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
+    parse_with(path, bytes, limits, &Catalogue::builtin())
+}
+
+/// [`parse`] with the solvers of `solvers` (the built-ins and those
+/// declared for the run).
+pub fn parse_with(
+    path: &Path,
+    bytes: Vec<u8>,
+    limits: &Limits,
+    solvers: &Catalogue,
+) -> Result<Vec<Matrix>, FileError> {
     // A reader that panics on a malformed file (calamine has, on a cut
     // .xls record) ends in a file error, not the process.
     let read = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        parse_unguarded(path, bytes, limits)
+        parse_unguarded(path, bytes, limits, solvers)
     }));
     read.unwrap_or_else(|_| {
         Err(unreadable(
@@ -586,15 +599,20 @@ pub fn parse(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>
     })
 }
 
-fn parse_unguarded(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<Matrix>, FileError> {
+fn parse_unguarded(
+    path: &Path,
+    bytes: Vec<u8>,
+    limits: &Limits,
+    solvers: &Catalogue,
+) -> Result<Vec<Matrix>, FileError> {
     let sha256 = hex(&Sha256::digest(&bytes));
     let format = Format::of(path);
     if format != Format::Xls {
         archive::check(path, &bytes, limits)?;
     }
     let fast = match format {
-        Format::Xlsx => xlsx::parse(path, &bytes, &sha256, limits),
-        Format::Xls => xls::parse(path, &bytes, &sha256, limits),
+        Format::Xlsx => xlsx::parse(path, &bytes, &sha256, limits, solvers),
+        Format::Xls => xls::parse(path, &bytes, &sha256, limits, solvers),
         Format::Ods => Err(xlsx::Fast::Decline),
     };
     match fast {
@@ -613,7 +631,7 @@ fn parse_unguarded(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<M
         }
         Format::Ods => {
             archive::inflate_all(path, &bytes, limits)?;
-            return ods::parse(path, &bytes, &sha256, limits);
+            return ods::parse(path, &bytes, &sha256, limits, solvers);
         }
         Format::Xls => {
             xls_strings = Some(xls::scan(path, &bytes, limits)?);
@@ -634,39 +652,46 @@ fn parse_unguarded(path: &Path, bytes: Vec<u8>, limits: &Limits) -> Result<Vec<M
         Format::Ods => unreachable!("read by ods::parse above"),
     };
     let entries = book.sheets();
-    assemble(path, entries, &sha256, limits, |input: &SheetInput| {
-        let sheet = input.sheet;
-        let read = book.read_sheet(input, xml.formulas, xls_strings.as_ref());
-        if matches!(read, Ok(None)) {
-            return Ok(None);
-        }
-        // Merged cells explain a sheet's other problems (blank cells), so
-        // they are reported first.
-        if xml.merges {
-            merged_error(path, &mut book, sheet)?;
-        }
-        match read {
-            Ok(Some(m)) => {
-                if let Book::Xlsx(x) = &mut book
-                    && !m.percent_columns.is_empty()
-                {
-                    percent_error(path, x, sheet, &m.percent_columns)?;
+    assemble(
+        path,
+        entries,
+        &sha256,
+        limits,
+        solvers,
+        |input: &SheetInput| {
+            let sheet = input.sheet;
+            let read = book.read_sheet(input, xml.formulas, xls_strings.as_ref());
+            if matches!(read, Ok(None)) {
+                return Ok(None);
+            }
+            // Merged cells explain a sheet's other problems (blank cells), so
+            // they are reported first.
+            if xml.merges {
+                merged_error(path, &mut book, sheet)?;
+            }
+            match read {
+                Ok(Some(m)) => {
+                    if let Book::Xlsx(x) = &mut book
+                        && !m.percent_columns.is_empty()
+                    {
+                        percent_error(path, x, sheet, &m.percent_columns)?;
+                    }
+                    Ok(Some(m.matrix))
                 }
-                Ok(Some(m.matrix))
+                Ok(None) => unreachable!("returned above"),
+                Err(Stop::NoValue { row, column }) => {
+                    let (_, f) = book
+                        .cell_at(sheet, (row, column))
+                        .map_err(|e| unreadable(path, e).in_sheet(sheet))?;
+                    Err(formula_without_value(path, sheet, row, column, &f))
+                }
+                Err(Stop::File(mut e)) => {
+                    e.sheet.get_or_insert_with(|| Box::new(sheet.to_string()));
+                    Err(e)
+                }
             }
-            Ok(None) => unreachable!("returned above"),
-            Err(Stop::NoValue { row, column }) => {
-                let (_, f) = book
-                    .cell_at(sheet, (row, column))
-                    .map_err(|e| unreadable(path, e).in_sheet(sheet))?;
-                Err(formula_without_value(path, sheet, row, column, &f))
-            }
-            Err(Stop::File(mut e)) => {
-                e.sheet.get_or_insert_with(|| Box::new(sheet.to_string()));
-                Err(e)
-            }
-        }
-    })
+        },
+    )
 }
 
 /// The matrices of a workbook's sheets, in workbook order: `read` gives a
@@ -679,6 +704,7 @@ fn assemble<E: From<FileError>>(
     entries: Vec<SheetEntry>,
     sha256: &str,
     limits: &Limits,
+    solvers: &Catalogue,
     mut read: impl FnMut(&SheetInput) -> Result<Option<Matrix>, E>,
 ) -> Result<Vec<Matrix>, E> {
     let stem = file_stem(path);
@@ -702,6 +728,7 @@ fn assemble<E: From<FileError>>(
             sheet: &sheet,
             sha256,
             limits,
+            solvers,
         };
         let Some(m) = read(&input)? else {
             skipped.push(sheet);
@@ -1013,7 +1040,7 @@ fn read_sheet<'c>(
         Source::Sheet(&grid),
         Default::default(),
         input.limits,
-        crate::solvers::REGISTRY,
+        input.solvers,
     );
     let quoted = |e: FileError| quote_cell(e, &kept, None, columns);
     for (row, rest) in &directives {

@@ -6,7 +6,7 @@
 
 use super::stats;
 use crate::batch::MatrixResults;
-use crate::solver::Value;
+use crate::solver::{Text, Value};
 use std::io::{self, Write};
 
 /// The percentiles of `stats.csv`, as (column, probability).
@@ -25,10 +25,10 @@ pub const CI_PERCENTILES: [(&str, f64); 2] = [("p99", 0.99), ("p99865", 0.99865)
 /// One output of one sampled row.
 #[derive(Debug, Clone)]
 pub struct OutputStats {
-    pub output: &'static str,
+    pub output: Text,
     /// The output's reporting unit (SI, or the unit a solver declares for an
     /// output in a Note's own unit), as in results.csv.
-    pub unit: &'static str,
+    pub unit: Text,
     /// Successful samples with a value.
     pub n: usize,
     /// Samples whose case failed.
@@ -48,8 +48,8 @@ pub struct OutputStats {
 /// The rank sensitivity of one output to one dispersed input.
 #[derive(Debug, Clone)]
 pub struct Sensitivity {
-    pub output: &'static str,
-    pub input: &'static str,
+    pub output: Text,
+    pub input: Text,
     pub spearman: Option<f64>,
     pub prcc: Option<f64>,
     /// Why `prcc` is empty, or why it is exactly ±1 (the output is a
@@ -60,7 +60,7 @@ pub struct Sensitivity {
 
 /// The note of a PRCC in `sensitivity.csv` and on the page; `name` gives the
 /// name of a dispersed input by its index among them.
-fn prcc_note(p: &stats::Prcc, name: impl Fn(usize) -> &'static str) -> String {
+fn prcc_note<'n>(p: &stats::Prcc, name: impl Fn(usize) -> &'n str) -> String {
     use stats::Undefined;
     let list = |ix: &[usize]| ix.iter().map(|&i| name(i)).collect::<Vec<_>>().join(", ");
     match p {
@@ -95,7 +95,7 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
         .sample_groups
         .iter()
         .map(|g| {
-            let solver = r.matrix.solvers[g.solver];
+            let solver = &r.matrix.solvers[g.solver];
             let cases = g.first..g.first + g.count;
             let n_failed = cases.clone().filter(|&i| !r.is_ok(i)).count();
             let specs = solver.params();
@@ -115,7 +115,7 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 // (converting each value first keeps an affine unit's SD an interval).
                 let unit = column.conversion;
                 // Named as its column of results.csv (qualified when it must be).
-                let name = column.name;
+                let name = &column.name;
                 // The samples that have this output, and its values.
                 let mut used = Vec::with_capacity(g.count);
                 let mut y = Vec::with_capacity(g.count);
@@ -147,11 +147,11 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 let partial = stats::prcc_of_ranks(&ins, &ry);
                 for ((rx, &p), prcc) in x.iter().zip(&g.inputs).zip(partial) {
                     sensitivity.push(Sensitivity {
-                        output: name,
-                        input: specs[p].name,
+                        output: name.clone(),
+                        input: specs[p].name.clone(),
                         // Spearman's ρ: Pearson's r of the ranks.
                         spearman: stats::pearson(rx, &ry),
-                        prcc_note: prcc_note(&prcc, |i| specs[g.inputs[i]].name),
+                        prcc_note: prcc_note(&prcc, |i| &specs[g.inputs[i]].name),
                         prcc: prcc.ok(),
                     });
                 }
@@ -161,8 +161,8 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 let percentiles = PERCENTILES.map(|(_, p)| stats::percentile(&sorted, p));
                 let ci = CI_PERCENTILES.map(|(_, p)| stats::quantile_ci(&sorted, p));
                 outputs.push(OutputStats {
-                    output: name,
-                    unit: column.unit,
+                    output: name.clone(),
+                    unit: column.unit.clone(),
                     n: sorted.len(),
                     n_failed,
                     mean,

@@ -33,7 +33,7 @@ const DESIGN: RGBColor = RGBColor(213, 94, 0);
 /// unit), and the scale alone, for an SD (an interval: °F has an offset that
 /// an SD must not get).
 fn shown(units: &DisplayUnits, o: &OutputStats) -> (String, impl Fn(f64) -> f64, f64) {
-    let d = units.of(o.output);
+    let d = units.of(&o.output);
     let label = if d.unit().is_empty() {
         o.unit.to_string()
     } else {
@@ -322,11 +322,11 @@ pub fn write_section(
         let mut figures = Vec::new();
         for o in &group.outputs {
             let (unit, conv, sd_scale) = shown(units, o);
-            if !charted(o.output) {
+            if !charted(&o.output) {
                 // Listed in stats.csv only.
             } else if o.n > 0 {
                 table.push(context! {
-                    row => group.row.clone(), output => o.output, unit => unit.clone(),
+                    row => group.row.clone(), output => &*o.output, unit => unit.clone(),
                     n => o.n, n_failed => o.n_failed,
                     mean => fmt_sig(conv(o.mean)), sd => fmt_sig(o.sd * sd_scale),
                     min => fmt_sig(conv(o.min)), max => fmt_sig(conv(o.max)),
@@ -335,7 +335,7 @@ pub fn write_section(
                 });
             } else {
                 table.push(context! {
-                    row => group.row.clone(), output => o.output, unit => unit.clone(),
+                    row => group.row.clone(), output => &*o.output, unit => unit.clone(),
                     n => 0, n_failed => o.n_failed, empty => true,
                 });
             }
@@ -349,18 +349,18 @@ pub fn write_section(
                     .filter_map(|s| s.prcc.or(s.spearman).map(|v| (s, v)))
                     .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
                 design.push(context! {
-                    row => group.row.clone(), output => o.output, label => spec.label.clone(),
+                    row => group.row.clone(), output => &*o.output, label => spec.label.clone(),
                     percent => fmt_sig(spec.probability * 100.0), unit => unit.clone(),
                     value => opt(value, &conv), lo => opt(lo, &conv), hi => opt(hi, &conv),
-                    driver => driver.map(|(s, _)| s.input),
+                    driver => driver.map(|(s, _)| &*s.input),
                     driver_prcc => driver.map(|(_, v)| fmt_sig(v)),
                 });
             }
-            if o.n == 0 || !charted(o.output) {
+            if o.n == 0 || !charted(&o.output) {
                 continue;
             }
             let xs: Vec<f64> = o.sorted.iter().map(|&v| conv(v)).collect();
-            let label = axis_label(o.output, &unit);
+            let label = axis_label(&o.output, &unit);
             let m = marks(r, o, &conv);
             let stem = format!("dispersion-{}-{}", g + 1, o.output);
             let row = super::escape::replace_controls(&group.row);
@@ -369,7 +369,7 @@ pub fn write_section(
                 .sensitivity
                 .iter()
                 .filter(|s| s.output == o.output)
-                .map(|s| (s.input, s.spearman, s.prcc))
+                .map(|s| (&*s.input, s.spearman, s.prcc))
                 .collect();
             let rendered = [
                 ("hist", histogram(&title("histogram"), &label, &xs, &m)),
@@ -402,7 +402,7 @@ pub fn write_section(
                 .map(|s| format!("{}: {}", s.input, s.prcc_note))
                 .collect();
             figures.push(context! {
-                output => o.output, files => files, marks => marked.join(", "),
+                output => &*o.output, files => files, marks => marked.join(", "),
                 prcc_notes => prcc_notes.join("; "),
             });
         }

@@ -124,10 +124,10 @@ impl Display {
 }
 
 /// A column of the matrix as display resolution sees it.
-struct ColumnInfo {
-    name: &'static str,
+struct ColumnInfo<'r> {
+    name: &'r str,
     /// Reporting unit text ("" for non-numeric columns).
-    unit: &'static str,
+    unit: &'r str,
     reported: Conversion,
     exps: [i8; 5],
     /// A temperature difference (interval): never shown with an offset.
@@ -137,7 +137,7 @@ struct ColumnInfo {
 /// The display unit of every column of one matrix (see the module doc).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct DisplayUnits {
-    columns: Vec<(&'static str, Display)>,
+    columns: Vec<(String, Display)>,
 }
 
 impl DisplayUnits {
@@ -145,27 +145,27 @@ impl DisplayUnits {
     pub fn resolve(r: &MatrixResults, system: UnitSystem) -> DisplayUnits {
         let mut infos: Vec<ColumnInfo> = Vec::new();
         for c in &r.matrix.columns {
-            let (exps, interval) = match c.kind {
+            let (exps, interval) = match &c.kind {
                 ParamKind::Number(d) => (d.exps, !d.absolute_temperature),
                 _ => ([0; 5], false),
             };
-            let numeric = matches!(c.kind, ParamKind::Number(_));
+            let numeric = matches!(&c.kind, ParamKind::Number(_));
             infos.push(ColumnInfo {
-                name: c.name,
-                unit: if numeric { c.unit } else { "" },
+                name: &c.name,
+                unit: if numeric { &c.unit } else { "" },
                 reported: c.conversion,
                 exps,
                 interval,
             });
         }
         for o in &r.outputs {
-            let exps = units::parse(o.unit).map_or([0; 5], |(e, _)| e);
+            let exps = units::parse(&o.unit).map_or([0; 5], |(e, _)| e);
             let interval = r.matrix.solvers.iter().enumerate().any(|(s, solver)| {
-                o.per_solver[s].is_some() && solver.temperature_differences().contains(&o.output)
+                o.per_solver[s].is_some() && solver.temperature_differences().contains(&&*o.output)
             });
             infos.push(ColumnInfo {
-                name: o.name,
-                unit: o.unit,
+                name: &o.name,
+                unit: &o.unit,
                 reported: o.conversion,
                 exps,
                 interval,
@@ -189,7 +189,7 @@ impl DisplayUnits {
                         }
                     }),
                 };
-                (c.name, display_for(c, directive.or(preset)))
+                (c.name.to_string(), display_for(c, directive.or(preset)))
             })
             .collect();
         DisplayUnits { columns }

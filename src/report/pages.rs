@@ -131,7 +131,7 @@ pub fn claim_homes(run: &Run) -> Vec<Vec<ClaimHome>> {
         // section.
         if let Some(u) = &c.user {
             let charts = &run.matrices[u.matrix].matrix.directives.charts;
-            let reads = |col: &str| u.columns.contains(&col);
+            let reads = |col: &str| u.columns.iter().any(|c| c == col);
             let chart = charts.iter().position(|spec| {
                 spec.y.iter().any(|y| reads(y))
                     || reads(&spec.x)
@@ -420,9 +420,9 @@ fn input_summaries(r: &MatrixResults, units: &DisplayUnits) -> Vec<String> {
                 Cell::Number(v) => nums[c].push(v),
                 Cell::Integer(v) => nums[c].push(v as f64),
                 Cell::Text(t) => {
-                    let solver = r.matrix.solvers[r.matrix.cases.solver(i)];
+                    let solver = &r.matrix.solvers[r.matrix.cases.solver(i)];
                     let t = solver
-                        .choice_label(r.matrix.columns[c].name, t)
+                        .choice_label(&r.matrix.columns[c].name, t)
                         .unwrap_or(t);
                     if texts[c].len() < 20 && !texts[c].iter().any(|x| x == t) {
                         texts[c].push(t.to_string());
@@ -629,7 +629,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
     let names = ValueLabels::new(r, &cols);
     let choice_of = |i: usize, k: usize| -> Option<ChoiceOf<'_>> {
         (cols[k].role == Role::Input)
-            .then(|| (r.matrix.solvers[r.matrix.cases.solver(i)], cols[k].name))
+            .then(|| (&*r.matrix.solvers[r.matrix.cases.solver(i)], cols[k].name))
     };
     let n = r.matrix.cases.len();
     let headers: Vec<Value> = shown
@@ -798,7 +798,7 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
             context! { title => title, rows => rows }
         })
         .collect();
-    let by: Vec<&str> = keys.iter().map(|&k| cols[k].name).collect();
+    let by: Vec<String> = keys.iter().map(|&k| cols[k].name.to_string()).collect();
     context! {
         headers => headers,
         summary => true,
@@ -873,12 +873,12 @@ pub fn matrix_page(
         .zip(input_summaries(r, units))
         .filter(|(_, values)| !values.is_empty())
         .map(|(c, values)| {
-            let numeric = matches!(c.kind, crate::solver::ParamKind::Number(_));
-            let unit = match units.of(c.name).unit_label() {
+            let numeric = matches!(&c.kind, crate::solver::ParamKind::Number(_));
+            let unit = match units.of(&c.name).unit_label() {
                 u if u.is_empty() && numeric => "–".to_string(),
                 u => u,
             };
-            context! { name => c.name, unit => unit, values => values }
+            context! { name => &*c.name, unit => unit, values => values }
         })
         .collect();
     let d = &r.matrix.directives;

@@ -111,7 +111,7 @@ impl ColumnBuffer {
 /// The stored type of each column, in [`table::columns`] order: the meta
 /// columns, the matrix's inputs, its outputs.
 fn kinds(r: &MatrixResults) -> Vec<Kind> {
-    let inputs = r.matrix.columns.iter().map(|c| match c.kind {
+    let inputs = r.matrix.columns.iter().map(|c| match &c.kind {
         ParamKind::Number(_) => Kind::Double,
         ParamKind::Integer => Kind::Int64,
         ParamKind::Bool => Kind::Boolean,

@@ -17,10 +17,10 @@ pub enum Cell<'a> {
 use crate::format::results::{META, Role};
 
 /// A column header as the writer sees it: the solvers' own names and units.
-pub type Column = crate::format::results::Column<&'static str>;
+pub type Column<'r> = crate::format::results::Column<&'r str>;
 
 /// All columns: `case, solver, status, message`, inputs, outputs.
-pub fn columns(r: &MatrixResults) -> Vec<Column> {
+pub fn columns(r: &MatrixResults) -> Vec<Column<'_>> {
     let mut cols: Vec<Column> = META
         .iter()
         .map(|&name| Column {
@@ -30,13 +30,13 @@ pub fn columns(r: &MatrixResults) -> Vec<Column> {
         })
         .collect();
     cols.extend(r.matrix.columns.iter().map(|c| Column {
-        name: c.name,
-        unit: (!c.unit.is_empty()).then_some(c.unit),
+        name: &c.name,
+        unit: (!c.unit.is_empty()).then_some(&*c.unit),
         role: Role::Input,
     }));
     cols.extend(r.outputs.iter().map(|o| Column {
-        name: o.name,
-        unit: Some(o.unit),
+        name: &o.name,
+        unit: Some(&o.unit),
         role: o.role(),
     }));
     cols
@@ -72,7 +72,7 @@ impl<'r> RowMaker<'r> {
         let r = self.r;
         let cases = &r.matrix.cases;
         let s = cases.solver(i);
-        let solver = r.matrix.solvers[s];
+        let solver: &'r dyn crate::solver::Solver = &*r.matrix.solvers[s];
         out.push(Cell::Text(cases.id(i)));
         out.push(Cell::Text(solver.name()));
         match r.error(i) {
@@ -88,13 +88,13 @@ impl<'r> RowMaker<'r> {
         let outputs = r.outcomes.outputs(i);
         for (c, col) in r.matrix.columns.iter().enumerate() {
             let v = self.inputs[s][c].and_then(|p| cases.value(i, p));
-            out.push(match (v, col.kind) {
+            out.push(match (v, &col.kind) {
                 (None, _) => Cell::Empty,
                 (Some(Value::Number(x)), _) => Cell::Number(col.conversion.from_si(x)),
                 (Some(Value::Integer(x)), _) => Cell::Integer(x),
                 (Some(Value::Bool(b)), _) => Cell::Bool(b),
                 (Some(Value::Choice(k)), ParamKind::Choice(names)) => {
-                    names.get(k).map_or(Cell::Empty, |n| Cell::Text(n))
+                    names.get(k).map_or(Cell::Empty, Cell::Text)
                 }
                 (Some(Value::Choice(_)), _) => Cell::Empty,
             });

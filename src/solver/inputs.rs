@@ -6,11 +6,11 @@ use super::spec::{ParamKind, ParamSpec, Value};
 /// The resolved inputs of one case, aligned with [`Solver::params`](super::Solver::params).
 #[derive(Debug, Clone, Copy)]
 pub struct Inputs<'a> {
-    pub specs: &'static [ParamSpec],
+    pub specs: &'a [ParamSpec],
     pub values: &'a [Option<Value>],
 }
 
-impl Inputs<'_> {
+impl<'a> Inputs<'a> {
     fn index(&self, name: &str) -> usize {
         self.specs
             .iter()
@@ -44,10 +44,11 @@ impl Inputs<'_> {
     }
 
     /// The chosen name of a choice parameter, or `None` when left empty.
-    pub fn choice(&self, name: &str) -> Option<&'static str> {
+    pub fn choice(&self, name: &str) -> Option<&'a str> {
         let i = self.index(name);
-        match (self.values[i], self.specs[i].kind) {
-            (Some(Value::Choice(c)), ParamKind::Choice(names)) => names.get(c).copied(),
+        let specs: &'a [ParamSpec] = self.specs;
+        match (self.values[i], &specs[i].kind) {
+            (Some(Value::Choice(c)), ParamKind::Choice(names)) => names.get(c),
             _ => None,
         }
     }

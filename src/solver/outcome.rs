@@ -1,11 +1,13 @@
 //! What a solved case returns: scalar outputs and chart series.
 
+use super::spec::Text;
+
 /// A named (x, y) series a solver returns for charts, e.g. a force history.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    pub name: &'static str,
-    pub x_label: &'static str,
-    pub y_label: &'static str,
+    pub name: Text,
+    pub x_label: Text,
+    pub y_label: Text,
     pub points: Vec<(f64, f64)>,
 }
 

@@ -30,7 +30,7 @@ macro_rules! outputs {
 
         const _: () = {
             $(assert!(
-                $crate::solver::same_text(stringify!($field), ($spec).name),
+                $crate::solver::same_text(stringify!($field), $crate::solver::literal(&($spec).name)),
                 concat!("output field `", stringify!($field), "` and its spec's name differ")
             );)*
         };

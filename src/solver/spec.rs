@@ -1,10 +1,74 @@
-//! The static declaration of a solver: its parameters (kind, presence,
-//! range) and its scalar outputs.
+//! The declaration of a solver: its parameters (kind, presence, range) and
+//! its scalar outputs. A built-in solver declares them as static data; a
+//! solver declared at run time (a user's `*.solver.toml`) owns them. Text
+//! in a declaration is therefore [`Text`]: borrowed from the binary for the
+//! built-ins, owned for the rest, read the same way by every layer.
 
 use crate::units::Dimension;
+use std::borrow::Cow;
+
+/// Text of a declaration: a literal of a built-in solver or a string read
+/// from a user's declaration. Built-ins write `Text::Borrowed("…")`, which
+/// a static can hold (a constructor, not a call, so nothing is dropped at
+/// compile time).
+pub type Text = Cow<'static, str>;
+
+/// The literal of a built-in's declaration text, for checks at compile
+/// time (text read at run time is never asked for).
+pub const fn literal(t: &Text) -> &'static str {
+    match t {
+        Cow::Borrowed(s) => s,
+        Cow::Owned(_) => panic!("not a literal"),
+    }
+}
+
+/// The names a choice parameter accepts, in order (a value is an index).
+#[derive(Debug, Clone)]
+pub enum Choices {
+    /// A built-in solver's list.
+    Static(&'static [&'static str]),
+    /// A list read from a declaration.
+    Owned(Vec<String>),
+}
+
+impl Choices {
+    pub fn len(&self) -> usize {
+        match self {
+            Choices::Static(c) => c.len(),
+            Choices::Owned(c) => c.len(),
+        }
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Name `i`, if the list has one.
+    pub fn get(&self, i: usize) -> Option<&str> {
+        match self {
+            Choices::Static(c) => c.get(i).copied(),
+            Choices::Owned(c) => c.get(i).map(String::as_str),
+        }
+    }
+    pub fn iter(&self) -> impl Iterator<Item = &str> {
+        (0..self.len()).filter_map(|i| self.get(i))
+    }
+    /// The index of `name`.
+    pub fn position(&self, name: &str) -> Option<usize> {
+        self.iter().position(|c| c == name)
+    }
+    /// The names joined by `sep`.
+    pub fn join(&self, sep: &str) -> String {
+        self.iter().collect::<Vec<_>>().join(sep)
+    }
+}
+
+impl PartialEq for Choices {
+    fn eq(&self, other: &Choices) -> bool {
+        self.iter().eq(other.iter())
+    }
+}
 
 /// What kind of value a parameter takes.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub enum ParamKind {
     /// A real number with a physical dimension; cells may carry a unit.
     Number(&'static Dimension),
@@ -13,7 +77,7 @@ pub enum ParamKind {
     /// `true`/`false` (also accepted: `yes`/`no`, `1`/`0`).
     Bool,
     /// One of a fixed set of names, e.g. `method = spalding_chi`.
-    Choice(&'static [&'static str]),
+    Choice(Choices),
 }
 
 /// A parameter value after parsing and unit conversion (SI).
@@ -116,15 +180,15 @@ impl Range {
 }
 
 /// A solver input: one matrix column.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct ParamSpec {
-    pub name: &'static str,
+    pub name: Text,
     pub kind: ParamKind,
     pub presence: Presence,
     /// Valid range in SI units (numbers and integers only).
     pub range: Range,
     /// One sentence for `casebook solvers` and the README.
-    pub doc: &'static str,
+    pub doc: Text,
 }
 
 /// A rule over several optional parameters that no single parameter can
@@ -178,13 +242,13 @@ impl Group {
 }
 
 /// A scalar solver output: one results column.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct OutputSpec {
-    pub name: &'static str,
+    pub name: Text,
     /// Unit the value is *reported* in, as accepted by [`crate::units`]
     /// (`-` for dimensionless). Solvers always return SI; the report converts.
-    pub unit: &'static str,
-    pub doc: &'static str,
+    pub unit: Text,
+    pub doc: Text,
 }
 
 #[cfg(test)]

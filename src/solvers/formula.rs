@@ -4,15 +4,13 @@
 //! A quick trade study, and the test bed for analytic functions (Ishigami's,
 //! for the sensitivity indices).
 //!
-//! The parameters depend on the header, so the solver is built per header
-//! ([`for_columns`]) and kept for the life of the process, one per distinct
-//! header (the solver contract hands out `&'static` specs).
+//! The parameters depend on the header, so the solver is built per matrix
+//! ([`for_columns`]) and owns its parameters.
 
 use crate::solver::{CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence};
-use crate::solver::{Range, Solver, intern};
+use crate::solver::{Range, Solver, SolverRef, Text};
 use crate::units::{self, Dimension, dims};
-use std::collections::HashMap;
-use std::sync::{Mutex, OnceLock};
+use std::sync::Arc;
 
 /// What the `solver` column says.
 pub const NAME: &str = "formula";
@@ -22,20 +20,20 @@ pub const TITLE: &str = "No physics: the row's columns are inputs (dimension fro
 
 /// The formula solver of one header.
 struct FormulaSolver {
-    params: &'static [ParamSpec],
+    params: Vec<ParamSpec>,
 }
 
 impl Solver for FormulaSolver {
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         NAME
     }
-    fn title(&self) -> &'static str {
+    fn title(&self) -> &str {
         TITLE
     }
-    fn params(&self) -> &'static [ParamSpec] {
-        self.params
+    fn params(&self) -> &[ParamSpec] {
+        &self.params
     }
-    fn outputs(&self) -> &'static [OutputSpec] {
+    fn outputs(&self) -> &[OutputSpec] {
         &[]
     }
     fn solve(&self, _inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
@@ -46,60 +44,29 @@ impl Solver for FormulaSolver {
 /// The formula solver for the header columns `columns` (name, unit as
 /// written; `case` and `solver` left out). `Err((k, message))` when the
 /// unit of column `k` cannot be read.
-pub fn for_columns(
-    columns: &[(&str, Option<&str>)],
-) -> Result<&'static dyn Solver, (usize, String)> {
-    type Key = Vec<(String, Option<String>)>;
-    static MADE: OnceLock<Mutex<HashMap<Key, &'static FormulaSolver>>> = OnceLock::new();
-    let key: Key = columns
-        .iter()
-        .map(|(n, u)| (n.to_string(), u.map(str::to_string)))
-        .collect();
-    let mut made = MADE
-        .get_or_init(Default::default)
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
-    if let Some(&s) = made.get(&key) {
-        return Ok(s);
-    }
+pub fn for_columns(columns: &[(&str, Option<&str>)]) -> Result<SolverRef, (usize, String)> {
     let mut params = Vec::with_capacity(columns.len());
     for (k, (name, unit)) in columns.iter().enumerate() {
         params.push(ParamSpec {
-            name: intern(name),
+            name: Text::Owned(name.to_string()),
             kind: ParamKind::Number(dimension_of(unit.unwrap_or("")).map_err(|e| (k, e))?),
             presence: Presence::Optional,
             range: Range::ANY,
-            doc: "an input of the formula rows",
+            doc: Text::Borrowed("an input of the formula rows"),
         });
     }
-    let solver: &'static FormulaSolver = Box::leak(Box::new(FormulaSolver {
-        params: Box::leak(params.into_boxed_slice()),
-    }));
-    made.insert(key, solver);
-    Ok(solver)
+    Ok(SolverRef::declared(Arc::new(FormulaSolver { params })))
 }
 
 /// The dimension a header unit gives a formula input: none (or `-`) is
-/// dimensionless; a unit of a dimension casebook names gives that
-/// dimension; any other (`m^2/s`) a dimension made for it.
+/// dimensionless; any other unit its dimension ([`dims::of_exps`]).
 fn dimension_of(unit: &str) -> Result<&'static Dimension, String> {
     let unit = unit.trim();
     if unit.is_empty() || unit == "-" {
         return Ok(&dims::DIMENSIONLESS);
     }
     let (exps, _) = units::parse(unit).map_err(|e| e.to_string())?;
-    if let Some(d) = dims::by_exps(exps) {
-        return Ok(d);
-    }
-    let si = intern(&units::si_symbol(exps));
-    Ok(Box::leak(Box::new(Dimension {
-        name: intern(&units::format_exps(exps)),
-        exps,
-        absolute_temperature: false,
-        si_unit: si,
-        default_unit: si,
-        common_units: Box::leak(vec![si].into_boxed_slice()),
-    })))
+    dims::of_exps(exps).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
@@ -112,20 +79,15 @@ mod tests {
         let exps: Vec<[i8; 5]> = s
             .params()
             .iter()
-            .map(|p| match p.kind {
+            .map(|p| match &p.kind {
                 ParamKind::Number(d) => d.exps,
                 _ => panic!("formula inputs are numbers"),
             })
             .collect();
         assert_eq!(exps, vec![[1, 1, -2, 0, 0], [0; 5], [2, 0, -1, 0, 0]]);
-        let names: Vec<&str> = s.params().iter().map(|p| p.name).collect();
+        let names: Vec<&str> = s.params().iter().map(|p| &*p.name).collect();
         assert_eq!(names, ["F", "n", "nu"]);
         assert!(s.outputs().is_empty());
-        let again = for_columns(&[("F", Some("lbf")), ("n", None), ("nu", Some("m^2/s"))]).unwrap();
-        assert!(
-            std::ptr::eq(s.params(), again.params()),
-            "one solver per header"
-        );
         let other = for_columns(&[("F", Some("N"))]).unwrap();
         assert_eq!(other.params().len(), 1);
     }

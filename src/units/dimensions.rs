@@ -228,6 +228,49 @@ pub mod dims {
     pub fn by_exps(exps: [i8; 5]) -> Option<&'static Dimension> {
         ALL.iter().copied().find(|d| d.exps == exps)
     }
+
+    /// The most derived dimensions one process makes (see [`of_exps`]).
+    pub const MAX_DERIVED: usize = 256;
+
+    /// The dimension of exponents `exps`: a named one ([`by_exps`]), or
+    /// one derived for them (`length^2/time`, SI unit `m^2/s`).
+    ///
+    /// A derived dimension is a value of the exponents alone, made once
+    /// per distinct exponent vector and shared for the life of the process,
+    /// as the named ones are: a cache of canonical values, bounded by
+    /// [`MAX_DERIVED`] (past it, an error), not a per-solver allocation.
+    pub fn of_exps(exps: [i8; 5]) -> Result<&'static Dimension, super::super::UnitError> {
+        use std::collections::HashMap;
+        use std::sync::{Mutex, OnceLock};
+        if let Some(d) = by_exps(exps) {
+            return Ok(d);
+        }
+        static MADE: OnceLock<Mutex<HashMap<[i8; 5], &'static Dimension>>> = OnceLock::new();
+        let mut made = MADE
+            .get_or_init(Default::default)
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        if let Some(&d) = made.get(&exps) {
+            return Ok(d);
+        }
+        if made.len() >= MAX_DERIVED {
+            return Err(super::super::UnitError::Syntax {
+                unit: super::si_symbol(exps),
+                reason: format!("more than {MAX_DERIVED} distinct derived dimensions in one run"),
+            });
+        }
+        let si: &'static str = Box::leak(super::si_symbol(exps).into_boxed_str());
+        let d: &'static Dimension = Box::leak(Box::new(Dimension {
+            name: Box::leak(super::format_exps(exps).into_boxed_str()),
+            exps,
+            absolute_temperature: false,
+            si_unit: si,
+            default_unit: si,
+            common_units: Box::leak(vec![si].into_boxed_slice()),
+        }));
+        made.insert(exps, d);
+        Ok(d)
+    }
 }
 
 // ---------------------------------------------------------------------------

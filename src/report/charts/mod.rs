@@ -446,12 +446,12 @@ fn group_key(r: &MatrixResults, units: &DisplayUnits, i: usize, by: &str) -> Str
     // Choice inputs group by name; numbers by their shortest text.
     let cases = &r.matrix.cases;
     if let Some(col) = r.matrix.columns.iter().find(|c| c.name == by) {
-        let solver = r.matrix.solvers[cases.solver(i)];
+        let solver = &r.matrix.solvers[cases.solver(i)];
         if let (Some(p), crate::solver::ParamKind::Choice(names)) =
-            (solver.params().iter().position(|p| p.name == by), col.kind)
+            (solver.params().iter().position(|p| p.name == by), &col.kind)
             && let Some(crate::solver::Value::Choice(k)) = cases.value(i, p)
         {
-            return names.get(k).copied().unwrap_or("").to_string();
+            return names.get(k).unwrap_or("").to_string();
         }
     }
     let d = units.of(by);
@@ -532,8 +532,9 @@ mod tests {
         fn outputs(&self) -> &'static [crate::solver::OutputSpec] {
             &[]
         }
-        fn series(&self) -> &'static [&'static str] {
-            &["history"]
+        fn series(&self) -> &[crate::solver::Text] {
+            const SERIES: &[crate::solver::Text] = &[crate::solver::Text::Borrowed("history")];
+            SERIES
         }
         fn solve(
             &self,
@@ -556,9 +557,9 @@ mod tests {
         let outcome = |k: f64| Outcome {
             values: vec![],
             series: vec![Series {
-                name: "history",
-                x_label: "t/t_f",
-                y_label: "E",
+                name: "history".into(),
+                x_label: "t/t_f".into(),
+                y_label: "E".into(),
                 points: (0..5).map(|i| (i as f64, k * i as f64)).collect(),
             }],
         };
@@ -571,7 +572,7 @@ mod tests {
                 warnings: vec![],
                 formulas: Default::default(),
                 unknown_directives: vec![],
-                solvers: vec![&HistorySolver],
+                solvers: vec![crate::solver::SolverRef::builtin(&HistorySolver)],
                 columns: vec![],
                 cases: [case("low"), case("high"), case("bad")]
                     .into_iter()

@@ -6,6 +6,7 @@
 pub mod equilibrium_air;
 
 use crate::solver::{CaseError, Inputs, ParamKind, ParamSpec, Presence, Range, Value};
+use crate::solver::{Choices, Text};
 
 /// A gas model a case may ask for in its `gas` column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -32,11 +33,11 @@ impl Gas {
     /// its default and says what the choice means for it.
     pub const fn param(default: Gas, doc: &'static str) -> ParamSpec {
         ParamSpec {
-            name: "gas",
-            kind: ParamKind::Choice(GAS_MODELS),
+            name: Text::Borrowed("gas"),
+            kind: ParamKind::Choice(Choices::Static(GAS_MODELS)),
             presence: Presence::Default(Value::choice(GAS_MODELS, default.name())),
             range: Range::ANY,
-            doc,
+            doc: Text::Borrowed(doc),
         }
     }
 

@@ -41,12 +41,12 @@ pub fn correlation_choice(
                 .ok_or_else(|| CaseError::new(format!("unknown `{name}` `{n}`"))),
         }
     }
-    let method = named(inputs, spec::METHOD.name, Method::from_name)?
+    let method = named(inputs, &spec::METHOD.name, Method::from_name)?
         .ok_or_else(|| CaseError::new("missing required value `method`"))?;
-    let law = named(inputs, spec::INCOMP_LAW.name, IncompressibleLaw::from_name)?
+    let law = named(inputs, &spec::INCOMP_LAW.name, IncompressibleLaw::from_name)?
         .unwrap_or(method.default_law());
     let analogy =
-        named(inputs, spec::ANALOGY.name, Analogy::from_name)?.unwrap_or(Analogy::Colburn);
+        named(inputs, &spec::ANALOGY.name, Analogy::from_name)?.unwrap_or(Analogy::Colburn);
     Ok((method, law, analogy))
 }
 

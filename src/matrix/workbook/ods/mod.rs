@@ -41,6 +41,7 @@ pub(super) fn parse(
     bytes: &[u8],
     sha256: &str,
     limits: &Limits,
+    solvers: &crate::solvers::Catalogue,
 ) -> Result<Vec<Matrix>, FileError> {
     let mut zip = open(path, bytes)?;
     check_package(path, &mut zip, limits)?;
@@ -56,40 +57,47 @@ pub(super) fn parse(
         .collect();
     let budget = Budget::new(limits);
     let mut content = content(path, &mut zip, &budget, limits)?;
-    assemble(path, entries, sha256, limits, |input: &SheetInput| {
-        let sheet = input.sheet;
-        let failed = |c: &mut Content<_>, e: FileError| match c.problem.take() {
-            Some(p) => problem(path, sheet, p, c, limits),
-            None => e,
-        };
-        match content.seek_table(sheet) {
-            Ok(true) => {}
-            Ok(false) => return Err(unreadable(path, format!("sheet {sheet} is not found"))),
-            Err(p) => return Err(problem(path, sheet, p, &mut content, limits)),
-        }
-        let read = read_sheet(&mut Grouped::new(Stream(&mut content)), input);
-        if matches!(read, Ok(None)) {
-            return Ok(None);
-        }
-        if scan.merged.iter().any(|s| s == sheet) {
-            return Err(FileError::new(path, "the sheet has merged cells")
+    assemble(
+        path,
+        entries,
+        sha256,
+        limits,
+        solvers,
+        |input: &SheetInput| {
+            let sheet = input.sheet;
+            let failed = |c: &mut Content<_>, e: FileError| match c.problem.take() {
+                Some(p) => problem(path, sheet, p, c, limits),
+                None => e,
+            };
+            match content.seek_table(sheet) {
+                Ok(true) => {}
+                Ok(false) => return Err(unreadable(path, format!("sheet {sheet} is not found"))),
+                Err(p) => return Err(problem(path, sheet, p, &mut content, limits)),
+            }
+            let read = read_sheet(&mut Grouped::new(Stream(&mut content)), input);
+            if matches!(read, Ok(None)) {
+                return Ok(None);
+            }
+            if scan.merged.iter().any(|s| s == sheet) {
+                return Err(FileError::new(path, "the sheet has merged cells")
                 .in_sheet(sheet)
                 .help("unmerge them (Format › Merge and Unmerge Cells › Unmerge) and fill each cell: a merged cell's value belongs to its first cell only"));
-        }
-        match read {
-            Ok(Some(m)) => without_percent_cells(path, sheet, m, &content.percent).map(Some),
-            Ok(None) => unreachable!("returned above"),
-            Err(Stop::NoValue { row, column }) => {
-                let f = formula_of(path, bytes, sheet, (row, column), limits)?;
-                Err(formula_without_value(path, sheet, row, column, &f))
             }
-            Err(Stop::File(mut e)) => {
-                e = failed(&mut content, e);
-                e.sheet.get_or_insert_with(|| Box::new(sheet.to_string()));
-                Err(e)
+            match read {
+                Ok(Some(m)) => without_percent_cells(path, sheet, m, &content.percent).map(Some),
+                Ok(None) => unreachable!("returned above"),
+                Err(Stop::NoValue { row, column }) => {
+                    let f = formula_of(path, bytes, sheet, (row, column), limits)?;
+                    Err(formula_without_value(path, sheet, row, column, &f))
+                }
+                Err(Stop::File(mut e)) => {
+                    e = failed(&mut content, e);
+                    e.sheet.get_or_insert_with(|| Box::new(sheet.to_string()));
+                    Err(e)
+                }
             }
-        }
-    })
+        },
+    )
 }
 
 /// A sheet's cells as the sheet reader takes them; a problem is kept in

@@ -48,6 +48,7 @@ pub(super) fn parse(
     bytes: &[u8],
     sha256: &str,
     limits: &Limits,
+    solvers: &crate::solvers::Catalogue,
 ) -> Result<Vec<Matrix>, Fast> {
     let stream = workbook_stream(bytes).ok_or(Fast::Decline)?;
     let globals = biff::globals(&stream).map_err(|e| match e {
@@ -73,37 +74,44 @@ pub(super) fn parse(
             hidden: s.hidden,
         })
         .collect();
-    let read = assemble(path, entries, sha256, limits, |input: &SheetInput| {
-        let name = input.sheet;
-        let entry = globals
-            .sheets
-            .iter()
-            .find(|s| s.name == name)
-            .expect("assemble reads the listed sheets");
-        let mut sheet = Sheet::read(&stream, entry.offset, &globals, limits.max_sheet_cells)
-            .map_err(|p| problem(path, name, p, &globals, limits))?;
-        let read = read_sheet(&mut Grouped::new(Stream(&mut sheet)), input);
-        if matches!(read, Ok(None)) {
-            return Ok(None);
-        }
-        // Merged cells explain a sheet's other problems (blank cells).
-        if let Some(((r0, r1), (c0, c1))) = sheet.merged {
-            let content = sheet.shown_at((r0, c0));
-            return Err(merged_cells(path, name, ((r0, c0), (r1, c1)), content));
-        }
-        match read {
-            Ok(Some(m)) => without_percent_cells(path, name, m, &sheet.percent).map(Some),
-            Ok(None) => unreachable!("returned above"),
-            Err(Stop::NoValue { row, column }) => {
-                let f = formula_text(path, bytes, name, (row, column), limits);
-                Err(formula_without_value(path, name, row, column, &f))
+    let read = assemble(
+        path,
+        entries,
+        sha256,
+        limits,
+        solvers,
+        |input: &SheetInput| {
+            let name = input.sheet;
+            let entry = globals
+                .sheets
+                .iter()
+                .find(|s| s.name == name)
+                .expect("assemble reads the listed sheets");
+            let mut sheet = Sheet::read(&stream, entry.offset, &globals, limits.max_sheet_cells)
+                .map_err(|p| problem(path, name, p, &globals, limits))?;
+            let read = read_sheet(&mut Grouped::new(Stream(&mut sheet)), input);
+            if matches!(read, Ok(None)) {
+                return Ok(None);
             }
-            Err(Stop::File(mut e)) => {
-                e.sheet.get_or_insert_with(|| Box::new(name.to_string()));
-                Err(e)
+            // Merged cells explain a sheet's other problems (blank cells).
+            if let Some(((r0, r1), (c0, c1))) = sheet.merged {
+                let content = sheet.shown_at((r0, c0));
+                return Err(merged_cells(path, name, ((r0, c0), (r1, c1)), content));
             }
-        }
-    });
+            match read {
+                Ok(Some(m)) => without_percent_cells(path, name, m, &sheet.percent).map(Some),
+                Ok(None) => unreachable!("returned above"),
+                Err(Stop::NoValue { row, column }) => {
+                    let f = formula_text(path, bytes, name, (row, column), limits);
+                    Err(formula_without_value(path, name, row, column, &f))
+                }
+                Err(Stop::File(mut e)) => {
+                    e.sheet.get_or_insert_with(|| Box::new(name.to_string()));
+                    Err(e)
+                }
+            }
+        },
+    );
     read.map_err(Fast::File)
 }
 

@@ -128,6 +128,7 @@ pub(super) fn parse(
     bytes: &[u8],
     sha256: &str,
     limits: &Limits,
+    solvers: &crate::solvers::Catalogue,
 ) -> Result<Vec<Matrix>, Fast> {
     let budget = Budget::new(limits);
     let Book {
@@ -152,28 +153,35 @@ pub(super) fn parse(
         region_limit: region_limit(limits),
         max_cells: limits.max_sheet_cells,
     };
-    super::assemble(path, entries, sha256, limits, |input: &SheetInput| {
-        // The first sheet of the name, as calamine finds it.
-        let part = workbook
-            .sheets
-            .iter()
-            .find(|s| s.name == input.sheet)
-            .ok_or(Decline)?;
-        let i = package::index_of(&zip, &part.path).ok_or(Decline)?;
-        let name = part.path.clone();
-        let part = budget.reader(zip.by_index(i).map_err(|_| Decline)?, &name);
-        let mut rows = super::Grouped::new(sheet::Cells::new(part, &ctx));
-        match read_sheet(&mut rows, input) {
-            Ok(None) => Ok(None),
-            Ok(Some(m)) if m.percent_columns.is_empty() => match rows.cells.merged() {
-                Ok(false) => Ok(Some(m.matrix)),
-                Ok(true) => Err(Fast::Decline),
-                Err(Decline) => Err(failure(&mut rows.cells, path, input.sheet, limits)),
-            },
-            Ok(Some(_)) => Err(Fast::Decline),
-            Err(_) => Err(failure(&mut rows.cells, path, input.sheet, limits)),
-        }
-    })
+    super::assemble(
+        path,
+        entries,
+        sha256,
+        limits,
+        solvers,
+        |input: &SheetInput| {
+            // The first sheet of the name, as calamine finds it.
+            let part = workbook
+                .sheets
+                .iter()
+                .find(|s| s.name == input.sheet)
+                .ok_or(Decline)?;
+            let i = package::index_of(&zip, &part.path).ok_or(Decline)?;
+            let name = part.path.clone();
+            let part = budget.reader(zip.by_index(i).map_err(|_| Decline)?, &name);
+            let mut rows = super::Grouped::new(sheet::Cells::new(part, &ctx));
+            match read_sheet(&mut rows, input) {
+                Ok(None) => Ok(None),
+                Ok(Some(m)) if m.percent_columns.is_empty() => match rows.cells.merged() {
+                    Ok(false) => Ok(Some(m.matrix)),
+                    Ok(true) => Err(Fast::Decline),
+                    Err(Decline) => Err(failure(&mut rows.cells, path, input.sheet, limits)),
+                },
+                Ok(Some(_)) => Err(Fast::Decline),
+                Err(_) => Err(failure(&mut rows.cells, path, input.sheet, limits)),
+            }
+        },
+    )
 }
 
 /// Why a sheet's reading stopped: a cell that cannot be read as it stands

@@ -4,6 +4,7 @@
 //! the standard's published values.
 
 use crate::physics::atmosphere;
+use crate::solver::Text;
 use crate::solver::{
     Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
 };
@@ -13,48 +14,50 @@ use crate::units::dims;
 pub struct Us1976Solver;
 
 static PARAMS: &[ParamSpec] = &[ParamSpec {
-    name: "altitude",
+    name: Text::Borrowed("altitude"),
     kind: ParamKind::Number(&dims::LENGTH),
     presence: Presence::Required,
     range: Range {
         min: Bound::Inclusive(atmosphere::Z_MIN),
         max: Bound::Inclusive(atmosphere::Z_MAX),
     },
-    doc: "Geometric altitude above sea level (the model stops at 86 km; above is an error).",
+    doc: Text::Borrowed(
+        "Geometric altitude above sea level (the model stops at 86 km; above is an error).",
+    ),
 }];
 
 crate::outputs! {
     /// The outputs of `atmosphere.us1976`, in results-column order.
     struct Outputs in OUTPUTS {
         H: OutputSpec {
-            name: "H",
-            unit: "m",
-            doc: "Geopotential altitude r0 z/(r0 + z), r0 = 6356.766 km.",
+            name: Text::Borrowed("H"),
+            unit: Text::Borrowed("m"),
+            doc: Text::Borrowed("Geopotential altitude r0 z/(r0 + z), r0 = 6356.766 km."),
         },
         T: OutputSpec {
-            name: "T",
-            unit: "K",
-            doc: "Temperature (molecular-scale; equal to the kinetic temperature below 80 km, within 0.05 % up to 86 km).",
+            name: Text::Borrowed("T"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Temperature (molecular-scale; equal to the kinetic temperature below 80 km, within 0.05 % up to 86 km)."),
         },
         p: OutputSpec {
-            name: "p",
-            unit: "Pa",
-            doc: "Pressure.",
+            name: Text::Borrowed("p"),
+            unit: Text::Borrowed("Pa"),
+            doc: Text::Borrowed("Pressure."),
         },
         rho: OutputSpec {
-            name: "rho",
-            unit: "kg/m^3",
-            doc: "Density.",
+            name: Text::Borrowed("rho"),
+            unit: Text::Borrowed("kg/m^3"),
+            doc: Text::Borrowed("Density."),
         },
         a: OutputSpec {
-            name: "a",
-            unit: "m/s",
-            doc: "Speed of sound sqrt(1.4 R T).",
+            name: Text::Borrowed("a"),
+            unit: Text::Borrowed("m/s"),
+            doc: Text::Borrowed("Speed of sound sqrt(1.4 R T)."),
         },
         mu: OutputSpec {
-            name: "mu",
-            unit: "Pa s",
-            doc: "Dynamic viscosity (Sutherland: 1.458e-6 T^1.5/(T + 110.4)).",
+            name: Text::Borrowed("mu"),
+            unit: Text::Borrowed("Pa s"),
+            doc: Text::Borrowed("Dynamic viscosity (Sutherland: 1.458e-6 T^1.5/(T + 110.4))."),
         },
     }
 }

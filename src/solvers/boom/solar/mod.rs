@@ -32,6 +32,7 @@ use crate::solver::{
     Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Solver,
     Value,
 };
+use crate::solver::{Choices, Text};
 use crate::units::dims;
 use model::{Boom, FV_CELLS_MAX, Radiation};
 use std::f64::consts::PI;
@@ -66,95 +67,107 @@ const fn pos_to(hi: f64) -> Range {
 
 static PARAMS: &[ParamSpec] = &[
     ParamSpec {
-        name: "D",
+        name: Text::Borrowed("D"),
         kind: ParamKind::Number(&dims::LENGTH),
         presence: Presence::Required,
         range: pos_to(10.0),
-        doc: "Outer diameter of the tube (R = D/2 in the thin-wall model).",
+        doc: Text::Borrowed("Outer diameter of the tube (R = D/2 in the thin-wall model)."),
     },
     ParamSpec {
-        name: "t_wall",
+        name: Text::Borrowed("t_wall"),
         kind: ParamKind::Number(&dims::LENGTH),
         presence: Presence::Required,
         range: pos_to(0.1),
-        doc: "Wall thickness; the thin-wall model requires t_wall/D <= 0.1.",
+        doc: Text::Borrowed("Wall thickness; the thin-wall model requires t_wall/D <= 0.1."),
     },
     ParamSpec {
-        name: "L",
+        name: Text::Borrowed("L"),
         kind: ParamKind::Number(&dims::LENGTH),
         presence: Presence::Required,
         range: pos_to(1000.0),
-        doc: "Cantilever length (root clamped, tip free).",
+        doc: Text::Borrowed("Cantilever length (root clamped, tip free)."),
     },
     ParamSpec {
-        name: "k_wall",
+        name: Text::Borrowed("k_wall"),
         kind: ParamKind::Number(&dims::CONDUCTIVITY),
         presence: Presence::Required,
         range: pos_to(1.0e4),
-        doc: "Thermal conductivity of the wall (circumferential conduction).",
+        doc: Text::Borrowed("Thermal conductivity of the wall (circumferential conduction)."),
     },
     ParamSpec {
-        name: "cte",
+        name: Text::Borrowed("cte"),
         kind: ParamKind::Number(&dims::THERMAL_EXPANSION),
         presence: Presence::Required,
         range: incl(-1.0e-4, 1.0e-4),
-        doc: "Linear thermal expansion coefficient of the wall.",
+        doc: Text::Borrowed("Linear thermal expansion coefficient of the wall."),
     },
     ParamSpec {
-        name: "alpha_s",
+        name: Text::Borrowed("alpha_s"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Required,
         range: incl(0.0, 1.0),
-        doc: "Solar absorptivity of the outer surface.",
+        doc: Text::Borrowed("Solar absorptivity of the outer surface."),
     },
     ParamSpec {
-        name: "eps_o",
+        name: Text::Borrowed("eps_o"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Required,
         range: pos_to(1.0),
-        doc: "Infrared emissivity of the outer surface.",
+        doc: Text::Borrowed("Infrared emissivity of the outer surface."),
     },
     ParamSpec {
-        name: "eps_i",
+        name: Text::Borrowed("eps_i"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Required,
         range: incl(0.0, 1.0),
-        doc: "Infrared emissivity of the inner surface (gray diffuse cavity exchange); 0 ignores internal radiation.",
+        doc: Text::Borrowed(
+            "Infrared emissivity of the inner surface (gray diffuse cavity exchange); 0 ignores internal radiation.",
+        ),
     },
     ParamSpec {
-        name: "S",
+        name: Text::Borrowed("S"),
         kind: ParamKind::Number(&dims::HEAT_FLUX),
         presence: Presence::Default(Value::Number(SOLAR_CONSTANT)),
         range: incl(0.0, 1.0e6),
-        doc: "Solar flux; default 1361 W/m^2, the IAU 2015 B3 nominal solar irradiance (Kopp & Lean 2011: 1360.8 +/- 0.5). The erratum's example used 440 Btu/(hr ft^2).",
+        doc: Text::Borrowed(
+            "Solar flux; default 1361 W/m^2, the IAU 2015 B3 nominal solar irradiance (Kopp & Lean 2011: 1360.8 +/- 0.5). The erratum's example used 440 Btu/(hr ft^2).",
+        ),
     },
     ParamSpec {
-        name: "sun_angle",
+        name: Text::Borrowed("sun_angle"),
         kind: ParamKind::Number(&dims::ANGLE),
         presence: Presence::Default(Value::Number(0.5 * PI)),
         range: incl(0.0, PI),
-        doc: "Angle between the sun line and the boom axis (90 deg = broadside); the normal flux is S sin(sun_angle).",
+        doc: Text::Borrowed(
+            "Angle between the sun line and the boom axis (90 deg = broadside); the normal flux is S sin(sun_angle).",
+        ),
     },
     ParamSpec {
-        name: "sigma",
-        kind: ParamKind::Choice(SIGMA_CHOICES),
+        name: Text::Borrowed("sigma"),
+        kind: ParamKind::Choice(Choices::Static(SIGMA_CHOICES)),
         presence: Presence::Default(Value::choice(SIGMA_CHOICES, "codata")),
         range: Range::ANY,
-        doc: "Stefan-Boltzmann constant: codata (5.670374419e-8 W/(m^2 K^4), exact; 0.1712295e-8 Btu/(hr ft^2 degR^4)) or handbook_1960s (0.1714e-8 Btu/(hr ft^2 degR^4), 0.1 % higher).",
+        doc: Text::Borrowed(
+            "Stefan-Boltzmann constant: codata (5.670374419e-8 W/(m^2 K^4), exact; 0.1712295e-8 Btu/(hr ft^2 degR^4)) or handbook_1960s (0.1714e-8 Btu/(hr ft^2 degR^4), 0.1 % higher).",
+        ),
     },
     ParamSpec {
-        name: "equations",
-        kind: ParamKind::Choice(EQUATION_CHOICES),
+        name: Text::Borrowed("equations"),
+        kind: ParamKind::Choice(Choices::Static(EQUATION_CHOICES)),
         presence: Presence::Default(Value::choice(EQUATION_CHOICES, "corrected")),
         range: Range::ANY,
-        doc: "corrected (the erratum: sigma in Eqs. 6, 10, 15), or a misreading of the printed text evaluated in its US units: alpha_throughout (alpha_s for sigma in Eqs. 10 and 15) or alpha_in_eq15 (only Eq. 15 uncorrected).",
+        doc: Text::Borrowed(
+            "corrected (the erratum: sigma in Eqs. 6, 10, 15), or a misreading of the printed text evaluated in its US units: alpha_throughout (alpha_s for sigma in Eqs. 10 and 15) or alpha_in_eq15 (only Eq. 15 uncorrected).",
+        ),
     },
     ParamSpec {
-        name: "fv_cells",
+        name: Text::Borrowed("fv_cells"),
         kind: ParamKind::Integer,
         presence: Presence::Optional,
         range: incl(8.0, FV_CELLS_MAX as f64),
-        doc: "If given: also solve the full nonlinear circumferential balance (T^4 exact, cavity exchange integrated) on this many cells and report the *_fv outputs (corrected equations only).",
+        doc: Text::Borrowed(
+            "If given: also solve the full nonlinear circumferential balance (T^4 exact, cavity exchange integrated) on this many cells and report the *_fv outputs (corrected equations only).",
+        ),
     },
 ];
 
@@ -162,114 +175,114 @@ crate::outputs! {
     /// The outputs of `boom.solar`, in results-column order.
     struct Outputs in OUTPUTS {
         T_av: OutputSpec {
-            name: "T_av",
-            unit: "K",
-            doc: "Mean wall temperature from eps_o sigma T_av^4 = alpha_s S sin(sun_angle)/pi (Eq. 10).",
+            name: Text::Borrowed("T_av"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Mean wall temperature from eps_o sigma T_av^4 = alpha_s S sin(sun_angle)/pi (Eq. 10)."),
         },
         T_av_R: OutputSpec {
-            name: "T_av_R",
-            unit: "degR",
-            doc: "T_av in the erratum's unit, degrees Rankine.",
+            name: Text::Borrowed("T_av_R"),
+            unit: Text::Borrowed("degR"),
+            doc: Text::Borrowed("T_av in the erratum's unit, degrees Rankine."),
         },
         sigma_Tav4: OutputSpec {
-            name: "sigma_Tav4",
-            unit: "W/m^2",
-            doc: "sigma T_av^4 (with a misreading: the constant it puts in Eq. 10 times T_av^4).",
+            name: Text::Borrowed("sigma_Tav4"),
+            unit: Text::Borrowed("W/m^2"),
+            doc: Text::Borrowed("sigma T_av^4 (with a misreading: the constant it puts in Eq. 10 times T_av^4)."),
         },
         sigma_Tav4_US: OutputSpec {
-            name: "sigma_Tav4_US",
-            unit: "Btu/(hr ft^2)",
-            doc: "sigma_Tav4 in the erratum's units (corrected example: 233.43).",
+            name: Text::Borrowed("sigma_Tav4_US"),
+            unit: Text::Borrowed("Btu/(hr ft^2)"),
+            doc: Text::Borrowed("sigma_Tav4 in the erratum's units (corrected example: 233.43)."),
         },
         sigma_Tav3: OutputSpec {
-            name: "sigma_Tav3",
-            unit: "W/(m^2 K)",
-            doc: "sigma T_av^3 (with a misreading: the constant it puts in Eq. 15 times T_av^3).",
+            name: Text::Borrowed("sigma_Tav3"),
+            unit: Text::Borrowed("W/(m^2 K)"),
+            doc: Text::Borrowed("sigma T_av^3 (with a misreading: the constant it puts in Eq. 15 times T_av^3)."),
         },
         sigma_Tav3_US: OutputSpec {
-            name: "sigma_Tav3_US",
-            unit: "Btu/(hr ft^2 degR)",
-            doc: "sigma_Tav3 in the erratum's units (corrected example: 0.384).",
+            name: Text::Borrowed("sigma_Tav3_US"),
+            unit: Text::Borrowed("Btu/(hr ft^2 degR)"),
+            doc: Text::Borrowed("sigma_Tav3 in the erratum's units (corrected example: 0.384)."),
         },
         h_cond: OutputSpec {
-            name: "h_cond",
-            unit: "W/(m^2 K)",
-            doc: "Circumferential conductance k t/R^2 in Eq. 15.",
+            name: Text::Borrowed("h_cond"),
+            unit: Text::Borrowed("W/(m^2 K)"),
+            doc: Text::Borrowed("Circumferential conductance k t/R^2 in Eq. 15."),
         },
         h_rad: OutputSpec {
-            name: "h_rad",
-            unit: "W/(m^2 K)",
-            doc: "Outer radiation term 4 eps_o sigma T_av^3 in Eq. 15.",
+            name: Text::Borrowed("h_rad"),
+            unit: Text::Borrowed("W/(m^2 K)"),
+            doc: Text::Borrowed("Outer radiation term 4 eps_o sigma T_av^3 in Eq. 15."),
         },
         h_cav: OutputSpec {
-            name: "h_cav",
-            unit: "W/(m^2 K)",
-            doc: "Cavity exchange term [4 eps_i/(4 - eps_i)] 4 sigma T_av^3 in Eq. 15.",
+            name: Text::Borrowed("h_cav"),
+            unit: Text::Borrowed("W/(m^2 K)"),
+            doc: Text::Borrowed("Cavity exchange term [4 eps_i/(4 - eps_i)] 4 sigma T_av^3 in Eq. 15."),
         },
         T1: OutputSpec {
-            name: "T1",
-            unit: "K",
-            doc: "First-harmonic amplitude of the wall temperature, T = T_av + T1 cos(phi) + ... (Eq. 15).",
+            name: Text::Borrowed("T1"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("First-harmonic amplitude of the wall temperature, T = T_av + T1 cos(phi) + ... (Eq. 15)."),
         },
         dT: OutputSpec {
-            name: "dT",
-            unit: "K",
-            doc: "Diametral temperature difference 2 T1 (sunlit minus shaded generator).",
+            name: Text::Borrowed("dT"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Diametral temperature difference 2 T1 (sunlit minus shaded generator)."),
         },
         curvature: OutputSpec {
-            name: "curvature",
-            unit: "1/m",
-            doc: "Thermal curvature cte T1/R = cte dT/D; the boom bows away from the sun.",
+            name: Text::Borrowed("curvature"),
+            unit: Text::Borrowed("1/m"),
+            doc: Text::Borrowed("Thermal curvature cte T1/R = cte dT/D; the boom bows away from the sun."),
         },
         tip_deflection: OutputSpec {
-            name: "tip_deflection",
-            unit: "m",
-            doc: "Tip deflection curvature L^2/2 (small rotation).",
+            name: Text::Borrowed("tip_deflection"),
+            unit: Text::Borrowed("m"),
+            doc: Text::Borrowed("Tip deflection curvature L^2/2 (small rotation)."),
         },
         tip_deflection_arc: OutputSpec {
-            name: "tip_deflection_arc",
-            unit: "m",
-            doc: "Tip deflection of the exact circular arc, (1 - cos(curvature L))/curvature.",
+            name: Text::Borrowed("tip_deflection_arc"),
+            unit: Text::Borrowed("m"),
+            doc: Text::Borrowed("Tip deflection of the exact circular arc, (1 - cos(curvature L))/curvature."),
         },
         tip_slope: OutputSpec {
-            name: "tip_slope",
-            unit: "deg",
-            doc: "Tip slope curvature L.",
+            name: Text::Borrowed("tip_slope"),
+            unit: Text::Borrowed("deg"),
+            doc: Text::Borrowed("Tip slope curvature L."),
         },
         w_ratio: OutputSpec {
-            name: "w_ratio",
-            unit: "-",
-            doc: "Tip deflection with the selected equations over that of the corrected equations, same boom (1 when corrected).",
+            name: Text::Borrowed("w_ratio"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Tip deflection with the selected equations over that of the corrected equations, same boom (1 when corrected)."),
         },
         T_av_fv: OutputSpec {
-            name: "T_av_fv",
-            unit: "K",
-            doc: "Circumferential mean temperature of the nonlinear finite-volume solution (with fv_cells).",
+            name: Text::Borrowed("T_av_fv"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Circumferential mean temperature of the nonlinear finite-volume solution (with fv_cells)."),
         },
         T_min_fv: OutputSpec {
-            name: "T_min_fv",
-            unit: "K",
-            doc: "Coldest cell of the finite-volume solution (with fv_cells).",
+            name: Text::Borrowed("T_min_fv"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Coldest cell of the finite-volume solution (with fv_cells)."),
         },
         T_max_fv: OutputSpec {
-            name: "T_max_fv",
-            unit: "K",
-            doc: "Hottest cell of the finite-volume solution (with fv_cells).",
+            name: Text::Borrowed("T_max_fv"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Hottest cell of the finite-volume solution (with fv_cells)."),
         },
         T1_fv: OutputSpec {
-            name: "T1_fv",
-            unit: "K",
-            doc: "First harmonic of the finite-volume solution, the part that bends the tube (with fv_cells).",
+            name: Text::Borrowed("T1_fv"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("First harmonic of the finite-volume solution, the part that bends the tube (with fv_cells)."),
         },
         tip_deflection_fv: OutputSpec {
-            name: "tip_deflection_fv",
-            unit: "m",
-            doc: "Small-rotation tip deflection from T1_fv (with fv_cells).",
+            name: Text::Borrowed("tip_deflection_fv"),
+            unit: Text::Borrowed("m"),
+            doc: Text::Borrowed("Small-rotation tip deflection from T1_fv (with fv_cells)."),
         },
         linearisation_err: OutputSpec {
-            name: "linearisation_err",
-            unit: "-",
-            doc: "(T1 - T1_fv)/T1_fv: error of the closed form against the nonlinear solution (with fv_cells).",
+            name: Text::Borrowed("linearisation_err"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("(T1 - T1_fv)/T1_fv: error of the closed form against the nonlinear solution (with fv_cells)."),
         },
     }
 }
@@ -436,7 +449,7 @@ mod tests {
     /// Display value of an output (as the report shows it).
     fn shown(o: &Outcome, name: &str) -> f64 {
         let spec = OUTPUTS.iter().find(|s| s.name == name).unwrap();
-        let (_, c) = parse(spec.unit).unwrap();
+        let (_, c) = parse(&spec.unit).unwrap();
         c.from_si(out(o, name).unwrap())
     }
 
@@ -468,14 +481,14 @@ mod tests {
 
     #[test]
     fn schema_is_consistent() {
-        let mut names: Vec<_> = PARAMS.iter().map(|p| p.name).collect();
-        names.extend(OUTPUTS.iter().map(|o| o.name));
+        let mut names: Vec<_> = PARAMS.iter().map(|p| &*p.name).collect();
+        names.extend(OUTPUTS.iter().map(|o| &*o.name));
         let k = names.len();
         names.sort();
         names.dedup();
         assert_eq!(names.len(), k);
         for o in OUTPUTS {
-            assert!(parse(o.unit).is_ok(), "{}", o.unit);
+            assert!(parse(&o.unit).is_ok(), "{}", o.unit);
         }
     }
 

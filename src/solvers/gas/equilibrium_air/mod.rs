@@ -5,6 +5,7 @@
 //! the perfect-gas low-temperature limit.
 
 use crate::physics::equilibrium_air::EquilibriumAir;
+use crate::solver::Text;
 use crate::solver::{
     Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
     Solver,
@@ -16,31 +17,33 @@ pub struct EquilibriumAirSolver;
 
 static PARAMS: &[ParamSpec] = &[
     ParamSpec {
-        name: "p",
+        name: Text::Borrowed("p"),
         kind: ParamKind::Number(&dims::PRESSURE),
         presence: Presence::Required,
         range: Range {
             min: Bound::Inclusive(1.0),
             max: Bound::Inclusive(1e7),
         },
-        doc: "Pressure (verified range 1 Pa to 10 MPa).",
+        doc: Text::Borrowed("Pressure (verified range 1 Pa to 10 MPa)."),
     },
     ParamSpec {
-        name: "T",
+        name: Text::Borrowed("T"),
         kind: ParamKind::Number(&dims::TEMPERATURE),
         presence: Presence::Optional,
         range: Range {
             min: Bound::Inclusive(150.0),
             max: Bound::Inclusive(15_000.0),
         },
-        doc: "Temperature (150 to 15,000 K); give T or h.",
+        doc: Text::Borrowed("Temperature (150 to 15,000 K); give T or h."),
     },
     ParamSpec {
-        name: "h",
+        name: Text::Borrowed("h"),
         kind: ParamKind::Number(&dims::SPECIFIC_ENTHALPY),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Specific enthalpy, zero at 0 K for undissociated air (N2, O2 ground states); give T or h.",
+        doc: Text::Borrowed(
+            "Specific enthalpy, zero at 0 K for undissociated air (N2, O2 ground states); give T or h.",
+        ),
     },
 ];
 
@@ -48,89 +51,89 @@ crate::outputs! {
     /// The outputs of `gas.equilibrium_air`, in results-column order.
     struct Outputs in OUTPUTS {
         T_out: OutputSpec {
-            name: "T_out",
-            unit: "K",
-            doc: "Temperature (named T_out because T is an input column).",
+            name: Text::Borrowed("T_out"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Temperature (named T_out because T is an input column)."),
         },
         h_out: OutputSpec {
-            name: "h_out",
-            unit: "J/kg",
-            doc: "Specific enthalpy, zero at 0 K (named h_out because h is an input column).",
+            name: Text::Borrowed("h_out"),
+            unit: Text::Borrowed("J/kg"),
+            doc: Text::Borrowed("Specific enthalpy, zero at 0 K (named h_out because h is an input column)."),
         },
         h_298: OutputSpec {
-            name: "h_298",
-            unit: "J/kg",
-            doc: "Enthalpy relative to undissociated air at 298.15 K and 1 atm (the zero of NASA-9 tables).",
+            name: Text::Borrowed("h_298"),
+            unit: Text::Borrowed("J/kg"),
+            doc: Text::Borrowed("Enthalpy relative to undissociated air at 298.15 K and 1 atm (the zero of NASA-9 tables)."),
         },
         rho: OutputSpec {
-            name: "rho",
-            unit: "kg/m^3",
-            doc: "Density.",
+            name: Text::Borrowed("rho"),
+            unit: Text::Borrowed("kg/m^3"),
+            doc: Text::Borrowed("Density."),
         },
         Z: OutputSpec {
-            name: "Z",
-            unit: "-",
-            doc: "Compressibility p M0/(rho R T) = M0/M (M0 = 28.850 g/mol, 79 % N2 + 21 % O2).",
+            name: Text::Borrowed("Z"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Compressibility p M0/(rho R T) = M0/M (M0 = 28.850 g/mol, 79 % N2 + 21 % O2)."),
         },
         gamma_eff: OutputSpec {
-            name: "gamma_eff",
-            unit: "-",
-            doc: "Effective ratio h/e.",
+            name: Text::Borrowed("gamma_eff"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Effective ratio h/e."),
         },
         a: OutputSpec {
-            name: "a",
-            unit: "m/s",
-            doc: "Equilibrium speed of sound.",
+            name: Text::Borrowed("a"),
+            unit: Text::Borrowed("m/s"),
+            doc: Text::Borrowed("Equilibrium speed of sound."),
         },
         cp: OutputSpec {
-            name: "cp",
-            unit: "J/(kg K)",
-            doc: "Equilibrium specific heat (dh/dT)_p (includes the reaction contribution).",
+            name: Text::Borrowed("cp"),
+            unit: Text::Borrowed("J/(kg K)"),
+            doc: Text::Borrowed("Equilibrium specific heat (dh/dT)_p (includes the reaction contribution)."),
         },
         cp_frozen: OutputSpec {
-            name: "cp_frozen",
-            unit: "J/(kg K)",
-            doc: "Frozen specific heat.",
+            name: Text::Borrowed("cp_frozen"),
+            unit: Text::Borrowed("J/(kg K)"),
+            doc: Text::Borrowed("Frozen specific heat."),
         },
         mu: OutputSpec {
-            name: "mu",
-            unit: "Pa s",
-            doc: "Viscosity: Sutherland times the Wilke/Blottner dissociation correction.",
+            name: Text::Borrowed("mu"),
+            unit: Text::Borrowed("Pa s"),
+            doc: Text::Borrowed("Viscosity: Sutherland times the Wilke/Blottner dissociation correction."),
         },
         k: OutputSpec {
-            name: "k",
-            unit: "W/(m K)",
-            doc: "Total thermal conductivity for unit Lewis number, k_frozen cp/cp_frozen.",
+            name: Text::Borrowed("k"),
+            unit: Text::Borrowed("W/(m K)"),
+            doc: Text::Borrowed("Total thermal conductivity for unit Lewis number, k_frozen cp/cp_frozen."),
         },
         Pr: OutputSpec {
-            name: "Pr",
-            unit: "-",
-            doc: "Prandtl number mu cp/k (= frozen Prandtl number; 0.72 undissociated).",
+            name: Text::Borrowed("Pr"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Prandtl number mu cp/k (= frozen Prandtl number; 0.72 undissociated)."),
         },
         x_N2: OutputSpec {
-            name: "x_N2",
-            unit: "-",
-            doc: "Mole fraction of N2.",
+            name: Text::Borrowed("x_N2"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Mole fraction of N2."),
         },
         x_O2: OutputSpec {
-            name: "x_O2",
-            unit: "-",
-            doc: "Mole fraction of O2.",
+            name: Text::Borrowed("x_O2"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Mole fraction of O2."),
         },
         x_NO: OutputSpec {
-            name: "x_NO",
-            unit: "-",
-            doc: "Mole fraction of NO.",
+            name: Text::Borrowed("x_NO"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Mole fraction of NO."),
         },
         x_N: OutputSpec {
-            name: "x_N",
-            unit: "-",
-            doc: "Mole fraction of N.",
+            name: Text::Borrowed("x_N"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Mole fraction of N."),
         },
         x_O: OutputSpec {
-            name: "x_O",
-            unit: "-",
-            doc: "Mole fraction of O.",
+            name: Text::Borrowed("x_O"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Mole fraction of O."),
         },
     }
 }

@@ -377,8 +377,8 @@ fn bad_input_is_a_case_error() {
 
 #[test]
 fn schema_is_consistent() {
-    let mut names: Vec<_> = PARAMS.iter().map(|p| p.name).collect();
-    names.extend(OUTPUTS.iter().map(|o| o.name));
+    let mut names: Vec<_> = PARAMS.iter().map(|p| &*p.name).collect();
+    names.extend(OUTPUTS.iter().map(|o| &*o.name));
     let mut dedup = names.clone();
     dedup.sort();
     dedup.dedup();

@@ -15,6 +15,7 @@ use super::spec;
 use crate::physics::equilibrium_air::EquilibriumAir;
 use crate::physics::gas::{GasModel, PerfectGas};
 use crate::physics::glide::newtonian_cl;
+use crate::solver::Text;
 use crate::solver::{
     Bound, CaseError, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range, Series,
     Solver, Value,
@@ -44,63 +45,75 @@ pub const SCAN_POINTS: usize = 15;
 static PARAMS: &[ParamSpec] = &[
     spec::METHOD,
     ParamSpec {
-        name: "alpha",
+        name: Text::Borrowed("alpha"),
         kind: ParamKind::Number(&dims::ANGLE),
         presence: Presence::Required,
         range: Range {
             min: Bound::Inclusive(2.0 * std::f64::consts::PI / 180.0),
             max: Bound::Inclusive(60.0 * std::f64::consts::PI / 180.0),
         },
-        doc: "Angle of attack = flow deflection of the plane oblique shock on the windward centreline (2 to 60 deg).",
+        doc: Text::Borrowed(
+            "Angle of attack = flow deflection of the plane oblique shock on the windward centreline (2 to 60 deg).",
+        ),
     },
     ParamSpec {
-        name: "wing_loading",
+        name: Text::Borrowed("wing_loading"),
         kind: ParamKind::Number(&dims::PRESSURE),
         presence: Presence::Default(Value::Number(DEFAULT_WING_LOADING)),
         range: Range::POSITIVE,
-        doc: "Planform loading W/S (the Note: 50 lbf/ft^2; write `psf` or `lbf/ft^2`).",
+        doc: Text::Borrowed(
+            "Planform loading W/S (the Note: 50 lbf/ft^2; write `psf` or `lbf/ft^2`).",
+        ),
     },
     ParamSpec {
-        name: "length",
+        name: Text::Borrowed("length"),
         kind: ParamKind::Number(&dims::LENGTH),
         presence: Presence::Default(Value::Number(DEFAULT_LENGTH)),
         range: Range::POSITIVE,
-        doc: "Centreline length from the apex to the trailing edge (the Note: 200 ft).",
+        doc: Text::Borrowed(
+            "Centreline length from the apex to the trailing edge (the Note: 200 ft).",
+        ),
     },
     ParamSpec {
-        name: "sweep",
+        name: Text::Borrowed("sweep"),
         kind: ParamKind::Number(&dims::ANGLE),
         presence: Presence::Default(Value::Number(80.0 * std::f64::consts::PI / 180.0)),
         range: Range {
             min: Bound::Inclusive(0.0),
             max: Bound::Exclusive(std::f64::consts::FRAC_PI_2),
         },
-        doc: "Leading-edge sweep (the Note: 80 deg). Recorded only: the centreline model is 2-D (plane shock) and the 3-D effect is the corr3d_at_50 correction.",
+        doc: Text::Borrowed(
+            "Leading-edge sweep (the Note: 80 deg). Recorded only: the centreline model is 2-D (plane shock) and the 3-D effect is the corr3d_at_50 correction.",
+        ),
     },
     ParamSpec {
         presence: Presence::Default(Value::Number(0.85)),
-        doc: "Surface emissivity of the radiation-equilibrium wall.",
+        doc: Text::Borrowed("Surface emissivity of the radiation-equilibrium wall."),
         ..spec::EMISSIVITY
     },
     ParamSpec {
-        name: "Re_onset",
+        name: Text::Borrowed("Re_onset"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Default(Value::Number(1e6)),
         range: Range {
             min: Bound::Inclusive(1e3),
             max: Bound::Inclusive(1e9),
         },
-        doc: "Transition-onset Reynolds number rho_e u_e x/mu_e; also the virtual origin of the turbulent boundary layer.",
+        doc: Text::Borrowed(
+            "Transition-onset Reynolds number rho_e u_e x/mu_e; also the virtual origin of the turbulent boundary layer.",
+        ),
     },
     ParamSpec {
-        name: "Re_turb",
+        name: Text::Borrowed("Re_turb"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Default(Value::Number(2e6)),
         range: Range {
             min: Bound::Inclusive(1e3),
             max: Bound::Inclusive(1e10),
         },
-        doc: "Reynolds number from which the flow is fully turbulent (must exceed Re_onset).",
+        doc: Text::Borrowed(
+            "Reynolds number from which the flow is fully turbulent (must exceed Re_onset).",
+        ),
     },
     spec::ANALOGY,
     spec::INCOMP_LAW,
@@ -109,52 +122,62 @@ static PARAMS: &[ParamSpec] = &[
         "equilibrium (5-species equilibrium air for the shock and the boundary layer) or perfect (gamma 1.4; the shock detaches near 45 deg).",
     ),
     ParamSpec {
-        name: "corr3d_at_50",
+        name: Text::Borrowed("corr3d_at_50"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Default(Value::Number(0.13)),
         range: Range {
             min: Bound::Inclusive(0.0),
             max: Bound::Inclusive(1.0),
         },
-        doc: "3-D centreline heating correction at alpha = 50 deg; applied as 1 + corr3d_at_50 alpha/50deg (linear through zero; the Note: 'less than 13 % at 50 deg').",
+        doc: Text::Borrowed(
+            "3-D centreline heating correction at alpha = 50 deg; applied as 1 + corr3d_at_50 alpha/50deg (linear through zero; the Note: 'less than 13 % at 50 deg').",
+        ),
     },
     ParamSpec {
-        name: "V_min",
+        name: Text::Borrowed("V_min"),
         kind: ParamKind::Number(&dims::VELOCITY),
         presence: Presence::Default(Value::Number(DEFAULT_V_MIN)),
         range: Range::POSITIVE,
-        doc: "Lowest flight speed searched for the peak (default 10,000 ft/s).",
+        doc: Text::Borrowed("Lowest flight speed searched for the peak (default 10,000 ft/s)."),
     },
     ParamSpec {
-        name: "V_max",
+        name: Text::Borrowed("V_max"),
         kind: ParamKind::Number(&dims::VELOCITY),
         presence: Presence::Default(Value::Number(DEFAULT_V_MAX)),
         range: Range::POSITIVE,
-        doc: "Highest flight speed searched (default 24,000 ft/s; below circular velocity 25,904 ft/s).",
+        doc: Text::Borrowed(
+            "Highest flight speed searched (default 24,000 ft/s; below circular velocity 25,904 ft/s).",
+        ),
     },
     ParamSpec {
-        name: "V_ref",
+        name: Text::Borrowed("V_ref"),
         kind: ParamKind::Number(&dims::VELOCITY),
         presence: Presence::Default(Value::Number(DEFAULT_V_REF)),
         range: Range {
             min: Bound::Exclusive(0.0),
             max: Bound::Inclusive(7620.0),
         },
-        doc: "Reference speed at which T_w is also reported (default 17,500 ft/s, the Note's speed of peak heating; at most 25,000 ft/s).",
+        doc: Text::Borrowed(
+            "Reference speed at which T_w is also reported (default 17,500 ft/s, the Note's speed of peak heating; at most 25,000 ft/s).",
+        ),
     },
     ParamSpec {
-        name: "band_dT",
+        name: Text::Borrowed("band_dT"),
         kind: ParamKind::Number(&dims::TEMPERATURE_DIFFERENCE),
         presence: Presence::Default(Value::Number(DEFAULT_BAND_DT)),
         range: Range::POSITIVE,
-        doc: "Temperature difference below the peak that defines the speed band V_band_lo..V_band_hi (default 10 degF, an interval: 5.56 K).",
+        doc: Text::Borrowed(
+            "Temperature difference below the peak that defines the speed band V_band_lo..V_band_hi (default 10 degF, an interval: 5.56 K).",
+        ),
     },
     ParamSpec {
-        name: "x_station",
+        name: Text::Borrowed("x_station"),
         kind: ParamKind::Number(&dims::LENGTH),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Fixed centreline station (distance from the apex, at most `length`); speeds at which it is not fully turbulent have no turbulent heating. Empty: the start of fully turbulent flow at each speed.",
+        doc: Text::Borrowed(
+            "Fixed centreline station (distance from the apex, at most `length`); speeds at which it is not fully turbulent have no turbulent heating. Empty: the start of fully turbulent flow at each speed.",
+        ),
     },
 ];
 
@@ -162,121 +185,121 @@ crate::outputs! {
     /// The outputs of `heating.glide`, in results-column order.
     struct Outputs in OUTPUTS {
         T_peak: OutputSpec {
-            name: "T_peak",
-            unit: "K",
-            doc: "Peak centreline radiation-equilibrium temperature over the fully turbulent part and the trajectory.",
+            name: Text::Borrowed("T_peak"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Peak centreline radiation-equilibrium temperature over the fully turbulent part and the trajectory."),
         },
         V_peak: OutputSpec {
-            name: "V_peak",
-            unit: "m/s",
-            doc: "Flight speed at the peak.",
+            name: Text::Borrowed("V_peak"),
+            unit: Text::Borrowed("m/s"),
+            doc: Text::Borrowed("Flight speed at the peak."),
         },
         altitude_peak: OutputSpec {
-            name: "altitude_peak",
-            unit: "m",
-            doc: "Geometric altitude at the peak (US 1976 atmosphere).",
+            name: Text::Borrowed("altitude_peak"),
+            unit: Text::Borrowed("m"),
+            doc: Text::Borrowed("Geometric altitude at the peak (US 1976 atmosphere)."),
         },
         x_peak: OutputSpec {
-            name: "x_peak",
-            unit: "m",
-            doc: "Distance from the apex of the peak: the start of fully turbulent flow (Re_x = Re_turb).",
+            name: Text::Borrowed("x_peak"),
+            unit: Text::Borrowed("m"),
+            doc: Text::Borrowed("Distance from the apex of the peak: the start of fully turbulent flow (Re_x = Re_turb)."),
         },
         q_peak: OutputSpec {
-            name: "q_peak",
-            unit: "W/m^2",
-            doc: "Convective heating at the peak, including the 3-D correction (= eps sigma T_peak^4).",
+            name: Text::Borrowed("q_peak"),
+            unit: Text::Borrowed("W/m^2"),
+            doc: Text::Borrowed("Convective heating at the peak, including the 3-D correction (= eps sigma T_peak^4)."),
         },
         p_e: OutputSpec {
-            name: "p_e",
-            unit: "Pa",
-            doc: "Edge pressure behind the plane shock at the peak.",
+            name: Text::Borrowed("p_e"),
+            unit: Text::Borrowed("Pa"),
+            doc: Text::Borrowed("Edge pressure behind the plane shock at the peak."),
         },
         T_e: OutputSpec {
-            name: "T_e",
-            unit: "K",
-            doc: "Edge temperature at the peak.",
+            name: Text::Borrowed("T_e"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Edge temperature at the peak."),
         },
         h_e: OutputSpec {
-            name: "h_e",
-            unit: "J/kg",
-            doc: "Edge enthalpy at the peak (zero: N2, O2 ground states at 0 K).",
+            name: Text::Borrowed("h_e"),
+            unit: Text::Borrowed("J/kg"),
+            doc: Text::Borrowed("Edge enthalpy at the peak (zero: N2, O2 ground states at 0 K)."),
         },
         u_e: OutputSpec {
-            doc: "Edge velocity at the peak.",
+            doc: Text::Borrowed("Edge velocity at the peak."),
             ..spec::U_E
         },
         M_e: OutputSpec {
-            name: "M_e",
-            unit: "-",
-            doc: "Edge Mach number u_e/a_e (equilibrium sound speed) at the peak.",
+            name: Text::Borrowed("M_e"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Edge Mach number u_e/a_e (equilibrium sound speed) at the peak."),
         },
         rho_e: OutputSpec {
-            doc: "Edge density at the peak.",
+            doc: Text::Borrowed("Edge density at the peak."),
             ..spec::RHO_E
         },
         beta: OutputSpec {
-            name: "beta",
-            unit: "deg",
-            doc: "Shock angle at the peak.",
+            name: Text::Borrowed("beta"),
+            unit: Text::Borrowed("deg"),
+            doc: Text::Borrowed("Shock angle at the peak."),
         },
         T_aw: OutputSpec {
-            doc: "Adiabatic-wall temperature at the peak (r = Pr_e^(1/3)).",
+            doc: Text::Borrowed("Adiabatic-wall temperature at the peak (r = Pr_e^(1/3))."),
             ..spec::T_AW
         },
         corr3d: OutputSpec {
-            name: "corr3d",
-            unit: "-",
-            doc: "3-D correction applied, corr3d_at_50 alpha/50deg.",
+            name: Text::Borrowed("corr3d"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("3-D correction applied, corr3d_at_50 alpha/50deg."),
         },
         CL: OutputSpec {
-            name: "CL",
-            unit: "-",
-            doc: "Newtonian lift coefficient 2 sin^2(alpha) cos(alpha).",
+            name: Text::Borrowed("CL"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Newtonian lift coefficient 2 sin^2(alpha) cos(alpha)."),
         },
         cf: OutputSpec {
-            doc: "Skin friction at the peak.",
+            doc: Text::Borrowed("Skin friction at the peak."),
             ..spec::CF
         },
         St: OutputSpec {
-            doc: "Stanton number (2-D, edge based) at the peak.",
+            doc: Text::Borrowed("Stanton number (2-D, edge based) at the peak."),
             ..spec::ST
         },
     // The flat peak (model.rs, "Flat peak").
         T_at_V_ref: OutputSpec {
-            name: "T_at_V_ref",
-            unit: "K",
-            doc: "Centreline radiation-equilibrium temperature at V_ref (empty when the station is not fully turbulent there).",
+            name: Text::Borrowed("T_at_V_ref"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Centreline radiation-equilibrium temperature at V_ref (empty when the station is not fully turbulent there)."),
         },
         altitude_at_V_ref: OutputSpec {
-            name: "altitude_at_V_ref",
-            unit: "m",
-            doc: "Glide altitude at V_ref.",
+            name: Text::Borrowed("altitude_at_V_ref"),
+            unit: Text::Borrowed("m"),
+            doc: Text::Borrowed("Glide altitude at V_ref."),
         },
         dT_peak_ref: OutputSpec {
-            name: "dT_peak_ref",
-            unit: "K",
-            doc: "T_peak - T_at_V_ref, a temperature difference (K interval; x 1.8 for degF).",
+            name: Text::Borrowed("dT_peak_ref"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("T_peak - T_at_V_ref, a temperature difference (K interval; x 1.8 for degF)."),
         },
         V_band_lo: OutputSpec {
-            name: "V_band_lo",
-            unit: "m/s",
-            doc: "Lowest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
+            name: Text::Borrowed("V_band_lo"),
+            unit: Text::Borrowed("m/s"),
+            doc: Text::Borrowed("Lowest speed with T_w within band_dT of T_peak (to 0.01 m/s)."),
         },
         V_band_hi: OutputSpec {
-            name: "V_band_hi",
-            unit: "m/s",
-            doc: "Highest speed with T_w within band_dT of T_peak (to 0.01 m/s).",
+            name: Text::Borrowed("V_band_hi"),
+            unit: Text::Borrowed("m/s"),
+            doc: Text::Borrowed("Highest speed with T_w within band_dT of T_peak (to 0.01 m/s)."),
         },
         peak_limited: OutputSpec {
-            name: "peak_limited",
-            unit: "-",
-            doc: "1 when the peak is pinned where the station first becomes fully turbulent (a speed 1 m/s beyond it has none), else 0.",
+            name: Text::Borrowed("peak_limited"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("1 when the peak is pinned where the station first becomes fully turbulent (a speed 1 m/s beyond it has none), else 0."),
         },
     }
 }
 
 /// Series of T_w,max(V): one point per evaluated speed with turbulent flow.
-pub const SERIES: &[&str] = &["Tw_vs_V"];
+pub const SERIES: &[Text] = &[Text::Borrowed("Tw_vs_V")];
 
 impl Solver for GlideSolver {
     fn name(&self) -> &'static str {
@@ -297,7 +320,7 @@ impl Solver for GlideSolver {
     fn outputs(&self) -> &'static [OutputSpec] {
         OUTPUTS
     }
-    fn series(&self) -> &'static [&'static str] {
+    fn series(&self) -> &[Text] {
         SERIES
     }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
@@ -391,9 +414,9 @@ impl Solver for GlideSolver {
         Ok(Outcome {
             values,
             series: vec![Series {
-                name: "Tw_vs_V",
-                x_label: "V [m/s]",
-                y_label: "T_w at the start of fully turbulent flow [K]",
+                name: Text::Borrowed("Tw_vs_V"),
+                x_label: Text::Borrowed("V [m/s]"),
+                y_label: Text::Borrowed("T_w at the start of fully turbulent flow [K]"),
                 points: peak.curve,
             }],
         })

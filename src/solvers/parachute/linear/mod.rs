@@ -12,6 +12,7 @@
 
 pub mod model;
 
+use crate::solver::Text;
 use crate::solver::{
     Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
     Solver,
@@ -39,67 +40,77 @@ const TF_T_RANGE: Range = Range {
 
 static PARAMS: &[ParamSpec] = &[
     ParamSpec {
-        name: "n",
+        name: Text::Borrowed("n"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Required,
         range: N_RANGE,
-        doc: "Drag-area growth exponent, C_DS/C_DS_o = (t/t_f)^n during inflation; any real n in the range.",
+        doc: Text::Borrowed(
+            "Drag-area growth exponent, C_DS/C_DS_o = (t/t_f)^n during inflation; any real n in the range.",
+        ),
     },
     ParamSpec {
-        name: "tf_T",
+        name: Text::Borrowed("tf_T"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Optional,
         range: TF_T_RANGE,
-        doc: "Filling time over natural period, t_f/T; give this or all of t_f, k, m1, m2 (their t_f/T must lie in the same range).",
+        doc: Text::Borrowed(
+            "Filling time over natural period, t_f/T; give this or all of t_f, k, m1, m2 (their t_f/T must lie in the same range).",
+        ),
     },
     ParamSpec {
-        name: "t_f",
+        name: Text::Borrowed("t_f"),
         kind: ParamKind::Number(&dims::TIME),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Filling time, snatch to full inflation.",
+        doc: Text::Borrowed("Filling time, snatch to full inflation."),
     },
     ParamSpec {
-        name: "k",
+        name: Text::Borrowed("k"),
         kind: ParamKind::Number(&dims::SPRING_RATE),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Suspension-line spring constant (slope of the linearised force-elongation curve).",
+        doc: Text::Borrowed(
+            "Suspension-line spring constant (slope of the linearised force-elongation curve).",
+        ),
     },
     ParamSpec {
-        name: "m1",
+        name: Text::Borrowed("m1"),
         kind: ParamKind::Number(&dims::MASS),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Parachute mass.",
+        doc: Text::Borrowed("Parachute mass."),
     },
     ParamSpec {
-        name: "m2",
+        name: Text::Borrowed("m2"),
         kind: ParamKind::Number(&dims::MASS),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Payload mass.",
+        doc: Text::Borrowed("Payload mass."),
     },
     ParamSpec {
-        name: "q",
+        name: Text::Borrowed("q"),
         kind: ParamKind::Number(&dims::PRESSURE),
         presence: Presence::Optional,
         range: Range::NON_NEGATIVE,
-        doc: "Dynamic pressure at snatch, q_s (constant: infinite-mass case); with CdS gives F_max.",
+        doc: Text::Borrowed(
+            "Dynamic pressure at snatch, q_s (constant: infinite-mass case); with CdS gives F_max.",
+        ),
     },
     ParamSpec {
-        name: "CdS",
+        name: Text::Borrowed("CdS"),
         kind: ParamKind::Number(&dims::AREA),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Drag area at steady full inflation, C_DS_o; with q gives F_max.",
+        doc: Text::Borrowed("Drag area at steady full inflation, C_DS_o; with q gives F_max."),
     },
     ParamSpec {
-        name: "at_t_tf",
+        name: Text::Borrowed("at_t_tf"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Optional,
         range: Range::NON_NEGATIVE,
-        doc: "A sample time t/t_f at which E is reported by the solver's path and by direct quadrature (Table 1 check).",
+        doc: Text::Borrowed(
+            "A sample time t/t_f at which E is reported by the solver's path and by direct quadrature (Table 1 check).",
+        ),
     },
 ];
 
@@ -107,69 +118,69 @@ crate::outputs! {
     /// The outputs of `parachute.linear`, in results-column order.
     struct Outputs in OUTPUTS {
         M: OutputSpec {
-            name: "M",
-            unit: "-",
-            doc: "Load amplification factor, max over t >= 0 of E = payload force / steady force (Fig. 2).",
+            name: Text::Borrowed("M"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Load amplification factor, max over t >= 0 of E = payload force / steady force (Fig. 2)."),
         },
         t_max_tf: OutputSpec {
-            name: "t_max_tf",
-            unit: "-",
-            doc: "Time of the (first) maximum over filling time, t_max/t_f.",
+            name: Text::Borrowed("t_max_tf"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Time of the (first) maximum over filling time, t_max/t_f."),
         },
         dt_T: OutputSpec {
-            name: "dt_T",
-            unit: "-",
-            doc: "Delay of the maximum after full inflation, (t_max - t_f)/T, in [0, 1) (the Note: about 1/4).",
+            name: Text::Borrowed("dt_T"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Delay of the maximum after full inflation, (t_max - t_f)/T, in [0, 1) (the Note: about 1/4)."),
         },
         M_approx: OutputSpec {
-            name: "M_approx",
-            unit: "-",
-            doc: "The Note's approximation 1 + nT/(2 pi t_f), only where the Note states it (t_f/T > 2 and n > 1); empty elsewhere.",
+            name: Text::Borrowed("M_approx"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("The Note's approximation 1 + nT/(2 pi t_f), only where the Note states it (t_f/T > 2 and n > 1); empty elsewhere."),
         },
         approx_err: OutputSpec {
-            name: "approx_err",
-            unit: "-",
-            doc: "Relative error of the approximation, (M_approx - M)/M, where M_approx applies.",
+            name: Text::Borrowed("approx_err"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Relative error of the approximation, (M_approx - M)/M, where M_approx applies."),
         },
         M_approx_raw: OutputSpec {
-            name: "M_approx_raw",
-            unit: "-",
-            doc: "1 + nT/(2 pi t_f) for every case, inside the Note's domain or not.",
+            name: Text::Borrowed("M_approx_raw"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("1 + nT/(2 pi t_f) for every case, inside the Note's domain or not."),
         },
         approx_err_raw: OutputSpec {
-            name: "approx_err_raw",
-            unit: "-",
-            doc: "(M_approx_raw - M)/M for every case.",
+            name: Text::Borrowed("approx_err_raw"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("(M_approx_raw - M)/M for every case."),
         },
         T: OutputSpec {
-            name: "T",
-            unit: "s",
-            doc: "Natural period 2 pi/omega, omega^2 = k/m1 + k/m2 (when t_f, k, m1, m2 are given).",
+            name: Text::Borrowed("T"),
+            unit: Text::Borrowed("s"),
+            doc: Text::Borrowed("Natural period 2 pi/omega, omega^2 = k/m1 + k/m2 (when t_f, k, m1, m2 are given)."),
         },
         t_max: OutputSpec {
-            name: "t_max",
-            unit: "s",
-            doc: "Time of the maximum after snatch (when t_f, k, m1, m2 are given).",
+            name: Text::Borrowed("t_max"),
+            unit: Text::Borrowed("s"),
+            doc: Text::Borrowed("Time of the maximum after snatch (when t_f, k, m1, m2 are given)."),
         },
         F_max: OutputSpec {
-            name: "F_max",
-            unit: "N",
-            doc: "Peak payload (suspension-line) force k*xi = M q CdS m2/(m1+m2); M q CdS when masses are not given (m2 >> m1).",
+            name: Text::Borrowed("F_max"),
+            unit: Text::Borrowed("N"),
+            doc: Text::Borrowed("Peak payload (suspension-line) force k*xi = M q CdS m2/(m1+m2); M q CdS when masses are not given (m2 >> m1)."),
         },
         E_at: OutputSpec {
-            name: "E_at",
-            unit: "-",
-            doc: "E at t/t_f = at_t_tf by the solver's path (closed form for integer n, general path otherwise).",
+            name: Text::Borrowed("E_at"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("E at t/t_f = at_t_tf by the solver's path (closed form for integer n, general path otherwise)."),
         },
         E_at_quad: OutputSpec {
-            name: "E_at_quad",
-            unit: "-",
-            doc: "E at t/t_f = at_t_tf by direct adaptive quadrature of Duhamel's integral, Eq. (3).",
+            name: Text::Borrowed("E_at_quad"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("E at t/t_f = at_t_tf by direct adaptive quadrature of Duhamel's integral, Eq. (3)."),
         },
         E_at_diff: OutputSpec {
-            name: "E_at_diff",
-            unit: "-",
-            doc: "Absolute difference |E_at - E_at_quad|.",
+            name: Text::Borrowed("E_at_diff"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Absolute difference |E_at - E_at_quad|."),
         },
     }
 }
@@ -379,8 +390,8 @@ mod tests {
     #[test]
     fn schema_is_consistent() {
         assert_eq!(LinearSolver.name(), "parachute.linear");
-        let mut names: Vec<_> = PARAMS.iter().map(|p| p.name).collect();
-        names.extend(OUTPUTS.iter().map(|o| o.name));
+        let mut names: Vec<_> = PARAMS.iter().map(|p| &*p.name).collect();
+        names.extend(OUTPUTS.iter().map(|o| &*o.name));
         let mut dedup = names.clone();
         dedup.sort();
         dedup.dedup();

@@ -17,6 +17,7 @@ pub mod model;
 
 use super::linear::model as linear_model;
 use crate::physics::atmosphere;
+use crate::solver::Text;
 use crate::solver::{
     Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
     Series, Solver, Value,
@@ -37,131 +38,141 @@ const SAMPLES_MAX: usize = 4000;
 
 static PARAMS: &[ParamSpec] = &[
     ParamSpec {
-        name: "altitude",
+        name: Text::Borrowed("altitude"),
         kind: ParamKind::Number(&dims::LENGTH),
         presence: Presence::Optional,
         range: Range {
             min: Bound::Inclusive(atmosphere::Z_MIN),
             max: Bound::Inclusive(atmosphere::Z_MAX),
         },
-        doc: "Deployment altitude (geometric); density from the US Standard Atmosphere 1976. Give this or `rho`.",
+        doc: Text::Borrowed(
+            "Deployment altitude (geometric); density from the US Standard Atmosphere 1976. Give this or `rho`.",
+        ),
     },
     ParamSpec {
-        name: "rho",
+        name: Text::Borrowed("rho"),
         kind: ParamKind::Number(&dims::DENSITY),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Air density, held constant (instead of `altitude`).",
+        doc: Text::Borrowed("Air density, held constant (instead of `altitude`)."),
     },
     ParamSpec {
-        name: "q",
+        name: Text::Borrowed("q"),
         kind: ParamKind::Number(&dims::PRESSURE),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Dynamic pressure at snatch, q_s = rho V_s^2/2. Give this or `V_s`.",
+        doc: Text::Borrowed("Dynamic pressure at snatch, q_s = rho V_s^2/2. Give this or `V_s`."),
     },
     ParamSpec {
-        name: "V_s",
+        name: Text::Borrowed("V_s"),
         kind: ParamKind::Number(&dims::VELOCITY),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Velocity of both bodies at snatch (instead of `q`).",
+        doc: Text::Borrowed("Velocity of both bodies at snatch (instead of `q`)."),
     },
     ParamSpec {
-        name: "m1",
+        name: Text::Borrowed("m1"),
         kind: ParamKind::Number(&dims::MASS),
         presence: Presence::Required,
         range: Range::POSITIVE,
-        doc: "Parachute mass.",
+        doc: Text::Borrowed("Parachute mass."),
     },
     ParamSpec {
-        name: "m2",
+        name: Text::Borrowed("m2"),
         kind: ParamKind::Number(&dims::MASS),
         presence: Presence::Required,
         range: Range::POSITIVE,
-        doc: "Payload mass.",
+        doc: Text::Borrowed("Payload mass."),
     },
     ParamSpec {
-        name: "k",
+        name: Text::Borrowed("k"),
         kind: ParamKind::Number(&dims::SPRING_RATE),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Suspension-line spring constant. Give exactly one of `k`, `T`, `tf_T`.",
+        doc: Text::Borrowed(
+            "Suspension-line spring constant. Give exactly one of `k`, `T`, `tf_T`.",
+        ),
     },
     ParamSpec {
-        name: "T",
+        name: Text::Borrowed("T"),
         kind: ParamKind::Number(&dims::TIME),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Natural period 2 pi/omega, omega^2 = k/m1 + k/m2 (instead of `k`).",
+        doc: Text::Borrowed("Natural period 2 pi/omega, omega^2 = k/m1 + k/m2 (instead of `k`)."),
     },
     ParamSpec {
-        name: "tf_T",
+        name: Text::Borrowed("tf_T"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Optional,
         range: Range::POSITIVE,
-        doc: "Filling time over natural period, t_f/T (instead of `k`).",
+        doc: Text::Borrowed("Filling time over natural period, t_f/T (instead of `k`)."),
     },
     ParamSpec {
-        name: "CdS",
+        name: Text::Borrowed("CdS"),
         kind: ParamKind::Number(&dims::AREA),
         presence: Presence::Required,
         range: Range::POSITIVE,
-        doc: "Drag area at steady full inflation, C_DS_o.",
+        doc: Text::Borrowed("Drag area at steady full inflation, C_DS_o."),
     },
     ParamSpec {
-        name: "t_f",
+        name: Text::Borrowed("t_f"),
         kind: ParamKind::Number(&dims::TIME),
         presence: Presence::Required,
         range: Range::POSITIVE,
-        doc: "Filling time, snatch to full inflation.",
+        doc: Text::Borrowed("Filling time, snatch to full inflation."),
     },
     ParamSpec {
-        name: "n",
+        name: Text::Borrowed("n"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Required,
         range: Range {
             min: Bound::Exclusive(0.0),
             max: Bound::Inclusive(10.0),
         },
-        doc: "Drag-area growth exponent, C_DS/C_DS_o = (t/t_f)^n during inflation.",
+        doc: Text::Borrowed("Drag-area growth exponent, C_DS/C_DS_o = (t/t_f)^n during inflation."),
     },
     ParamSpec {
-        name: "t_end_tf",
+        name: Text::Borrowed("t_end_tf"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Optional,
         range: Range {
             min: Bound::Exclusive(1.0),
             max: Bound::Inclusive(1e4),
         },
-        doc: "End of the integration over filling time, t_end/t_f; empty: full inflation plus 8 natural periods (at most 2000 periods are integrated).",
+        doc: Text::Borrowed(
+            "End of the integration over filling time, t_end/t_f; empty: full inflation plus 8 natural periods (at most 2000 periods are integrated).",
+        ),
     },
     ParamSpec {
-        name: "gamma",
+        name: Text::Borrowed("gamma"),
         kind: ParamKind::Number(&dims::ANGLE),
         presence: Presence::Optional,
         range: Range {
             min: Bound::Inclusive(-FRAC_PI_2),
             max: Bound::Inclusive(FRAC_PI_2),
         },
-        doc: "Flight-path angle (positive climbing, -90 deg straight down); when given, gravity's along-path component -g0 sin(gamma) acts on both bodies. Empty: gravity neglected, as in the Note.",
+        doc: Text::Borrowed(
+            "Flight-path angle (positive climbing, -90 deg straight down); when given, gravity's along-path component -g0 sin(gamma) acts on both bodies. Empty: gravity neglected, as in the Note.",
+        ),
     },
     ParamSpec {
-        name: "slack",
+        name: Text::Borrowed("slack"),
         kind: ParamKind::Bool,
         presence: Presence::Default(Value::Bool(false)),
         range: Range::ANY,
-        doc: "A line that carries no compression (force k max(xi, 0)); off: a linear spring both ways, as in the Note.",
+        doc: Text::Borrowed(
+            "A line that carries no compression (force k max(xi, 0)); off: a linear spring both ways, as in the Note.",
+        ),
     },
     ParamSpec {
-        name: "rtol",
+        name: Text::Borrowed("rtol"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Default(Value::Number(1e-9)),
         range: Range {
             min: Bound::Inclusive(1e-13),
             max: Bound::Inclusive(1e-3),
         },
-        doc: "Relative tolerance of the Dormand-Prince integration.",
+        doc: Text::Borrowed("Relative tolerance of the Dormand-Prince integration."),
     },
 ];
 
@@ -169,79 +180,79 @@ crate::outputs! {
     /// The outputs of `parachute.two_body`, in results-column order.
     struct Outputs in OUTPUTS {
         E_max: OutputSpec {
-            name: "E_max",
-            unit: "-",
-            doc: "Peak payload (line) force over q_s CdS_o, max over [0, t_end].",
+            name: Text::Borrowed("E_max"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Peak payload (line) force over q_s CdS_o, max over [0, t_end]."),
         },
         t_max_tf: OutputSpec {
-            name: "t_max_tf",
-            unit: "-",
-            doc: "Time of the peak over filling time.",
+            name: Text::Borrowed("t_max_tf"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Time of the peak over filling time."),
         },
         M_linear: OutputSpec {
-            name: "M_linear",
-            unit: "-",
-            doc: "parachute.linear's M (infinite mass, constant q) for the same n and t_f/T (when 1e-6 <= t_f/T <= 1e4).",
+            name: Text::Borrowed("M_linear"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("parachute.linear's M (infinite mass, constant q) for the same n and t_f/T (when 1e-6 <= t_f/T <= 1e4)."),
         },
         log_decrement: OutputSpec {
-            name: "log_decrement",
-            unit: "-",
-            doc: "Measured logarithmic decrement per period of the load oscillation after full inflation, from successive peak-to-trough heights (empty when there are too few extrema, or the line went slack).",
+            name: Text::Borrowed("log_decrement"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Measured logarithmic decrement per period of the load oscillation after full inflation, from successive peak-to-trough heights (empty when there are too few extrema, or the line went slack)."),
         },
         zeta_linear: OutputSpec {
-            name: "zeta_linear",
-            unit: "-",
-            doc: "Linearised damping ratio about the post-inflation equilibrium (roots of s^3 + b s^2 + omega^2 s + b k/m2, b = rho CdS_o V/m1 with V the centre-of-mass velocity at full inflation; about rho V CdS_o/(2 m1 omega)).",
+            name: Text::Borrowed("zeta_linear"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Linearised damping ratio about the post-inflation equilibrium (roots of s^3 + b s^2 + omega^2 s + b k/m2, b = rho CdS_o V/m1 with V the centre-of-mass velocity at full inflation; about rho V CdS_o/(2 m1 omega))."),
         },
         log_decrement_linear: OutputSpec {
-            name: "log_decrement_linear",
-            unit: "-",
-            doc: "The logarithmic decrement the linearisation predicts, 2 pi sigma/omega_d (empty when zeta_linear >= 1).",
+            name: Text::Borrowed("log_decrement_linear"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("The logarithmic decrement the linearisation predicts, 2 pi sigma/omega_d (empty when zeta_linear >= 1)."),
         },
         extrema_after_tf: OutputSpec {
-            name: "extrema_after_tf",
-            unit: "-",
-            doc: "Number of local extrema (peaks and troughs) of E after full inflation up to t_end; an oscillation that has died into the slow drift of the mean load leaves none.",
+            name: Text::Borrowed("extrema_after_tf"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Number of local extrema (peaks and troughs) of E after full inflation up to t_end; an oscillation that has died into the slow drift of the mean load leaves none."),
         },
         V_end: OutputSpec {
-            name: "V_end",
-            unit: "m/s",
-            doc: "Payload velocity at t_end.",
+            name: Text::Borrowed("V_end"),
+            unit: Text::Borrowed("m/s"),
+            doc: Text::Borrowed("Payload velocity at t_end."),
         },
         E_end: OutputSpec {
-            name: "E_end",
-            unit: "-",
-            doc: "E at t_end (steady value (m2/(m1+m2)) q/q_s).",
+            name: Text::Borrowed("E_end"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("E at t_end (steady value (m2/(m1+m2)) q/q_s)."),
         },
         F_max: OutputSpec {
-            name: "F_max",
-            unit: "N",
-            doc: "Peak payload force, E_max q_s CdS_o.",
+            name: Text::Borrowed("F_max"),
+            unit: Text::Borrowed("N"),
+            doc: Text::Borrowed("Peak payload force, E_max q_s CdS_o."),
         },
         rho_s: OutputSpec {
-            name: "rho_s",
-            unit: "kg/m^3",
-            doc: "Air density used (from the altitude, or as given).",
+            name: Text::Borrowed("rho_s"),
+            unit: Text::Borrowed("kg/m^3"),
+            doc: Text::Borrowed("Air density used (from the altitude, or as given)."),
         },
         V_snatch: OutputSpec {
-            name: "V_snatch",
-            unit: "m/s",
-            doc: "Snatch velocity sqrt(2 q_s/rho).",
+            name: Text::Borrowed("V_snatch"),
+            unit: Text::Borrowed("m/s"),
+            doc: Text::Borrowed("Snatch velocity sqrt(2 q_s/rho)."),
         },
         Mach_s: OutputSpec {
-            name: "Mach_s",
-            unit: "-",
-            doc: "Snatch Mach number (when the altitude is given); the model has no compressibility effects.",
+            name: Text::Borrowed("Mach_s"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Snatch Mach number (when the altitude is given); the model has no compressibility effects."),
         },
         T_period: OutputSpec {
-            name: "T_period",
-            unit: "s",
-            doc: "Natural period 2 pi/omega.",
+            name: Text::Borrowed("T_period"),
+            unit: Text::Borrowed("s"),
+            doc: Text::Borrowed("Natural period 2 pi/omega."),
         },
         tf_over_T: OutputSpec {
-            name: "tf_over_T",
-            unit: "-",
-            doc: "t_f/T.",
+            name: Text::Borrowed("tf_over_T"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("t_f/T."),
         },
     }
 }
@@ -288,8 +299,9 @@ impl Solver for TwoBodySolver {
             Group::ExactlyOne(&["k", "T", "tf_T"]),
         ]
     }
-    fn series(&self) -> &'static [&'static str] {
-        &["E_history"]
+    fn series(&self) -> &[Text] {
+        const SERIES: &[Text] = &[Text::Borrowed("E_history")];
+        SERIES
     }
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
         let m1 = inputs.require("m1")?;
@@ -375,9 +387,9 @@ impl Solver for TwoBodySolver {
         Ok(Outcome {
             values,
             series: vec![Series {
-                name: "E_history",
-                x_label: "t/t_f",
-                y_label: "E = payload force/(q_s CdS_o)",
+                name: Text::Borrowed("E_history"),
+                x_label: Text::Borrowed("t/t_f"),
+                y_label: Text::Borrowed("E = payload force/(q_s CdS_o)"),
                 points: sol.history,
             }],
         })
@@ -394,7 +406,7 @@ mod tests {
             .map(|(n, v)| {
                 let bool_param = PARAMS
                     .iter()
-                    .any(|p| p.name == *n && matches!(p.kind, ParamKind::Bool));
+                    .any(|p| p.name == *n && matches!(&p.kind, ParamKind::Bool));
                 (
                     *n,
                     if bool_param {
@@ -424,8 +436,8 @@ mod tests {
 
     #[test]
     fn schema_is_consistent() {
-        let mut names: Vec<_> = PARAMS.iter().map(|p| p.name).collect();
-        names.extend(OUTPUTS.iter().map(|o| o.name));
+        let mut names: Vec<_> = PARAMS.iter().map(|p| &*p.name).collect();
+        names.extend(OUTPUTS.iter().map(|o| &*o.name));
         let mut dedup = names.clone();
         dedup.sort();
         dedup.dedup();

@@ -8,6 +8,7 @@ use crate::physics::atmosphere;
 use crate::physics::equilibrium_air::EquilibriumAir;
 use crate::physics::gas::{AIR_GAS_CONSTANT, GasModel, GasState, PerfectGas};
 use crate::physics::shock;
+use crate::solver::Text;
 use crate::solver::{
     Bound, CaseError, Group, Inputs, Outcome, OutputSpec, ParamKind, ParamSpec, Presence, Range,
     Solver, Value,
@@ -20,78 +21,82 @@ pub struct ObliqueShockSolver;
 
 static PARAMS: &[ParamSpec] = &[
     ParamSpec {
-        name: "M1",
+        name: Text::Borrowed("M1"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Optional,
         range: Range {
             min: Bound::Exclusive(1.0),
             max: Bound::Inclusive(50.0),
         },
-        doc: "Upstream Mach number (with the gas's sound speed); give M1 or V1.",
+        doc: Text::Borrowed("Upstream Mach number (with the gas's sound speed); give M1 or V1."),
     },
     ParamSpec {
-        name: "V1",
+        name: Text::Borrowed("V1"),
         kind: ParamKind::Number(&dims::VELOCITY),
         presence: Presence::Optional,
         range: Range {
             min: Bound::Exclusive(0.0),
             max: Bound::Inclusive(12_000.0),
         },
-        doc: "Upstream speed; give M1 or V1.",
+        doc: Text::Borrowed("Upstream speed; give M1 or V1."),
     },
     ParamSpec {
-        name: "altitude",
+        name: Text::Borrowed("altitude"),
         kind: ParamKind::Number(&dims::LENGTH),
         presence: Presence::Optional,
         range: Range {
             min: Bound::Inclusive(atmosphere::Z_MIN),
             max: Bound::Inclusive(atmosphere::Z_MAX),
         },
-        doc: "Geometric altitude: upstream p and T from the US 1976 atmosphere; give altitude or p1 and T1.",
+        doc: Text::Borrowed(
+            "Geometric altitude: upstream p and T from the US 1976 atmosphere; give altitude or p1 and T1.",
+        ),
     },
     ParamSpec {
-        name: "p1",
+        name: Text::Borrowed("p1"),
         kind: ParamKind::Number(&dims::PRESSURE),
         presence: Presence::Optional,
         range: Range {
             min: Bound::Inclusive(1.0),
             max: Bound::Inclusive(1e7),
         },
-        doc: "Upstream pressure.",
+        doc: Text::Borrowed("Upstream pressure."),
     },
     ParamSpec {
-        name: "T1",
+        name: Text::Borrowed("T1"),
         kind: ParamKind::Number(&dims::TEMPERATURE),
         presence: Presence::Optional,
         range: Range {
             min: Bound::Inclusive(150.0),
             max: Bound::Inclusive(3000.0),
         },
-        doc: "Upstream temperature.",
+        doc: Text::Borrowed("Upstream temperature."),
     },
     ParamSpec {
-        name: "theta",
+        name: Text::Borrowed("theta"),
         kind: ParamKind::Number(&dims::ANGLE),
         presence: Presence::Required,
         range: Range {
             min: Bound::Exclusive(0.0),
             max: Bound::Exclusive(std::f64::consts::FRAC_PI_2),
         },
-        doc: "Flow deflection (wedge half-angle).",
+        doc: Text::Borrowed("Flow deflection (wedge half-angle)."),
     },
     Gas::param(
         Gas::Equilibrium,
         "equilibrium (5-species equilibrium air) or perfect (gamma below, R of air).",
     ),
     ParamSpec {
-        name: "gamma",
+        name: Text::Borrowed("gamma"),
         kind: ParamKind::Number(&dims::DIMENSIONLESS),
         presence: Presence::Default(Value::Number(1.4)),
         range: Range {
             min: Bound::Exclusive(1.0),
             max: Bound::Inclusive(2.0),
         },
-        doc: "Ratio of specific heats of the perfect gas (ignored for equilibrium air).",
+        doc: Text::Borrowed(
+            "Ratio of specific heats of the perfect gas (ignored for equilibrium air).",
+        ),
     },
 ];
 
@@ -99,64 +104,64 @@ crate::outputs! {
     /// The outputs of `shock.oblique`, in results-column order.
     struct Outputs in OUTPUTS {
         beta: OutputSpec {
-            name: "beta",
-            unit: "deg",
-            doc: "Shock angle (weak branch).",
+            name: Text::Borrowed("beta"),
+            unit: Text::Borrowed("deg"),
+            doc: Text::Borrowed("Shock angle (weak branch)."),
         },
         p2: OutputSpec {
-            name: "p2",
-            unit: "Pa",
-            doc: "Pressure behind the shock.",
+            name: Text::Borrowed("p2"),
+            unit: Text::Borrowed("Pa"),
+            doc: Text::Borrowed("Pressure behind the shock."),
         },
         T2: OutputSpec {
-            name: "T2",
-            unit: "K",
-            doc: "Temperature behind the shock.",
+            name: Text::Borrowed("T2"),
+            unit: Text::Borrowed("K"),
+            doc: Text::Borrowed("Temperature behind the shock."),
         },
         rho2: OutputSpec {
-            name: "rho2",
-            unit: "kg/m^3",
-            doc: "Density behind the shock.",
+            name: Text::Borrowed("rho2"),
+            unit: Text::Borrowed("kg/m^3"),
+            doc: Text::Borrowed("Density behind the shock."),
         },
         h2: OutputSpec {
-            name: "h2",
-            unit: "J/kg",
-            doc: "Enthalpy behind the shock (zero at 0 K).",
+            name: Text::Borrowed("h2"),
+            unit: Text::Borrowed("J/kg"),
+            doc: Text::Borrowed("Enthalpy behind the shock (zero at 0 K)."),
         },
         u2: OutputSpec {
-            name: "u2",
-            unit: "m/s",
-            doc: "Speed behind the shock.",
+            name: Text::Borrowed("u2"),
+            unit: Text::Borrowed("m/s"),
+            doc: Text::Borrowed("Speed behind the shock."),
         },
         M2: OutputSpec {
-            name: "M2",
-            unit: "-",
-            doc: "Mach number behind the shock (equilibrium sound speed).",
+            name: Text::Borrowed("M2"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Mach number behind the shock (equilibrium sound speed)."),
         },
         theta_max: OutputSpec {
-            name: "theta_max",
-            unit: "deg",
-            doc: "Maximum deflection of an attached shock at these upstream conditions.",
+            name: Text::Borrowed("theta_max"),
+            unit: Text::Borrowed("deg"),
+            doc: Text::Borrowed("Maximum deflection of an attached shock at these upstream conditions."),
         },
         p2_p1: OutputSpec {
-            name: "p2_p1",
-            unit: "-",
-            doc: "Pressure ratio.",
+            name: Text::Borrowed("p2_p1"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Pressure ratio."),
         },
         rho2_rho1: OutputSpec {
-            name: "rho2_rho1",
-            unit: "-",
-            doc: "Density ratio.",
+            name: Text::Borrowed("rho2_rho1"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Density ratio."),
         },
         V1_out: OutputSpec {
-            name: "V1_out",
-            unit: "m/s",
-            doc: "Upstream speed used.",
+            name: Text::Borrowed("V1_out"),
+            unit: Text::Borrowed("m/s"),
+            doc: Text::Borrowed("Upstream speed used."),
         },
         M1_out: OutputSpec {
-            name: "M1_out",
-            unit: "-",
-            doc: "Upstream Mach number used.",
+            name: Text::Borrowed("M1_out"),
+            unit: Text::Borrowed("-"),
+            doc: Text::Borrowed("Upstream Mach number used."),
         },
     }
 }
