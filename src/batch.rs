@@ -60,6 +60,9 @@ pub struct MatrixResults {
     pub outputs: Vec<OutputColumn>,
     /// Aligned with `matrix.cases`; the error text for failed cases.
     pub outcomes: OutcomeTable,
+    /// (solver, text): what a user solver's workers wrote to stderr while
+    /// this matrix was solved, cut to a bound; written beside its results.
+    pub solver_logs: Vec<(String, String)>,
 }
 
 impl MatrixResults {
@@ -188,6 +191,7 @@ pub fn solve_case(matrix: &Matrix, i: usize, scratch: &mut Scratch) -> Result<Ou
     let solver = &*matrix.solvers[cases.solver(i)];
     cases.values_into(i, inputs);
     let inputs = Inputs {
+        case: cases.id(i),
         specs: solver.params(),
         values: inputs,
     };
@@ -251,6 +255,7 @@ pub fn solve(matrix: Matrix, tick: &(dyn Fn(u64) + Sync)) -> MatrixResults {
         matrix,
         outputs,
         outcomes,
+        solver_logs: Vec::new(),
     }
 }
 

@@ -15,6 +15,8 @@ pub fn install() {
     let result = ctrlc::set_handler(|| {
         if INTERRUPTED.swap(true, Ordering::SeqCst) {
             eprintln!("\ninterrupted again: stopping now");
+            // No user solver's worker outlives casebook.
+            crate::solvers::user::kill_all();
             std::process::exit(i32::from(EXIT_INTERRUPTED));
         }
         eprintln!("\ninterrupting: finishing the current cases; the previous report is kept");

@@ -41,11 +41,15 @@ enum Command {
     Run(RunArgs),
     /// Parse and validate matrices without solving.
     Check {
-        /// Matrix CSV files or folders of them.
+        /// Matrix CSV files or folders of them (and `*.solver.toml` declarations).
         #[arg(default_value = "inputs")]
         paths: Vec<PathBuf>,
         #[command(flatten)]
         limits: LimitArgs,
+        /// A folder of `*.solver.toml` user-solver declarations, or one such
+        /// file (repeatable). `check` reads them and starts no worker.
+        #[arg(long = "solvers", value_name = "PATH")]
+        solvers: Vec<PathBuf>,
     },
     /// Merge the folders of `run --shard K/N` into one report, identical to
     /// the report of an unsharded run.
@@ -64,6 +68,10 @@ enum Command {
         /// `md` prints the Markdown reference used in the README.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+        /// A folder of `*.solver.toml` user-solver declarations, or one such
+        /// file (repeatable): they are listed after the built-ins.
+        #[arg(long = "solvers", value_name = "PATH")]
+        solvers: Vec<PathBuf>,
     },
 }
 
@@ -209,9 +217,13 @@ enum Format {
 
 #[derive(Args, Clone)]
 struct RunArgs {
-    /// Matrix CSV files or folders of them.
+    /// Matrix CSV files or folders of them (and `*.solver.toml` declarations).
     #[arg(default_value = "inputs")]
     paths: Vec<PathBuf>,
+    /// A folder of `*.solver.toml` user-solver declarations, or one such
+    /// file (repeatable; declarations among the paths are read too).
+    #[arg(long = "solvers", value_name = "PATH")]
+    solvers: Vec<PathBuf>,
     #[command(flatten)]
     report: ReportArgs,
     /// Worker threads (default: one per core).
@@ -272,11 +284,21 @@ fn main() -> ExitCode {
     let code = match cli.command {
         Some(Command::Run(args)) => run_command(args, g),
         None => run_command(cli.run, g),
-        Some(Command::Check { paths, limits }) => check_command(&paths, &limits.limits(), g.strict),
-        Some(Command::Solvers { name, format }) => solvers_command(name.as_deref(), format),
+        Some(Command::Check {
+            paths,
+            limits,
+            solvers,
+        }) => check_command(&paths, &solvers, &limits.limits(), g.strict),
+        Some(Command::Solvers {
+            name,
+            format,
+            solvers,
+        }) => solvers_command(name.as_deref(), format, &solvers),
         Some(Command::Diff(args)) => diff_command(&args),
         Some(Command::Merge { dirs, report }) => merge_command(&dirs, &report, g),
     };
+    // No worker of a user solver outlives the run.
+    casebook::solvers::user::shutdown_all();
     ExitCode::from(code)
 }
 
@@ -321,12 +343,20 @@ fn print_file_errors(errors: &[casebook::matrix::FileError]) {
 /// line that is no directive) is a file error.
 fn load_inputs(
     paths: &[PathBuf],
+    solver_paths: &[PathBuf],
     limits: &Limits,
     strict: bool,
 ) -> Option<(
     Vec<casebook::matrix::Matrix>,
     Vec<casebook::matrix::FileError>,
 )> {
+    let (catalogue, mut errors) = match user_solvers(paths, solver_paths) {
+        Ok(c) => c,
+        Err(e) => {
+            print_file_errors(&[e]);
+            return None;
+        }
+    };
     let files = match run::discover(paths) {
         Ok(f) => f,
         Err(e) => {
@@ -334,7 +364,8 @@ fn load_inputs(
             return None;
         }
     };
-    let (mut matrices, mut errors) = run::load_all(&files, limits);
+    let (mut matrices, matrix_errors) = run::load_all_with(&files, limits, &catalogue);
+    errors.extend(matrix_errors);
     if casebook::interrupt::requested() {
         eprintln!("interrupted: nothing was written");
         std::process::exit(i32::from(exit::INTERRUPTED));
@@ -359,6 +390,25 @@ fn load_inputs(
         }
     }
     Some((matrices, errors))
+}
+
+/// The solvers of the run: the built-ins and the user solvers declared
+/// among `paths` and in `solver_paths` (each with as many workers as
+/// worker threads, unless it says), and the declarations' file errors.
+fn user_solvers(
+    paths: &[PathBuf],
+    solver_paths: &[PathBuf],
+) -> Result<
+    (
+        casebook::solvers::Catalogue,
+        Vec<casebook::matrix::FileError>,
+    ),
+    casebook::matrix::FileError,
+> {
+    use casebook::solvers::{Catalogue, user};
+    let files = user::discover(paths, solver_paths)?;
+    let (solvers, errors) = user::load(&files, rayon::current_num_threads());
+    Ok((Catalogue::with_declared(user::refs(&solvers)), errors))
 }
 
 fn progress_bar(total: u64) -> Option<indicatif::ProgressBar> {
@@ -392,7 +442,9 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
             return exit::USAGE;
         }
     }
-    let Some((matrices, errors)) = load_inputs(&args.paths, &args.limits.limits(), g.strict) else {
+    let Some((matrices, errors)) =
+        load_inputs(&args.paths, &args.solvers, &args.limits.limits(), g.strict)
+    else {
         return exit::USAGE;
     };
     if !errors.is_empty() && !args.keep_going {
@@ -575,8 +627,8 @@ fn merge_command(dirs: &[PathBuf], args: &ReportArgs, g: GlobalArgs) -> u8 {
     code
 }
 
-fn check_command(paths: &[PathBuf], limits: &Limits, strict: bool) -> u8 {
-    let Some((matrices, errors)) = load_inputs(paths, limits, strict) else {
+fn check_command(paths: &[PathBuf], solvers: &[PathBuf], limits: &Limits, strict: bool) -> u8 {
+    let Some((matrices, errors)) = load_inputs(paths, solvers, limits, strict) else {
         return exit::USAGE;
     };
     let mut case_errors = 0;
@@ -676,22 +728,34 @@ fn diff_command(a: &DiffArgs) -> u8 {
     if d.is_empty() { exit::OK } else { exit::FAILED }
 }
 
-fn solvers_command(name: Option<&str>, format: Format) -> u8 {
+fn solvers_command(name: Option<&str>, format: Format, solver_paths: &[PathBuf]) -> u8 {
+    let (catalogue, errors) = match user_solvers(&[], solver_paths) {
+        Ok(c) => c,
+        Err(e) => {
+            print_file_errors(&[e]);
+            return exit::USAGE;
+        }
+    };
+    if !errors.is_empty() {
+        print_file_errors(&errors);
+        return exit::USAGE;
+    }
+    let declared = catalogue.declared();
     match (name, format) {
-        (None, Format::Text) => print!("{}", casebook::reference::list()),
+        (None, Format::Text) => print!("{}", casebook::reference::list_with(declared)),
         (None, Format::Md) => print!("{}", casebook::reference::markdown_all()),
-        (Some(n), f) => match casebook::solvers::find(n) {
+        (Some(n), f) => match catalogue.find(n) {
             Some(s) => match f {
-                Format::Text => print!("{}", casebook::reference::text(s)),
-                Format::Md => print!("{}", casebook::reference::markdown(s)),
+                Format::Text => print!("{}", casebook::reference::text(&*s)),
+                Format::Md => print!("{}", casebook::reference::markdown(&*s)),
             },
             None => {
-                let known: Vec<&str> = casebook::solvers::registry()
-                    .iter()
-                    .map(|s| s.name())
-                    .collect();
+                let known = catalogue.names();
+                let hint = casebook::formula::did_you_mean(n, known.iter().map(String::as_str))
+                    .map(|m| format!("did you mean `{m}`? "))
+                    .unwrap_or_default();
                 eprintln!(
-                    "error: unknown solver `{}`; known solvers: {}",
+                    "error: unknown solver `{}`; {hint}known solvers: {}",
                     from_input(n),
                     known.join(", ")
                 );

@@ -127,11 +127,39 @@ pub fn text(s: &dyn Solver) -> String {
 
 /// One line per solver.
 pub fn list() -> String {
+    list_with(&[])
+}
+
+/// [`list`], then the user solvers `declared` (`--solvers`), each with the
+/// declaration it comes from.
+pub fn list_with(declared: &[crate::solver::SolverRef]) -> String {
     let reg = crate::solvers::registry();
-    let w = reg.iter().map(|s| s.name().len()).max().unwrap_or(0);
+    let w = reg
+        .iter()
+        .map(|s| s.name().len())
+        .chain(declared.iter().map(|s| s.name().len()))
+        .chain([crate::solvers::formula::NAME.len()])
+        .max()
+        .unwrap_or(0);
     let mut out = String::new();
     for s in reg {
         let _ = writeln!(out, "{:w$}  {}", s.name(), s.title());
+    }
+    let _ = writeln!(
+        out,
+        "{:w$}  {}",
+        crate::solvers::formula::NAME,
+        crate::solvers::formula::TITLE
+    );
+    if !declared.is_empty() {
+        out.push_str("\nUser solvers:\n");
+        for s in declared {
+            let from = s
+                .provenance()
+                .map(|p| format!(" ({})", p.declaration))
+                .unwrap_or_default();
+            let _ = writeln!(out, "{:w$}  {}{from}", s.name(), s.title());
+        }
     }
     out.push_str("\n`casebook solvers NAME` shows a solver's parameters and outputs.\n");
     out

@@ -133,6 +133,8 @@ pub fn discover(paths: &[PathBuf]) -> Result<Vec<PathBuf>, FileError> {
                 .help("name matrix files *.csv (or *.xlsx, *.xlsm, *.xls, *.ods), or pass the files themselves"));
             }
             files.extend(found);
+        } else if crate::solvers::user::is_declaration(p) {
+            // A solver declaration, read by `solvers::user::discover`.
         } else if p.exists() {
             files.push(p.clone());
         } else {
@@ -157,10 +159,20 @@ fn is_matrix_file(f: &Path) -> bool {
 /// Parse every file. All file errors are collected (so a user sees every
 /// problem at once), not just the first.
 pub fn load_all(files: &[PathBuf], limits: &Limits) -> (Vec<matrix::Matrix>, Vec<FileError>) {
+    load_all_with(files, limits, &crate::solvers::Catalogue::builtin())
+}
+
+/// [`load_all`] with the solvers of `solvers` (the built-ins and those
+/// declared for the run).
+pub fn load_all_with(
+    files: &[PathBuf],
+    limits: &Limits,
+    solvers: &crate::solvers::Catalogue,
+) -> (Vec<matrix::Matrix>, Vec<FileError>) {
     let mut ok = Vec::new();
     let mut errors = Vec::new();
     for f in files {
-        match matrix::load_file(f, limits) {
+        match matrix::load_file_with(f, limits, solvers) {
             Ok(m) => ok.extend(m),
             Err(e) => errors.push(e),
         }
@@ -201,7 +213,18 @@ pub fn solve_all(
 ) -> Run {
     let results: Vec<MatrixResults> = matrices
         .into_iter()
-        .map(|m| batch::solve(m, tick))
+        .map(|m| {
+            let mut r = batch::solve(m, tick);
+            // What a user solver's workers wrote to stderr while this
+            // matrix was solved goes to its report folder.
+            r.solver_logs = r
+                .matrix
+                .solvers
+                .iter()
+                .filter_map(|s| s.take_log().map(|log| (s.name().to_string(), log)))
+                .collect();
+            r
+        })
         .collect();
     Run::new(results, failed_files, options, check)
 }

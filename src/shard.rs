@@ -229,6 +229,7 @@ pub fn write_shard(
                     sha256: p.matrix.sha256.clone(),
                 })
                 .collect(),
+            solvers: crate::report::artifacts::user_solvers_of(parts.iter().map(|p| &p.matrix)),
         };
         let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
         write_file(&dir.join(format::MANIFEST), text.as_bytes())?;
@@ -473,7 +474,26 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
         }
     }
     let files: Vec<PathBuf> = first.files.iter().map(PathBuf::from).collect();
-    let (matrices, errors) = crate::run::load_all(&files, limits);
+    // The user solvers are read again (merging starts no worker).
+    let declared: Vec<PathBuf> = first
+        .solvers
+        .iter()
+        .map(|s| PathBuf::from(&s.provenance.declaration))
+        .collect();
+    let (solvers, errors) = crate::solvers::user::load(&declared, 1);
+    if !errors.is_empty() {
+        return Err(MergeError::Files(errors));
+    }
+    for (s, recorded) in solvers.iter().zip(&first.solvers) {
+        if s.declaration().sha256 != recorded.provenance.sha256 {
+            return Err(MergeError::Inputs(format!(
+                "{} changed since the shards ran (SHA-256 differs): re-run the shards",
+                recorded.provenance.declaration
+            )));
+        }
+    }
+    let catalogue = crate::solvers::Catalogue::with_declared(crate::solvers::user::refs(&solvers));
+    let (matrices, errors) = crate::run::load_all_with(&files, limits, &catalogue);
     if !errors.is_empty() && !first.keep_going {
         return Err(MergeError::Files(errors));
     }
@@ -544,6 +564,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
             matrix,
             outputs,
             outcomes: table.finish(),
+            solver_logs: Vec::new(),
         });
     }
     Ok(Run::new(

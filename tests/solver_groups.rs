@@ -96,6 +96,7 @@ fn bundled_cases_keep_the_groups_and_breaking_one_is_a_case_error() {
             for g in solver.groups() {
                 let values = broken(solver, &case.values, g);
                 let got = solver.solve(&Inputs {
+                    case: "test",
                     specs: solver.params(),
                     values: &values,
                 });

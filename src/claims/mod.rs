@@ -215,6 +215,7 @@ pub(crate) mod testing {
             outputs: batch::output_columns(&m),
             outcomes: batch::OutcomeTable::from_outcomes(m.output_width(), outcomes),
             matrix: m,
+            solver_logs: Vec::new(),
         }
     }
 

@@ -187,6 +187,48 @@ pub struct Diff {
     pub matrices_added: Vec<String>,
     pub matrices_removed: Vec<String>,
     pub matrices: Vec<MatrixDiff>,
+    /// User solvers whose declaration or command differ between the runs
+    /// (told, not counted: the results say whether the model's answers
+    /// changed).
+    pub models_changed: Vec<ModelChange>,
+}
+
+/// A user solver whose model changed between two reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelChange {
+    pub name: String,
+    /// "declaration SHA-256 d4886… → 3c1f0…", "command `python3 a.py` → `python3 b.py`".
+    pub what: Vec<String>,
+}
+
+/// The user solvers of both runs whose declaration hash or command differ.
+fn models_changed(old: &ReportData, new: &ReportData) -> Vec<ModelChange> {
+    let short = |h: &str| h.chars().take(12).collect::<String>();
+    new.solvers
+        .iter()
+        .filter_map(|n| {
+            let o = old.solvers.iter().find(|o| o.name == n.name)?;
+            let mut what = Vec::new();
+            if o.provenance.sha256 != n.provenance.sha256 {
+                what.push(format!(
+                    "declaration SHA-256 {} → {}",
+                    short(&o.provenance.sha256),
+                    short(&n.provenance.sha256)
+                ));
+            }
+            if o.provenance.command != n.provenance.command {
+                what.push(format!(
+                    "command `{}` → `{}`",
+                    o.provenance.command.join(" "),
+                    n.provenance.command.join(" ")
+                ));
+            }
+            (!what.is_empty()).then(|| ModelChange {
+                name: n.name.clone(),
+                what,
+            })
+        })
+        .collect()
 }
 
 impl Diff {
@@ -323,6 +365,7 @@ pub fn compare(old: &ReportData, new: &ReportData, tol: &Tolerances) -> Result<D
     let mut d = Diff {
         old: old.root.display().to_string(),
         new: new.root.display().to_string(),
+        models_changed: models_changed(old, new),
         ..Diff::default()
     };
     d.matrices_removed = old

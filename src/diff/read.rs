@@ -31,6 +31,8 @@ pub struct MatrixData {
 pub struct ReportData {
     pub root: PathBuf,
     pub matrices: Vec<MatrixData>,
+    /// The user solvers the run used (manifest `solvers`).
+    pub solvers: Vec<crate::format::manifest::ManifestSolver>,
 }
 
 /// Only the fields every version of the manifest has, checked before the
@@ -44,6 +46,8 @@ struct Head {
 #[derive(Deserialize)]
 struct Matrices {
     matrices: Vec<ManifestMatrix>,
+    #[serde(default)]
+    solvers: Vec<crate::format::manifest::ManifestSolver>,
 }
 
 /// Read a report folder written by `casebook run` (its schemas and charts;
@@ -103,5 +107,6 @@ pub fn read(root: &Path) -> Result<ReportData, ReadError> {
     Ok(ReportData {
         root: root.to_path_buf(),
         matrices,
+        solvers: manifest.solvers,
     })
 }

@@ -62,6 +62,14 @@ pub fn text(d: &Diff, colour: bool, limit: usize) -> String {
             terminal(&d.new)
         ))
     );
+    for c in &d.models_changed {
+        let _ = writeln!(
+            s,
+            "  model {} changed: {}",
+            terminal(&c.name),
+            terminal(&c.what.join("; "))
+        );
+    }
     for m in &d.matrices_removed {
         let _ = writeln!(s, "{} matrix {} removed", p.red("-"), terminal(m));
     }
@@ -218,6 +226,13 @@ pub fn markdown_limited(d: &Diff, limit: usize) -> String {
         format!("**{n} differences beyond tolerance.**")
     });
     lines.push(String::new());
+    for c in &d.models_changed {
+        lines.push(format!(
+            "- model `{}` changed: {}",
+            markdown_cell(&c.name),
+            markdown_cell(&c.what.join("; "))
+        ));
+    }
     for m in &d.matrices_removed {
         lines.push(format!("- matrix `{}` removed", markdown_cell(m)));
     }
@@ -346,6 +361,7 @@ pub fn json(d: &Diff) -> String {
         "differences": d.count(),
         "matrices_added": d.matrices_added,
         "matrices_removed": d.matrices_removed,
+        "models_changed": d.models_changed.iter().map(|c| serde_json::json!({"name": c.name, "what": c.what})).collect::<Vec<_>>(),
         "matrices": matrices,
     });
     let text = serde_json::to_string_pretty(&v).unwrap_or_default();
@@ -430,6 +446,7 @@ pub fn html(d: &Diff, dir: &Path) -> Result<(), String> {
                 count => d.count(),
                 matrices_added => d.matrices_added.clone(),
                 matrices_removed => d.matrices_removed.clone(),
+                models_changed => d.models_changed.iter().map(|c| format!("{}: {}", c.name, c.what.join("; "))).collect::<Vec<_>>(),
                 matrices => matrices,
             })
         })

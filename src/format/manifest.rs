@@ -18,6 +18,19 @@ pub struct Manifest {
     pub matrices: Vec<ManifestMatrix>,
     pub unreadable: Vec<Unreadable>,
     pub claims: ClaimCounts,
+    /// The user solvers the run used (`*.solver.toml`), with what
+    /// identifies each model, so that `diff` can say a model changed;
+    /// absent when the run used only built-in solvers.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub solvers: Vec<ManifestSolver>,
+}
+
+/// A user solver of the run: its name and [`crate::solver::Provenance`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ManifestSolver {
+    pub name: String,
+    #[serde(flatten)]
+    pub provenance: crate::solver::Provenance,
 }
 
 /// Only options that change the report's content are recorded: `--strict`

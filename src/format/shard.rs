@@ -24,6 +24,10 @@ pub struct ShardManifest {
     /// Every matrix file of the run, in run order (readable or not).
     pub files: Vec<String>,
     pub inputs: Vec<InputFile>,
+    /// The user solvers the matrices name: `merge` reads their
+    /// declarations again (and refuses one that changed).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub solvers: Vec<super::manifest::ManifestSolver>,
 }
 
 /// A series of one case, labels included.

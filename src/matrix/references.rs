@@ -34,6 +34,8 @@ fn known_columns(m: &Matrix) -> Vec<(Text, Option<[i8; 5]>)> {
         let exps = units::parse(&o.unit).ok().map(|(e, _)| e);
         out.push((o.name, exps));
     }
+    // `by=solver` draws one curve per solver.
+    out.push((Text::Borrowed("solver"), None));
     out
 }
 

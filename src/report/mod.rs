@@ -342,6 +342,12 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
         write_with(&sub.join(format::RESULTS_SCHEMA), |w| {
             results::write_schema(r, w)
         })?;
+        // A user solver's workers' stderr (not part of the deterministic
+        // report: `diff` reads results, not logs).
+        for (solver, log) in &r.solver_logs {
+            let path = sub.join(format!("{}.stderr.log", folder_name(solver)));
+            fs::write(&path, log).map_err(io_err(&path))?;
+        }
         if !groups.is_empty() {
             write_with(&sub.join("stats.csv"), |w| {
                 dispersion::write_stats_csv(&groups, w)

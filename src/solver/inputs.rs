@@ -6,6 +6,9 @@ use super::spec::{ParamKind, ParamSpec, Value};
 /// The resolved inputs of one case, aligned with [`Solver::params`](super::Solver::params).
 #[derive(Debug, Clone, Copy)]
 pub struct Inputs<'a> {
+    /// The case's id (a solver outside casebook is told which case it
+    /// solves; the built-ins ignore it).
+    pub case: &'a str,
     pub specs: &'a [ParamSpec],
     pub values: &'a [Option<Value>],
 }

@@ -21,6 +21,7 @@ pub fn solve_named(solver: &dyn Solver, pairs: &[(&str, Value)]) -> Result<Outco
         })
         .collect();
     solver.solve(&Inputs {
+        case: "test",
         specs,
         values: &values,
     })

@@ -9,6 +9,7 @@ pub mod gas;
 pub mod heating;
 pub mod parachute;
 pub mod shock;
+pub mod user;
 
 use crate::solver::{Registry, Solver, SolverRef};
 

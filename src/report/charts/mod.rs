@@ -255,10 +255,14 @@ fn prepare_columns(r: &MatrixResults, spec: &ChartSpec, units: &DisplayUnits) ->
         if !r.is_ok(i) {
             continue;
         }
-        let key = by_col
-            .as_ref()
-            .and_then(|c| r.value_at(i, c))
-            .map(f64::to_bits);
+        let key = if spec.by.as_deref() == Some(BY_SOLVER) {
+            Some(r.matrix.cases.solver(i) as u64)
+        } else {
+            by_col
+                .as_ref()
+                .and_then(|c| r.value_at(i, c))
+                .map(f64::to_bits)
+        };
         match groups.iter_mut().find(|(k, _, _)| *k == key) {
             Some((_, _, v)) => v.push(i),
             None => {
@@ -442,9 +446,15 @@ pub fn jump_breaks(points: &[(f64, f64)]) -> Vec<usize> {
         .collect()
 }
 
+/// `by=solver`: one curve per solver of the matrix, named by the solver.
+pub const BY_SOLVER: &str = "solver";
+
 fn group_key(r: &MatrixResults, units: &DisplayUnits, i: usize, by: &str) -> String {
     // Choice inputs group by name; numbers by their shortest text.
     let cases = &r.matrix.cases;
+    if by == BY_SOLVER {
+        return r.matrix.solvers[cases.solver(i)].name().to_string();
+    }
     if let Some(col) = r.matrix.columns.iter().find(|c| c.name == by) {
         let solver = &r.matrix.solvers[cases.solver(i)];
         if let (Some(p), crate::solver::ParamKind::Choice(names)) =
@@ -585,6 +595,7 @@ mod tests {
                 0,
                 vec![Ok(outcome(1.0)), Ok(outcome(2.0)), Err("failed".into())],
             ),
+            solver_logs: vec![],
         }
     }
 

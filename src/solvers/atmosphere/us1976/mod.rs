@@ -104,6 +104,7 @@ mod tests {
         let values = [Some(Value::Number(50_000.0))];
         let o = Us1976Solver
             .solve(&Inputs {
+                case: "test",
                 specs: PARAMS,
                 values: &values,
             })
@@ -114,6 +115,7 @@ mod tests {
         let values = [Some(Value::Number(86_001.0))];
         let e = Us1976Solver
             .solve(&Inputs {
+                case: "test",
                 specs: PARAMS,
                 values: &values,
             })

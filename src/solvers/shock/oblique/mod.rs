@@ -262,6 +262,7 @@ mod tests {
         }
         v[6] = Some(Value::Choice(gas));
         ObliqueShockSolver.solve(&Inputs {
+            case: "test",
             specs: PARAMS,
             values: &v,
         })
