@@ -524,3 +524,31 @@ fn diff_says_when_a_user_model_changed() {
         stdout(&md)
     );
 }
+
+/// The first ```LANG block after `heading` in the README.
+fn readme_block(heading: &str, lang: &str) -> String {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let section = &readme[readme.find(heading).expect("README section")..];
+    let open = format!("```{lang}\n");
+    let start = section.find(&open).expect("README block") + open.len();
+    let len = section[start..].find("```").unwrap();
+    section[start..start + len].to_string()
+}
+
+#[test]
+fn the_readme_declaration_and_worker_run_as_shown() {
+    if python().is_none() {
+        return;
+    }
+    let t = tempfile::tempdir().unwrap();
+    let toml = readme_block("### User solvers", "toml").replace("knacke.py", "worker.py");
+    write(t.path(), "k.solver.toml", &toml);
+    write(t.path(), "worker.py", &readme_block("### User solvers", "python"));
+    write(t.path(), "m.csv", "case,solver,q [psf],CdS [ft^2]\na,user.knacke,40,10\n");
+    let out = casebook(t.path(), &["m.csv", "k.solver.toml", "-o", "out"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let results = std::fs::read_to_string(t.path().join("out/m/results.csv")).unwrap();
+    // 1.8 q CdS, in SI inside and in the declared lbf in results.csv.
+    let f: f64 = results.lines().nth(1).unwrap().rsplit(',').next().unwrap().parse().unwrap();
+    assert!((f - 720.0).abs() < 1e-9, "{results}");
+}
