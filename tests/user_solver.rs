@@ -25,6 +25,7 @@ while IFS= read -r line; do
     nan) printf '{"id":"%s","outputs":{"y":NaN}}\n' "$id" ;;
     modelerr) printf '{"id":"%s","error":"no convergence at x = %s"}\n' "$id" "$x" ;;
     hang) sleep 300 & echo $! > sleep.pid; wait ;;
+    withseries) printf '{"id":"%s","outputs":{"y":%s},"series":{"h":[[0,0],[1,%s]]}}\n' "$id" "$x" "$x" ;;
     *) printf '{"id":"%s","outputs":{"y":%s}}\n' "$id" "$x" ;;
   esac
 done
@@ -47,6 +48,11 @@ doc = "the input"
 name = "y"
 unit = "-"
 doc = "the input again"
+
+[[series]]
+name = "h"
+x_label = "s"
+y_label = "x s"
 "#
     )
 }
@@ -285,7 +291,9 @@ fn check_reads_declarations_and_starts_nothing() {
     );
     let list = casebook(t.path(), &["solvers", "--solvers", "solver"]);
     assert!(
-        stdout(&list).contains("User solvers:\nuser.echo"),
+        stdout(&list).contains(
+            "User solvers:\nuser.echo            y = x, for tests (solver/echo.solver.toml)"
+        ),
         "{}",
         stdout(&list)
     );
@@ -527,7 +535,8 @@ fn diff_says_when_a_user_model_changed() {
 
 /// The first ```LANG block after `heading` in the README.
 fn readme_block(heading: &str, lang: &str) -> String {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     let section = &readme[readme.find(heading).expect("README section")..];
     let open = format!("```{lang}\n");
     let start = section.find(&open).expect("README block") + open.len();
@@ -543,12 +552,81 @@ fn the_readme_declaration_and_worker_run_as_shown() {
     let t = tempfile::tempdir().unwrap();
     let toml = readme_block("### User solvers", "toml").replace("knacke.py", "worker.py");
     write(t.path(), "k.solver.toml", &toml);
-    write(t.path(), "worker.py", &readme_block("### User solvers", "python"));
-    write(t.path(), "m.csv", "case,solver,q [psf],CdS [ft^2]\na,user.knacke,40,10\n");
+    write(
+        t.path(),
+        "worker.py",
+        &readme_block("### User solvers", "python"),
+    );
+    write(
+        t.path(),
+        "m.csv",
+        "case,solver,q [psf],CdS [ft^2]\na,user.knacke,40,10\n",
+    );
     let out = casebook(t.path(), &["m.csv", "k.solver.toml", "-o", "out"]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     let results = std::fs::read_to_string(t.path().join("out/m/results.csv")).unwrap();
     // 1.8 q CdS, in SI inside and in the declared lbf in results.csv.
-    let f: f64 = results.lines().nth(1).unwrap().rsplit(',').next().unwrap().parse().unwrap();
+    let f: f64 = results
+        .lines()
+        .nth(1)
+        .unwrap()
+        .rsplit(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!((f - 720.0).abs() < 1e-9, "{results}");
+}
+
+#[test]
+fn lets_checks_series_and_dispersions_work_with_a_user_solver() {
+    let matrix = "# samples: 40\n# seed: 7\n\
+                  # let: z [-] = 3 * y\n\
+                  # check: small | z <= 30 | z stays small\n\
+                  # chart: h | series=h\n\
+                  case,solver,x\n\
+                  withseries,user.echo,2\n\
+                  spread,user.echo,normal:5:1\n";
+    let t = setup(matrix, None, 10.0);
+    let out = casebook(t.path(), &["m.csv", "--solvers", "solver", "-o", "out"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let results = std::fs::read_to_string(t.path().join("out/m/results.csv")).unwrap();
+    let mut r = csv::Reader::from_reader(results.as_bytes());
+    let h = r.headers().unwrap().clone();
+    let (x, z) = (
+        h.iter().position(|c| c == "x [-]").unwrap(),
+        h.iter().position(|c| c == "z [-]").unwrap(),
+    );
+    let mut n = 0;
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        let (xv, zv): (f64, f64) = (rec[x].parse().unwrap(), rec[z].parse().unwrap());
+        assert!((zv - 3.0 * xv).abs() < 1e-12, "{}", &rec[0]);
+        n += 1;
+    }
+    assert_eq!(n, 41, "one case and 40 samples");
+    assert!(
+        t.path().join("out/m/stats.csv").is_file(),
+        "the samples are summarised"
+    );
+    let chart = std::fs::read_to_string(t.path().join("out/m/chart-1.json")).unwrap();
+    assert!(
+        chart.contains("withseries"),
+        "the series is charted: {chart}"
+    );
+    let summary = std::fs::read_to_string(t.path().join("out/summary.md")).unwrap();
+    assert!(summary.contains("check.small"), "{summary}");
+    // Two declarations of one name: both files are named.
+    write(
+        t.path(),
+        "solver/again.solver.toml",
+        &declaration(None, 10.0).replace("y = x, for tests", "another"),
+    );
+    let out = casebook(t.path(), &["check", "m.csv", "--solvers", "solver"]);
+    assert_eq!(code(&out), 2);
+    assert!(
+        stderr(&out).contains("solver `user.echo` is declared here and in"),
+        "{}",
+        stderr(&out)
+    );
 }

@@ -212,3 +212,21 @@ pub fn refs(solvers: &[Arc<UserSolver>]) -> Vec<SolverRef> {
         .map(|s| SolverRef::declared(Arc::clone(s) as Arc<dyn Solver>))
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::is_declaration;
+    use std::path::Path;
+
+    #[test]
+    fn declarations_are_named_name_dot_solver_dot_toml() {
+        assert!(is_declaration(Path::new("dir/knacke.solver.toml")));
+        assert!(is_declaration(Path::new("K.SOLVER.TOML")));
+        assert!(
+            !is_declaration(Path::new(".solver.toml")),
+            "a name before the suffix"
+        );
+        assert!(!is_declaration(Path::new("knacke.toml")));
+        assert!(!is_declaration(Path::new("solver.toml")));
+    }
+}
