@@ -229,7 +229,7 @@ pub fn write_shard(
                     sha256: p.matrix.sha256.clone(),
                 })
                 .collect(),
-            solvers: crate::report::artifacts::user_solvers_of(parts.iter().map(|p| &p.matrix)),
+            solvers: crate::solvers::user::manifest_entries(parts.iter().map(|p| &p.matrix)),
         };
         let text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
         write_file(&dir.join(format::MANIFEST), text.as_bytes())?;

@@ -81,26 +81,7 @@ pub fn manifest(run: &Run, generated: Option<&str>) -> String {
 
 /// The run's user solvers, by name, once each.
 fn user_solvers(run: &Run) -> Vec<crate::format::manifest::ManifestSolver> {
-    user_solvers_of(run.matrices.iter().map(|m| &m.matrix))
-}
-
-/// The user solvers `matrices` name, by name, once each.
-pub fn user_solvers_of<'m>(
-    matrices: impl Iterator<Item = &'m crate::matrix::Matrix>,
-) -> Vec<crate::format::manifest::ManifestSolver> {
-    let mut out: Vec<crate::format::manifest::ManifestSolver> = Vec::new();
-    for s in matrices.flat_map(|m| &m.solvers) {
-        if let Some(provenance) = s.provenance()
-            && !out.iter().any(|o| o.name == s.name())
-        {
-            out.push(crate::format::manifest::ManifestSolver {
-                name: s.name().to_string(),
-                provenance,
-            });
-        }
-    }
-    out.sort_by(|a, b| a.name.cmp(&b.name));
-    out
+    crate::solvers::user::manifest_entries(run.matrices.iter().map(|m| &m.matrix))
 }
 
 /// Test cases written per matrix suite: every failed case up to this many, and

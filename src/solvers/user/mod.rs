@@ -24,6 +24,13 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
 
+/// A lock, whether or not a thread panicked while holding it (the data a
+/// user solver's locks guard — idle workers, logs, the live list — stays
+/// valid across a panic).
+pub(crate) fn lock<T>(m: &std::sync::Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// The file name every declaration ends with.
 pub const SUFFIX: &str = ".solver.toml";
 
@@ -46,7 +53,6 @@ impl UserSolver {
     /// (the declaration's own `workers` first).
     pub fn new(decl: Declaration, workers: usize) -> UserSolver {
         let launch = pool::Launch {
-            solver: decl.name.clone(),
             program: decl.program.clone(),
             args: decl.command[1..].to_vec(),
             dir: decl.dir.clone(),
@@ -93,15 +99,11 @@ impl Solver for UserSolver {
         })
     }
     fn take_log(&self) -> Option<String> {
-        self.pool
-            .log
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .take()
+        lock(&self.pool.log).take()
     }
 
     fn solve(&self, inputs: &Inputs<'_>) -> Result<Outcome, CaseError> {
-        let timeout = Duration::from_secs_f64(self.decl.timeout_s);
+        let timeout = self.pool.timeout();
         let mut w = self.pool.take().map_err(CaseError::new)?;
         let answer = w
             .send(&protocol::request(inputs))
@@ -203,6 +205,26 @@ pub fn load(files: &[PathBuf], workers: usize) -> (Vec<Arc<UserSolver>>, Vec<Fil
         }
     }
     (solvers, errors)
+}
+
+/// The user solvers `matrices` name, once each and by name, as the
+/// manifest (and a shard's manifest) records them.
+pub fn manifest_entries<'m>(
+    matrices: impl Iterator<Item = &'m crate::matrix::Matrix>,
+) -> Vec<crate::format::manifest::ManifestSolver> {
+    let mut out: Vec<crate::format::manifest::ManifestSolver> = Vec::new();
+    for s in matrices.flat_map(|m| &m.solvers) {
+        if let Some(provenance) = s.provenance()
+            && !out.iter().any(|o| o.name == s.name())
+        {
+            out.push(crate::format::manifest::ManifestSolver {
+                name: s.name().to_string(),
+                provenance,
+            });
+        }
+    }
+    out.sort_by(|a, b| a.name.cmp(&b.name));
+    out
 }
 
 /// The handles the matrix parser resolves names against.

@@ -4,6 +4,7 @@
 //! started for the next case. Every live worker is known process-wide, so
 //! that the end of a run, an error path or a second Ctrl-C ends them all.
 
+use super::lock;
 use super::log::Log;
 use super::protocol;
 use super::worker::{Failure, Worker};
@@ -20,7 +21,6 @@ pub const GRACE: Duration = Duration::from_millis(500);
 /// What starts a worker.
 #[derive(Debug, Clone)]
 pub struct Launch {
-    pub solver: String,
     pub program: PathBuf,
     pub args: Vec<String>,
     pub dir: PathBuf,
@@ -95,6 +95,11 @@ impl Pool {
             }
             st = self.freed.wait(st).unwrap_or_else(|e| e.into_inner());
         }
+    }
+
+    /// How long a case may take.
+    pub fn timeout(&self) -> Duration {
+        self.launch.timeout
     }
 
     /// A worker that answered well goes back for the next case.
@@ -215,8 +220,4 @@ pub fn kill_all() {
 /// How many worker processes are live (for tests).
 pub fn live_count() -> usize {
     lock(live()).len()
-}
-
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|e| e.into_inner())
 }

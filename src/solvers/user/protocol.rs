@@ -82,24 +82,23 @@ pub enum Reply {
 
 /// Read the reply line to the request for case `id`.
 pub fn reply(line: &str, id: &str, outputs: &[OutputSpec], series: &[SeriesDecl]) -> Reply {
-    let broken = |why: String| Reply::Broken(why);
     let v: Json = match serde_json::from_str(line.trim()) {
         Ok(v) => v,
         Err(_) if non_finite_token(line) => {
-            return broken(format!(
+            return Reply::Broken(format!(
                 "it answered with a non-finite number (NaN and Infinity are not JSON): {}",
                 quote(line)
             ));
         }
         Err(_) => {
-            return broken(format!(
+            return Reply::Broken(format!(
                 "it answered with a line that is not JSON: {}",
                 quote(line)
             ));
         }
     };
     let Some(obj) = v.as_object() else {
-        return broken(format!(
+        return Reply::Broken(format!(
             "it answered with JSON that is not an object: {}",
             quote(line)
         ));
@@ -107,12 +106,12 @@ pub fn reply(line: &str, id: &str, outputs: &[OutputSpec], series: &[SeriesDecl]
     match obj.get("id") {
         Some(Json::String(s)) if s == id => {}
         Some(other) => {
-            return broken(format!(
+            return Reply::Broken(format!(
                 "it answered for case {} instead of this one",
                 quote(&other.to_string())
             ));
         }
-        None => return broken(format!("its answer has no `id`: {}", quote(line))),
+        None => return Reply::Broken(format!("its answer has no `id`: {}", quote(line))),
     }
     if let Some(e) = obj.get("error") {
         let text = match e {
@@ -122,7 +121,7 @@ pub fn reply(line: &str, id: &str, outputs: &[OutputSpec], series: &[SeriesDecl]
         return Reply::Failed(cut(&text, 2000));
     }
     let Some(Json::Object(given)) = obj.get("outputs") else {
-        return broken(format!(
+        return Reply::Broken(format!(
             "its answer has neither `outputs` nor `error`: {}",
             quote(line)
         ));
@@ -131,7 +130,7 @@ pub fn reply(line: &str, id: &str, outputs: &[OutputSpec], series: &[SeriesDecl]
         .keys()
         .find(|k| !outputs.iter().any(|o| o.name == k.as_str()))
     {
-        return broken(format!(
+        return Reply::Broken(format!(
             "it returned `{}`, which the declaration does not list",
             cut(extra, 80)
         ));
@@ -140,7 +139,7 @@ pub fn reply(line: &str, id: &str, outputs: &[OutputSpec], series: &[SeriesDecl]
     for o in outputs {
         match given.get(o.name.as_ref()) {
             None => {
-                return broken(format!(
+                return Reply::Broken(format!(
                     "it did not return the declared output `{}`",
                     o.name
                 ));
@@ -148,10 +147,10 @@ pub fn reply(line: &str, id: &str, outputs: &[OutputSpec], series: &[SeriesDecl]
             Some(Json::Null) => values.push(None),
             Some(Json::Number(n)) => match n.as_f64() {
                 Some(x) if x.is_finite() => values.push(Some(x)),
-                _ => return broken(format!("it returned a non-finite `{}`", o.name)),
+                _ => return Reply::Broken(format!("it returned a non-finite `{}`", o.name)),
             },
             Some(other) => {
-                return broken(format!(
+                return Reply::Broken(format!(
                     "it returned `{}` = {}, which is not a number",
                     o.name,
                     quote(&other.to_string())
@@ -165,7 +164,7 @@ pub fn reply(line: &str, id: &str, outputs: &[OutputSpec], series: &[SeriesDecl]
         Some(Json::Object(given)) => {
             for (name, points) in given {
                 let Some(decl) = series.iter().find(|s| s.name == *name) else {
-                    return broken(format!(
+                    return Reply::Broken(format!(
                         "it returned series `{}`, which the declaration does not list",
                         cut(name, 80)
                     ));
@@ -177,14 +176,14 @@ pub fn reply(line: &str, id: &str, outputs: &[OutputSpec], series: &[SeriesDecl]
                         y_label: Text::Owned(decl.y_label.clone()),
                         points,
                     }),
-                    Err(why) => return broken(format!("series `{}`: {why}", decl.name)),
+                    Err(why) => return Reply::Broken(format!("series `{}`: {why}", decl.name)),
                 }
             }
             // Declaration order, whatever order the worker wrote them in.
             out_series
                 .sort_by_key(|s: &Series| series.iter().position(|d| d.name == s.name.as_ref()));
         }
-        Some(_) => return broken("its `series` is not an object of point lists".into()),
+        Some(_) => return Reply::Broken("its `series` is not an object of point lists".into()),
     }
     Reply::Solved(values, out_series)
 }

@@ -8,6 +8,7 @@
 //! lines go to the solver's log and to the worker's own tail (the last
 //! lines, quoted when it exits).
 
+use super::lock;
 use super::log::{Log, Tail};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::process::{Child, ChildStdin, Command, Stdio};
@@ -251,8 +252,4 @@ fn describe(s: std::process::ExitStatus) -> String {
         }
     }
     s.to_string()
-}
-
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|e| e.into_inner())
 }
