@@ -1,5 +1,10 @@
 //! Sample statistics: moments, percentiles, distribution-free confidence
-//! intervals of percentiles, rank correlations. Pure functions over slices.
+//! intervals of percentiles, rank correlations. Pure functions over slices;
+//! Sobol' indices ([`sobol`]) and the Kolmogorov–Smirnov test ([`ks`]) in
+//! their own modules.
+
+pub mod ks;
+pub mod sobol;
 
 /// Mean and sample standard deviation (divisor n − 1, numpy's `ddof=1`), by
 /// two passes (no cancellation for large means). SD is NaN for n < 2.

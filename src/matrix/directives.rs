@@ -32,6 +32,8 @@
 //! # seed: 42                            ← default DEFAULT_SEED
 //! # sampling: lhs                       ← random (default) or lhs (Latin hypercube)
 //! # design: E_max:p99865                ← show this percentile of an output as the design value
+//! # correlation: t_f, CdS = 0.6          ← target rank correlation of two dispersed inputs (repeatable)
+//! # sensitivity: sobol                   ← add Sobol' indices (Saltelli's design) to the rank measures
 //! ```
 
 use super::distribution::Sampling;
@@ -47,6 +49,29 @@ pub struct DesignSpec {
     /// The probability, e.g. 0.99865.
     pub probability: f64,
     pub line: u64,
+}
+
+/// A `# correlation: A, B = RHO` directive: the target rank (Spearman)
+/// correlation of two dispersed inputs (see [`super::correlation`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CorrelationSpec {
+    pub a: String,
+    pub b: String,
+    pub rho: f64,
+    pub line: u64,
+    /// 1-based character columns of `a` and `b` on the line.
+    pub columns: (usize, usize),
+}
+
+/// Which sensitivity measures a sampled matrix reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SensitivityKind {
+    /// Spearman and PRCC of the sample (no extra solves).
+    #[default]
+    Rank,
+    /// The rank measures, plus Sobol' first-order and total indices from
+    /// Saltelli's design: N·(d + 2) solves for d dispersed inputs.
+    Sobol,
 }
 
 /// A chart requested by a `# chart:` line.
@@ -161,6 +186,8 @@ pub const KEYS: &[&str] = &[
     "seed",
     "sampling",
     "design",
+    "correlation",
+    "sensitivity",
     "let",
     "check",
     "delimiter",
@@ -189,6 +216,11 @@ pub struct Directives {
     pub seed: Option<u64>,
     pub sampling: Sampling,
     pub design: Vec<DesignSpec>,
+    /// `# correlation:` targets, in file order.
+    pub correlations: Vec<CorrelationSpec>,
+    /// `# sensitivity:`, with the line it was given on.
+    pub sensitivity: SensitivityKind,
+    pub sensitivity_line: Option<u64>,
     /// `# let:` derived columns, in file order.
     pub lets: Vec<LetSpec>,
     /// `# check:` requirements, in file order.
@@ -285,6 +317,43 @@ pub fn parse_line_at(
             }
         }
         "design" => d.design.push(parse_design(value, line)?),
+        "correlation" => {
+            let c = parse_correlation(value)?;
+            let columns = (
+                at.name(c.0, NameKind::Column).column,
+                at.name(c.1, NameKind::Column).column,
+            );
+            let (a, b) = (c.0.to_string(), c.1.to_string());
+            if let Some(old) = d
+                .correlations
+                .iter()
+                .find(|o| (o.a == a && o.b == b) || (o.a == b && o.b == a))
+            {
+                return Err(format!(
+                    "the correlation of `{a}` and `{b}` is already set on line {}; give each pair once",
+                    old.line
+                ));
+            }
+            d.correlations.push(CorrelationSpec {
+                a,
+                b,
+                rho: c.2,
+                line,
+                columns,
+            });
+        }
+        "sensitivity" => {
+            d.sensitivity = match value.to_ascii_lowercase().as_str() {
+                "sobol" => SensitivityKind::Sobol,
+                "rank" => SensitivityKind::Rank,
+                _ => {
+                    return Err(format!(
+                        "sensitivity `{value}`: expected sobol (Sobol' indices, N·(d + 2) solves) or rank (Spearman and PRCC, the default)"
+                    ));
+                }
+            };
+            d.sensitivity_line = Some(line);
+        }
         "let" => {
             let spec = parse_let(value, at)?;
             if d.lets.iter().any(|l| l.name == spec.name) {
@@ -423,6 +492,33 @@ impl Pos<'_> {
             column: self.base + self.text[..offset].chars().count(),
         }
     }
+}
+
+/// `A, B = RHO`: two names (sub-slices of the text) and a correlation in
+/// [−1, 1].
+fn parse_correlation(value: &str) -> Result<(&str, &str, f64), String> {
+    const FORM: &str = "expected `# correlation: A, B = RHO`, two dispersed inputs and a rank correlation from −1 to 1, e.g. `# correlation: t_f, CdS = 0.6`";
+    let (names, rho) = value.split_once('=').ok_or_else(|| FORM.to_string())?;
+    let mut it = names.split(',').map(str::trim);
+    let (Some(a), Some(b), None) = (it.next(), it.next(), it.next()) else {
+        return Err(FORM.into());
+    };
+    if a.is_empty() || b.is_empty() {
+        return Err(FORM.into());
+    }
+    if a == b {
+        return Err(format!(
+            "`{a}` is correlated with itself; name two different inputs"
+        ));
+    }
+    let text = rho.trim();
+    let rho = crate::format::number::parse_number(text)
+        .filter(|r| r.is_finite())
+        .ok_or_else(|| format!("correlation `{text}` is not a number; {FORM}"))?;
+    if !(-1.0..=1.0).contains(&rho) {
+        return Err(format!("correlation {text} is outside −1 … 1; {FORM}"));
+    }
+    Ok((a, b, rho))
 }
 
 /// The trimmed, non-empty items of a comma list, as sub-slices.

@@ -218,6 +218,79 @@ impl Distribution {
         }
     }
 
+    /// The cumulative distribution function F(x) (for the sampled-vs-declared
+    /// check): the inverse of [`Self::quantile`].
+    pub fn cdf(&self, x: f64) -> f64 {
+        let clamp = |v: f64| v.clamp(0.0, 1.0);
+        match *self {
+            Distribution::Normal { mean, sd } => normal_cdf((x - mean) / sd),
+            Distribution::Uniform { lo, hi } => clamp((x - lo) / (hi - lo)),
+            Distribution::Triangular { lo, mode, hi } => {
+                if x <= lo {
+                    0.0
+                } else if x >= hi {
+                    1.0
+                } else if x <= mode {
+                    (x - lo) * (x - lo) / ((hi - lo) * (mode - lo))
+                } else {
+                    1.0 - (hi - x) * (hi - x) / ((hi - lo) * (hi - mode))
+                }
+            }
+            Distribution::LogNormal { median, sigma_ln } => {
+                if x <= 0.0 {
+                    0.0
+                } else {
+                    normal_cdf((x / median).ln() / sigma_ln)
+                }
+            }
+            Distribution::TruncNormal { mean, sd, lo, hi } => {
+                if x <= lo {
+                    return 0.0;
+                }
+                if x >= hi {
+                    return 1.0;
+                }
+                let (a, b, z) = ((lo - mean) / sd, (hi - mean) / sd, (x - mean) / sd);
+                // Upper tails from the mirror image, where Φ keeps its
+                // relative precision (as in the quantile).
+                if a >= 0.0 {
+                    let (pa, pb) = (normal_cdf(-a), normal_cdf(-b));
+                    clamp((pa - normal_cdf(-z)) / (pa - pb))
+                } else {
+                    let (pa, pb) = (normal_cdf(a), normal_cdf(b));
+                    clamp((normal_cdf(z) - pa) / (pb - pa))
+                }
+            }
+        }
+    }
+
+    /// The cell as written back: `normal:10:2`.
+    pub fn cell(&self) -> String {
+        use crate::format::number::fmt_sig;
+        match *self {
+            Distribution::Normal { mean, sd } => {
+                format!("normal:{}:{}", fmt_sig(mean), fmt_sig(sd))
+            }
+            Distribution::Uniform { lo, hi } => format!("uniform:{}:{}", fmt_sig(lo), fmt_sig(hi)),
+            Distribution::Triangular { lo, mode, hi } => format!(
+                "triangular:{}:{}:{}",
+                fmt_sig(lo),
+                fmt_sig(mode),
+                fmt_sig(hi)
+            ),
+            Distribution::LogNormal { median, sigma_ln } => {
+                format!("lognormal:{}:{}", fmt_sig(median), fmt_sig(sigma_ln))
+            }
+            Distribution::TruncNormal { mean, sd, lo, hi } => format!(
+                "truncnormal:{}:{}:{}:{}",
+                fmt_sig(mean),
+                fmt_sig(sd),
+                fmt_sig(lo),
+                fmt_sig(hi)
+            ),
+        }
+    }
+
     /// The distribution's mean and standard deviation (for checks).
     pub fn moments(&self) -> (f64, f64) {
         match *self {
@@ -354,10 +427,18 @@ pub fn normal_quantile(p: f64) -> f64 {
     if q < 0.0 { -x } else { x }
 }
 
-/// The generator of one parameter of one row (see the module docs).
-fn generator(seed: u64, row: &str, param: &str, stream: u64) -> ChaCha8Rng {
+/// The generator of one parameter of one row (see the module docs); `domain`
+/// keeps the streams of different uses apart (`casebook-samples\0` for the
+/// draws, `casebook-correlation\0` for the rank scores of a correlation).
+pub(crate) fn generator(
+    domain: &[u8],
+    seed: u64,
+    row: &str,
+    param: &str,
+    stream: u64,
+) -> ChaCha8Rng {
     let mut h = Sha256::new();
-    h.update(b"casebook-samples\0");
+    h.update(domain);
     h.update(seed.to_le_bytes());
     h.update(row.as_bytes());
     h.update(b"\0");
@@ -373,7 +454,7 @@ fn unit(x: u64) -> f64 {
 }
 
 /// An unbiased integer in `0..m` (`m ≥ 1`): draws below 2⁶⁴ mod m are rejected.
-fn below(rng: &mut ChaCha8Rng, m: u64) -> u64 {
+pub(crate) fn below(rng: &mut ChaCha8Rng, m: u64) -> u64 {
     let reject = m.wrapping_neg() % m;
     loop {
         let x = rng.next_u64();
@@ -383,14 +464,46 @@ fn below(rng: &mut ChaCha8Rng, m: u64) -> u64 {
     }
 }
 
+/// Which of the two independent samples of a parameter: the sample itself
+/// (streams 0 and 1) or, for Sobol' indices, Saltelli's second matrix B
+/// (streams 2 and 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Block {
+    A,
+    B,
+}
+
+impl Block {
+    fn first_stream(self) -> u64 {
+        match self {
+            Block::A => 0,
+            Block::B => 2,
+        }
+    }
+}
+
 /// The `n` uniforms in (0, 1) of one parameter of one row.
 pub fn uniforms(seed: u64, row: &str, param: &str, n: usize, sampling: Sampling) -> Vec<f64> {
-    let mut draws = generator(seed, row, param, 0);
+    uniforms_of(Block::A, seed, row, param, n, sampling)
+}
+
+/// [`uniforms`] of block `block`.
+pub fn uniforms_of(
+    block: Block,
+    seed: u64,
+    row: &str,
+    param: &str,
+    n: usize,
+    sampling: Sampling,
+) -> Vec<f64> {
+    const DOMAIN: &[u8] = b"casebook-samples\0";
+    let stream = block.first_stream();
+    let mut draws = generator(DOMAIN, seed, row, param, stream);
     match sampling {
         Sampling::Random => (0..n).map(|_| unit(draws.next_u64())).collect(),
         Sampling::Lhs => {
             let mut strata: Vec<u64> = (0..n as u64).collect();
-            let mut perm = generator(seed, row, param, 1);
+            let mut perm = generator(DOMAIN, seed, row, param, stream + 1);
             for i in (1..n).rev() {
                 let j = below(&mut perm, i as u64 + 1) as usize;
                 strata.swap(i, j);
@@ -414,7 +527,20 @@ pub fn samples(
     n: usize,
     sampling: Sampling,
 ) -> Vec<f64> {
-    uniforms(seed, row, param, n, sampling)
+    samples_of(Block::A, dist, seed, row, param, n, sampling)
+}
+
+/// [`samples`] of block `block`.
+pub fn samples_of(
+    block: Block,
+    dist: &Distribution,
+    seed: u64,
+    row: &str,
+    param: &str,
+    n: usize,
+    sampling: Sampling,
+) -> Vec<f64> {
+    uniforms_of(block, seed, row, param, n, sampling)
         .into_iter()
         .map(|u| dist.quantile(u))
         .collect()

@@ -39,6 +39,7 @@ mod decode;
 mod header;
 mod rows;
 
+pub mod correlation;
 pub mod dialect;
 pub mod directives;
 pub mod distribution;
@@ -57,7 +58,7 @@ pub use cases::{Case, Cases};
 pub use cells::{describe_range, describe_range_in};
 use decode::*;
 use dialect::Dialect;
-use directives::Directives;
+use directives::{Directives, SensitivityKind};
 pub use error::{FileError, Location};
 use header::*;
 use record::{Field, Record};
@@ -184,6 +185,9 @@ pub struct Origin {
 
 /// The samples of one row at one sweep point: consecutive cases
 /// `first..first + count` of the matrix, which the statistics summarise.
+/// With `# sensitivity: sobol` Saltelli's design follows them: `count` cases
+/// of the second sample B, then for each dispersed input i (in `inputs`
+/// order) `count` cases of the sample with input i taken from B.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampleGroup {
     /// The case id without the sample suffix, e.g. `fig3.2`.
@@ -196,6 +200,52 @@ pub struct SampleGroup {
     pub count: usize,
     /// The dispersed parameters (indices into the solver's parameters).
     pub inputs: Vec<usize>,
+    /// How each of `inputs` was declared (aligned with it).
+    pub declared: Vec<Declared>,
+    /// Saltelli's blocks follow the sample.
+    pub sobol: bool,
+}
+
+/// A dispersed input's declaration: the distribution in the column's unit,
+/// that unit as written in the header (or the parameter's default unit),
+/// and its conversion to SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Declared {
+    pub distribution: distribution::Distribution,
+    pub unit: String,
+    pub conversion: Conversion,
+}
+
+impl SampleGroup {
+    /// The cases of the sample (Saltelli's A).
+    pub fn base(&self) -> std::ops::Range<usize> {
+        self.first..self.first + self.count
+    }
+
+    /// The cases of Saltelli's second sample B.
+    pub fn resample(&self) -> Option<std::ops::Range<usize>> {
+        self.sobol
+            .then(|| self.first + self.count..self.first + 2 * self.count)
+    }
+
+    /// The cases of the sample with input `i` (position in `inputs`) from B.
+    pub fn swapped(&self, i: usize) -> Option<std::ops::Range<usize>> {
+        let start = self.first + (2 + i) * self.count;
+        (self.sobol && i < self.inputs.len()).then(|| start..start + self.count)
+    }
+
+    /// Every case of the group.
+    pub fn len(&self) -> usize {
+        if self.sobol {
+            self.count * (self.inputs.len() + 2)
+        } else {
+            self.count
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 /// A parsed matrix file.
@@ -398,9 +448,28 @@ pub(crate) fn hex(bytes: &[u8]) -> String {
 /// A swept parameter of a row: its index, its values and each value's case error.
 type SweptColumn = (usize, Vec<Option<Value>>, Vec<Option<String>>);
 
-/// A dispersed parameter of a row: its index, its samples and each sample's case error.
+/// A dispersed parameter of a row: its index, its declaration, and its
+/// samples (typed, in SI) with each sample's case error; `b` holds Saltelli's
+/// second sample when the matrix asks for Sobol' indices.
 struct DispersedColumn {
     index: usize,
+    declared: Declared,
+    a: TypedSamples,
+    b: TypedSamples,
+}
+
+/// A dispersed cell as read, before its samples are drawn.
+struct RawDispersed {
+    index: usize,
+    /// Header column.
+    col: usize,
+    conversion: Conversion,
+    declared: Declared,
+}
+
+/// Samples as the cases get them, and each one's case error.
+#[derive(Default)]
+struct TypedSamples {
     values: Vec<Option<Value>>,
     errors: Vec<Option<String>>,
 }
@@ -456,6 +525,8 @@ struct Parser<'a> {
     given: Vec<bool>,
     /// 1-based line of the header row.
     header_line_no: u64,
+    /// The `# correlation:` target, once the first dispersed row needs it.
+    correlation: Option<Option<correlation::Target>>,
 }
 
 /// Column positions of `case` and `solver`.
@@ -489,6 +560,7 @@ impl<'a> Parser<'a> {
             id_collisions: Vec::new(),
             given: Vec::new(),
             header_line_no: 1,
+            correlation: None,
         }
     }
 
@@ -668,6 +740,20 @@ impl<'a> Parser<'a> {
             column,
             source_line: self.source_line(field_line).to_string(),
             width: width.max(1),
+        })
+    }
+
+    /// An error at a name written in a directive: 1-based character
+    /// `column` of line `line` (a worksheet shows the directive's row).
+    fn name_error(&self, line: u64, column: usize, name: &str, message: String) -> FileError {
+        if let Source::Sheet(grid) = self.source {
+            return grid.row_error(self.path, line, message);
+        }
+        FileError::new(self.path, message).at(Location {
+            line,
+            column,
+            source_line: self.source_line(line).to_string(),
+            width: name.chars().count().max(1),
         })
     }
 

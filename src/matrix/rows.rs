@@ -208,7 +208,7 @@ impl<'a> Parser<'a> {
         given.resize(specs.len(), false);
         let mut error: Option<String> = None;
         let mut sweeps: Vec<SweptColumn> = Vec::new();
-        let mut dispersed: Vec<DispersedColumn> = Vec::new();
+        let mut dispersed: Vec<RawDispersed> = Vec::new();
         for (col, binding) in self.bindings[s].iter().enumerate() {
             let field = record.field(col);
             match *binding {
@@ -251,8 +251,7 @@ impl<'a> Parser<'a> {
                     };
                     let cell: &str = &cell;
                     if distribution::is_distribution(cell) {
-                        dispersed
-                            .push(self.dispersed(cell, id, spec, index, conversion, line, col)?);
+                        dispersed.push(self.dispersed(cell, spec, index, conversion, line, col)?);
                     } else if sweep::is_sweep(cell) {
                         let items = sweep::expand(cell, self.limits.max_cases).map_err(|e| {
                             self.cell_error(
@@ -304,6 +303,8 @@ impl<'a> Parser<'a> {
             }
         }
         self.given = given;
+        let dispersed = self.draw(dispersed, id, specs, line)?;
+        let sobol = !dispersed.is_empty() && self.directives.sensitivity == SensitivityKind::Sobol;
         if sweeps.is_empty() && dispersed.is_empty() {
             self.push_case(id, line, s, &values, error, r)?;
             return Ok(());
@@ -313,9 +314,13 @@ impl<'a> Parser<'a> {
         } else {
             self.directives.samples.unwrap_or(1)
         };
+        // Cases per sweep point: the sample, and Saltelli's B and one block
+        // per dispersed input for Sobol' indices.
+        let blocks = if sobol { dispersed.len() + 2 } else { 1 };
         let total = sweeps
             .iter()
             .try_fold(samples, |acc, (_, v, _)| acc.checked_mul(v.len()))
+            .and_then(|t| t.checked_mul(blocks))
             .filter(|&t| self.cases.len().saturating_add(t) <= self.limits.max_cases);
         let Some(total) = total else {
             return Err(self
@@ -328,7 +333,8 @@ impl<'a> Parser<'a> {
                 )
                 .help("reduce the sweep counts or samples, or split the row"));
         };
-        let points = total / samples;
+        let points = total / (samples * blocks);
+        let block_width = dispersed.len().to_string().len();
         let widths: Vec<usize> = sweeps
             .iter()
             .map(|(_, v, _)| v.len().to_string().len())
@@ -362,21 +368,41 @@ impl<'a> Parser<'a> {
                     first: self.cases.len(),
                     count: samples,
                     inputs: dispersed.iter().map(|d| d.index).collect(),
+                    declared: dispersed.iter().map(|d| d.declared.clone()).collect(),
+                    sobol,
                 });
-                for j in 0..samples {
-                    sample.copy_from_slice(&vals);
-                    let mut sample_err = err.clone();
-                    for d in &dispersed {
-                        sample[d.index] = d.values[j];
-                        if sample_err.is_none() {
-                            sample_err.clone_from(&d.errors[j]);
+                // The sample A (`.s00001`), then with Sobol' indices B
+                // (`.b00001`) and A with input k from B (`.ab<k>.s00001`).
+                let saltelli = if sobol { dispersed.len() + 1 } else { 0 };
+                for block in 0..=saltelli {
+                    for j in 0..samples {
+                        sample.copy_from_slice(&vals);
+                        let mut sample_err = err.clone();
+                        for (k, d) in dispersed.iter().enumerate() {
+                            let from_b = block == 1 || (block >= 2 && k == block - 2);
+                            let t = if from_b { &d.b } else { &d.a };
+                            sample[d.index] = t.values[j];
+                            if sample_err.is_none() {
+                                sample_err.clone_from(&t.errors[j]);
+                            }
                         }
+                        case_id.clear();
+                        case_id.push_str(&point_id);
+                        use std::fmt::Write;
+                        let _ = match block {
+                            0 => write!(case_id, ".s{:0w$}", j + 1, w = sample_width),
+                            1 => write!(case_id, ".b{:0w$}", j + 1, w = sample_width),
+                            _ => write!(
+                                case_id,
+                                ".ab{:0v$}.s{:0w$}",
+                                block - 1,
+                                j + 1,
+                                v = block_width,
+                                w = sample_width
+                            ),
+                        };
+                        self.push_case(&case_id, line, s, &sample, sample_err, r)?;
                     }
-                    case_id.clear();
-                    case_id.push_str(&point_id);
-                    use std::fmt::Write;
-                    let _ = write!(case_id, ".s{:0w$}", j + 1, w = sample_width);
-                    self.push_case(&case_id, line, s, &sample, sample_err, r)?;
                 }
             }
             for k in (0..idx.len()).rev() {
@@ -390,19 +416,17 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
-    /// Read a distribution cell and draw its samples (typed and converted to SI;
-    /// a sample outside the parameter's range is that case's error).
-    #[allow(clippy::too_many_arguments)]
+    /// Read a distribution cell and draw its sample (in the column's unit;
+    /// [`Self::draw`] correlates and types the row's samples).
     pub(super) fn dispersed(
         &self,
         cell: &str,
-        row: &str,
         spec: &ParamSpec,
         index: usize,
         conversion: Conversion,
         line: u64,
         col: usize,
-    ) -> Result<DispersedColumn, FileError> {
+    ) -> Result<RawDispersed, FileError> {
         if !matches!(&spec.kind, ParamKind::Number(_)) {
             return Err(self
                 .cell_error(
@@ -420,7 +444,7 @@ impl<'a> Parser<'a> {
             )
             .help(e.help)
         })?;
-        let Some(n) = self.directives.samples else {
+        if self.directives.samples.is_none() {
             return Err(self
                 .cell_error(
                     line,
@@ -428,21 +452,132 @@ impl<'a> Parser<'a> {
                     format!("distribution {} but no `# samples:` directive", error::quote(cell)),
                 )
                 .help("add a line `# samples: N` (e.g. `# samples: 1000`) above the header; `# seed: S` and `# sampling: random|lhs` are optional"));
-        };
-        let seed = self.directives.seed.unwrap_or(distribution::DEFAULT_SEED);
-        let raw = distribution::samples(&dist, seed, row, &spec.name, n, self.directives.sampling);
-        let mut values = Vec::with_capacity(n);
-        let mut errors = Vec::with_capacity(n);
-        for x in raw {
-            let (v, e) = self.typed(&sweep::Item::Number(x), spec, conversion, line, col)?;
-            values.push(v);
-            errors.push(e);
         }
-        Ok(DispersedColumn {
+        let unit = match (&self.header[col].unit, &spec.kind) {
+            (Some(u), _) => u.clone(),
+            (None, ParamKind::Number(d)) => d.default_unit.to_string(),
+            (None, _) => String::new(),
+        };
+        Ok(RawDispersed {
             index,
-            values,
-            errors,
+            col,
+            conversion,
+            declared: Declared {
+                distribution: dist,
+                unit,
+                conversion,
+            },
         })
+    }
+
+    /// Draw the samples of a row's dispersed cells: the sample, reordered to
+    /// the `# correlation:` targets (Iman–Conover), and with `# sensitivity:
+    /// sobol` Saltelli's second sample; then typed and converted to SI (a
+    /// sample outside the parameter's range is that case's error).
+    pub(super) fn draw(
+        &mut self,
+        raw: Vec<RawDispersed>,
+        row: &str,
+        specs: &[ParamSpec],
+        line: u64,
+    ) -> Result<Vec<DispersedColumn>, FileError> {
+        if raw.is_empty() {
+            return Ok(Vec::new());
+        }
+        let n = self.directives.samples.unwrap_or(1);
+        let seed = self.directives.seed.unwrap_or(distribution::DEFAULT_SEED);
+        let sampling = self.directives.sampling;
+        let sobol = self.directives.sensitivity == SensitivityKind::Sobol;
+        let names: Vec<&str> = raw.iter().map(|d| &*specs[d.index].name).collect();
+        let mut a: Vec<Vec<f64>> = raw
+            .iter()
+            .zip(&names)
+            .map(|(d, name)| {
+                distribution::samples(&d.declared.distribution, seed, row, name, n, sampling)
+            })
+            .collect();
+        if let Some(target) = self.correlation_target()?
+            && let Some((positions, rank)) = target.restricted(&names)
+        {
+            let mut columns: Vec<Vec<f64>> = positions
+                .iter()
+                .map(|&p| std::mem::take(&mut a[p]))
+                .collect();
+            let keyed: Vec<&str> = positions.iter().map(|&p| names[p]).collect();
+            correlation::impose(&mut columns, &keyed, &rank, seed, row);
+            for (&p, c) in positions.iter().zip(columns) {
+                a[p] = c;
+            }
+        }
+        let mut out = Vec::with_capacity(raw.len());
+        for ((d, name), draws) in raw.into_iter().zip(&names).zip(a) {
+            let spec = &specs[d.index];
+            let typed_a = self.typed_samples(&draws, spec, d.conversion, line, d.col)?;
+            let typed_b = if sobol {
+                let b = distribution::samples_of(
+                    distribution::Block::B,
+                    &d.declared.distribution,
+                    seed,
+                    row,
+                    name,
+                    n,
+                    sampling,
+                );
+                self.typed_samples(&b, spec, d.conversion, line, d.col)?
+            } else {
+                TypedSamples::default()
+            };
+            out.push(DispersedColumn {
+                index: d.index,
+                declared: d.declared,
+                a: typed_a,
+                b: typed_b,
+            });
+        }
+        Ok(out)
+    }
+
+    fn typed_samples(
+        &self,
+        draws: &[f64],
+        spec: &ParamSpec,
+        conversion: Conversion,
+        line: u64,
+        col: usize,
+    ) -> Result<TypedSamples, FileError> {
+        let mut t = TypedSamples {
+            values: Vec::with_capacity(draws.len()),
+            errors: Vec::with_capacity(draws.len()),
+        };
+        for &x in draws {
+            let (v, e) = self.typed(&sweep::Item::Number(x), spec, conversion, line, col)?;
+            t.values.push(v);
+            t.errors.push(e);
+        }
+        Ok(t)
+    }
+
+    /// The `# correlation:` target, checked once (a file error at the
+    /// directives' lines when it is no correlation matrix), and whether
+    /// `# sensitivity: sobol` may be used with it.
+    fn correlation_target(&mut self) -> Result<Option<&correlation::Target>, FileError> {
+        if self.correlation.is_none() {
+            let target = correlation::target(&self.directives.correlations).map_err(|e| {
+                self.line_error(e.line, format!("bad directive: {}", e.message))
+                    .help(e.help)
+            })?;
+            if target.is_some() && self.directives.sensitivity == SensitivityKind::Sobol {
+                let line = self.directives.sensitivity_line.unwrap_or(1);
+                return Err(self
+                    .line_error(
+                        line,
+                        "bad directive: Sobol' indices assume independent inputs, and `# correlation:` makes them dependent".into(),
+                    )
+                    .help("drop `# sensitivity: sobol` (the rank measures, Spearman and PRCC, remain) or the `# correlation:` lines"));
+            }
+            self.correlation = Some(target);
+        }
+        Ok(self.correlation.as_ref().and_then(Option::as_ref))
     }
 
     /// Checks once all rows are read: `# design:` names an output of a solver
@@ -473,11 +608,57 @@ impl<'a> Parser<'a> {
                     .help(format!("outputs: {}", outputs.join(", "))));
             }
         }
+        self.check_correlations()?;
+        if self.directives.sensitivity == SensitivityKind::Sobol && self.sample_groups.is_empty() {
+            self.warnings.push(
+                "`# sensitivity: sobol` is given but no cell holds a distribution (e.g. `normal:MEAN:SD`)"
+                    .into(),
+            );
+        }
         if self.directives.samples.is_some() && self.sample_groups.is_empty() {
             self.warnings.push(
                 "`# samples:` is given but no cell holds a distribution (e.g. `normal:MEAN:SD`)"
                     .into(),
             );
+        }
+        Ok(())
+    }
+
+    /// Every `# correlation:` names header columns that some row disperses
+    /// together (the target itself is checked when the first row is drawn).
+    fn check_correlations(&mut self) -> Result<(), FileError> {
+        self.correlation_target()?;
+        let specs = self.directives.correlations.clone();
+        for c in &specs {
+            for (name, column) in [(&c.a, c.columns.0), (&c.b, c.columns.1)] {
+                if !self.header.iter().any(|h| h.name == *name) {
+                    let names = self.header.iter().map(|h| h.name.as_str());
+                    let hint = crate::formula::did_you_mean(name, names)
+                        .map(|m| format!("did you mean `{m}`? "))
+                        .unwrap_or_default();
+                    return Err(self
+                        .name_error(c.line, column, name, format!("bad directive: `# correlation:` names `{name}`, which is not a column of this matrix")) 
+                        .help(format!("{hint}a correlation joins two columns whose cells hold distributions")));
+                }
+            }
+            let together = self.sample_groups.iter().any(|g| {
+                let solver = &self.solvers[g.solver];
+                let named = |n: &str| g.inputs.iter().any(|&p| solver.params()[p].name == n);
+                named(&c.a) && named(&c.b)
+            });
+            if !together {
+                return Err(self
+                    .name_error(
+                        c.line,
+                        c.columns.0,
+                        &c.a,
+                        format!(
+                            "bad directive: no row disperses both `{}` and `{}`, so there is nothing to correlate",
+                            c.a, c.b
+                        ),
+                    )
+                    .help("give both columns distributions (e.g. `normal:MEAN:SD`) in the rows to correlate"));
+            }
         }
         Ok(())
     }

@@ -1,12 +1,21 @@
 //! The statistics of a sampled matrix: per sampled row (at each sweep point)
 //! and output, the moments, percentiles and their confidence intervals
 //! (`stats.csv`), and the rank sensitivity of each output to each dispersed
-//! input (`sensitivity.csv`). Computed from the results alone, so a merged
-//! sharded run gives the same files as one run.
+//! input (`sensitivity.csv`); Sobol' indices (`sobol.csv`, with `#
+//! sensitivity: sobol`), the samples against their declarations
+//! (`inputs.csv`), target against sampled rank correlations
+//! (`correlation.csv`) and the convergence of each design value
+//! (`convergence.csv`). Computed from the results alone, so a merged sharded
+//! run gives the same files as one run.
+
+pub mod convergence;
+pub mod inputs;
+pub mod saltelli;
 
 use super::stats;
 use crate::batch::MatrixResults;
 use crate::solver::{Text, Value};
+use rayon::prelude::*;
 use std::io::{self, Write};
 
 /// The percentiles of `stats.csv`, as (column, probability).
@@ -87,20 +96,37 @@ pub struct GroupStats {
     pub outputs: Vec<OutputStats>,
     /// Output-major, inputs in column order.
     pub sensitivity: Vec<Sensitivity>,
+    /// Sobol' indices, output-major (empty without `# sensitivity: sobol`).
+    pub sobol: Vec<saltelli::SobolRow>,
+    /// The dispersed inputs against their declarations (at the row's first
+    /// sweep point only: the samples are the same at every point).
+    pub inputs: Vec<inputs::InputCheck>,
+    pub correlation: Option<inputs::CorrelationCheck>,
+    /// One per `# design:` of an output of this row.
+    pub convergence: Vec<convergence::Convergence>,
 }
 
 /// The statistics of every sampled row of a matrix (empty when none).
 pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
-    r.matrix
-        .sample_groups
-        .iter()
-        .map(|g| {
+    let groups = &r.matrix.sample_groups;
+    let seed = r
+        .matrix
+        .directives
+        .seed
+        .unwrap_or(crate::matrix::distribution::DEFAULT_SEED);
+    groups
+        .par_iter()
+        .enumerate()
+        .map(|(gi, g)| {
+            let first_of_row = gi == 0 || groups[gi - 1].line != g.line;
             let solver = &r.matrix.solvers[g.solver];
             let cases = g.first..g.first + g.count;
             let n_failed = cases.clone().filter(|&i| !r.is_ok(i)).count();
             let specs = solver.params();
             let mut outputs = Vec::new();
             let mut sensitivity = Vec::new();
+            let mut columns = Vec::new();
+            let mut convergence = Vec::new();
             // The input ranks of the previous output, reused when the same
             // samples have this output (the usual case).
             let mut ranked: Option<(Vec<usize>, Vec<Vec<f64>>)> = None;
@@ -116,6 +142,16 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 let unit = column.conversion;
                 // Named as its column of results.csv (qualified when it must be).
                 let name = &column.name;
+                columns.push((name.clone(), k, unit));
+                for d in r
+                    .matrix
+                    .directives
+                    .design
+                    .iter()
+                    .filter(|d| d.output == **name)
+                {
+                    convergence.push(convergence::of_design(r, g, d, name, k, unit));
+                }
                 // The samples that have this output, and its values.
                 let mut used = Vec::with_capacity(g.count);
                 let mut y = Vec::with_capacity(g.count);
@@ -179,6 +215,16 @@ pub fn analyse(r: &MatrixResults) -> Vec<GroupStats> {
                 line: g.line,
                 outputs,
                 sensitivity,
+                sobol: saltelli::of_group(r, g, &columns, seed),
+                inputs: if first_of_row {
+                    inputs::of_group(r, g)
+                } else {
+                    Vec::new()
+                },
+                correlation: first_of_row
+                    .then(|| inputs::correlation_of_group(r, g))
+                    .flatten(),
+                convergence,
             }
         })
         .collect()
@@ -260,6 +306,145 @@ pub fn write_sensitivity_csv(groups: &[GroupStats], w: impl Write) -> io::Result
                 num(&mut b, s.prcc),
                 s.prcc_note.clone(),
             ])?;
+        }
+    }
+    csv.flush()
+}
+
+fn writer(w: impl Write) -> csv::Writer<impl Write> {
+    csv::WriterBuilder::new()
+        .terminator(csv::Terminator::CRLF)
+        .from_writer(w)
+}
+
+/// Write `sobol.csv`: `row, output, input, S1, S1_lo, S1_hi, ST, ST_lo,
+/// ST_hi, n, note` (`n`: design rows with the output in every block).
+pub fn write_sobol_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
+    let mut csv = writer(w);
+    csv.write_record([
+        "row", "output", "input", "S1", "S1_lo", "S1_hi", "ST", "ST_lo", "ST_hi", "n", "note",
+    ])?;
+    let mut b = ryu::Buffer::new();
+    for g in groups {
+        for s in &g.sobol {
+            let i = s.indices.as_ref().ok();
+            let mut rec = vec![g.row.clone(), s.output.to_string(), s.input.to_string()];
+            for v in [
+                i.map(|i| i.s1),
+                i.map(|i| i.s1_ci.0),
+                i.map(|i| i.s1_ci.1),
+                i.map(|i| i.st),
+                i.map(|i| i.st_ci.0),
+                i.map(|i| i.st_ci.1),
+            ] {
+                rec.push(num(&mut b, v));
+            }
+            rec.push(s.n.to_string());
+            rec.push(saltelli::note(s).to_string());
+            csv.write_record(&rec)?;
+        }
+    }
+    csv.flush()
+}
+
+/// Write `inputs.csv`: per dispersed input of each sampled row, the
+/// declared and the sampled mean, SD and percentiles (in the column's unit)
+/// and the KS test.
+pub fn write_inputs_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
+    let mut csv = writer(w);
+    let mut header: Vec<String> = ["row", "input", "unit", "distribution", "n", "n_drawn"]
+        .map(String::from)
+        .to_vec();
+    for what in ["mean", "sd"] {
+        header.push(format!("{what}_declared"));
+        header.push(format!("{what}_sampled"));
+    }
+    for (c, _) in inputs::COMPARED {
+        header.push(format!("{c}_declared"));
+        header.push(format!("{c}_sampled"));
+    }
+    header.extend(["ks_d", "ks_p", "matches"].map(String::from));
+    csv.write_record(&header)?;
+    let mut b = ryu::Buffer::new();
+    for g in groups {
+        for c in &g.inputs {
+            let mut rec = vec![
+                g.row.clone(),
+                c.input.to_string(),
+                c.unit.clone(),
+                c.distribution.clone(),
+                c.n.to_string(),
+                c.count.to_string(),
+            ];
+            for v in [c.declared_mean, c.sampled_mean, c.declared_sd, c.sampled_sd] {
+                rec.push(num(&mut b, Some(v)));
+            }
+            for (d, s) in c.percentiles {
+                rec.push(num(&mut b, Some(d)));
+                rec.push(num(&mut b, Some(s)));
+            }
+            rec.push(num(&mut b, c.ks.map(|k| k.d)));
+            rec.push(num(&mut b, c.ks.map(|k| k.p)));
+            rec.push(if c.matches() { "yes" } else { "no" }.into());
+            csv.write_record(&rec)?;
+        }
+    }
+    csv.flush()
+}
+
+/// Write `correlation.csv`: `row, input_a, input_b, target, sampled` (rank
+/// correlations; each pair once).
+pub fn write_correlation_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
+    let mut csv = writer(w);
+    csv.write_record(["row", "input_a", "input_b", "target", "sampled"])?;
+    let mut b = ryu::Buffer::new();
+    for g in groups {
+        let Some(c) = &g.correlation else { continue };
+        let k = c.names.len();
+        for i in 0..k {
+            for j in i + 1..k {
+                csv.write_record([
+                    g.row.clone(),
+                    c.names[i].to_string(),
+                    c.names[j].to_string(),
+                    num(&mut b, Some(c.target[i * k + j])),
+                    num(&mut b, c.sampled[i * k + j]),
+                ])?;
+            }
+        }
+    }
+    csv.flush()
+}
+
+/// Write `convergence.csv`: `row, output, percentile, n, n_ok, value,
+/// ci_lo, ci_hi` per nested subsample of each design value.
+pub fn write_convergence_csv(groups: &[GroupStats], w: impl Write) -> io::Result<()> {
+    let mut csv = writer(w);
+    csv.write_record([
+        "row",
+        "output",
+        "percentile",
+        "n",
+        "n_ok",
+        "value",
+        "ci_lo",
+        "ci_hi",
+    ])?;
+    let mut b = ryu::Buffer::new();
+    for g in groups {
+        for c in &g.convergence {
+            for p in &c.points {
+                csv.write_record([
+                    g.row.clone(),
+                    c.output.to_string(),
+                    c.label.clone(),
+                    p.n.to_string(),
+                    p.ok.to_string(),
+                    num(&mut b, Some(p.value)),
+                    num(&mut b, p.lo),
+                    num(&mut b, p.hi),
+                ])?;
+            }
         }
     }
     csv.flush()

@@ -420,6 +420,7 @@ pub fn write_section(
         groups => chart_groups,
         errors => errors,
         all_outputs => d.design.is_empty(),
+        tables => super::dispersion_tables::context(r, groups, units),
     }))
 }
 

@@ -8,6 +8,7 @@ pub mod artifacts;
 pub mod charts;
 pub mod dispersion;
 pub mod dispersion_charts;
+pub mod dispersion_tables;
 pub mod display;
 pub mod escape;
 /// Page numbers live with the other number formats ([`crate::format::number`]).
@@ -355,6 +356,24 @@ fn write_into(run: &Run, dir: &Path, opts: &ReportOptions) -> Result<(), ReportE
             write_with(&sub.join("sensitivity.csv"), |w| {
                 dispersion::write_sensitivity_csv(&groups, w)
             })?;
+            write_with(&sub.join("inputs.csv"), |w| {
+                dispersion::write_inputs_csv(&groups, w)
+            })?;
+            if groups.iter().any(|g| !g.sobol.is_empty()) {
+                write_with(&sub.join("sobol.csv"), |w| {
+                    dispersion::write_sobol_csv(&groups, w)
+                })?;
+            }
+            if groups.iter().any(|g| g.correlation.is_some()) {
+                write_with(&sub.join("correlation.csv"), |w| {
+                    dispersion::write_correlation_csv(&groups, w)
+                })?;
+            }
+            if groups.iter().any(|g| !g.convergence.is_empty()) {
+                write_with(&sub.join("convergence.csv"), |w| {
+                    dispersion::write_convergence_csv(&groups, w)
+                })?;
+            }
         }
     }
     let index = pages::index(&env, run, &figures, generated).map_err(ReportError::Template)?;
