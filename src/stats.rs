@@ -45,7 +45,7 @@ pub const CONFIDENCE: f64 = 0.95;
 /// coverage is at least `c` (Conover, Practical Nonparametric Statistics, 3rd
 /// ed., §3.2; David & Nagaraja, Order Statistics, §7.1). A bound is `None`
 /// when `n` is too small for it (e.g. the upper bound of p99.865 needs
-/// n ≥ 2730 at 95 %).
+/// n ≥ 2731 at 95 %: 0.99865ⁿ ≤ 0.025).
 pub fn quantile_ci_ranks(n: usize, p: f64, c: f64) -> (Option<usize>, Option<usize>) {
     if n == 0 || !(0.0..1.0).contains(&p) || p == 0.0 {
         return (None, None);

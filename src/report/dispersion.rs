@@ -485,7 +485,7 @@ mod tests {
             header,
             "row,output,unit,n,n_failed,mean,sd,min,p01,p05,p50,p95,p99,p99865,max,p99_ci_lo,p99_ci_hi,p99865_ci_lo,p99865_ci_hi"
         );
-        // n = 400 is too few for an upper bound on p99.865 (needs ≥ 2730).
+        // n = 400 is too few for an upper bound on p99.865 (needs ≥ 2731).
         let row = text.lines().find(|l| l.starts_with("d.1,M,")).unwrap();
         assert!(row.ends_with(','), "{row}");
         // The same samples at both sweep points (common random numbers).

@@ -17,13 +17,29 @@ fn opt(v: Option<f64>) -> String {
 
 /// An index with its interval: `0.3128 (0.2983 … 0.3280)`.
 fn with_interval(v: f64, (lo, hi): (f64, f64)) -> (String, String) {
-    (fmt_sig(round4(v)), format!("{}\u{a0}…\u{a0}{}", fmt_sig(round4(lo)), fmt_sig(round4(hi))))
+    (
+        fmt_sig(round4(v)),
+        format!(
+            "{}\u{a0}…\u{a0}{}",
+            fmt_sig(round4(lo)),
+            fmt_sig(round4(hi))
+        ),
+    )
 }
 
 /// Indices are shown to 4 decimals: their intervals are wider than 1e-3
 /// at any N a page would show.
 fn round4(v: f64) -> f64 {
     (v * 1e4).round() / 1e4 + 0.0
+}
+
+/// A test statistic to 3 significant digits (its sampling noise is larger).
+fn sig3(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let f = 10f64.powf(2.0 - v.abs().log10().floor());
+    (v * f).round() / f
 }
 
 /// The template context of the tables (`dispersion.tables`).
@@ -37,10 +53,12 @@ pub fn context(r: &MatrixResults, groups: &[GroupStats], units: &DisplayUnits) -
                     let (s1, s1_ci) = with_interval(i.s1, i.s1_ci);
                     let (st, st_ci) = with_interval(i.st, i.st_ci);
                     context! { row => g.row.clone(), output => &*s.output, input => &*s.input,
-                        n => s.n, s1 => s1, s1_ci => s1_ci, st => st, st_ci => st_ci }
+                    n => s.n, s1 => s1, s1_ci => s1_ci, st => st, st_ci => st_ci }
                 }
-                Err(_) => context! { row => g.row.clone(), output => &*s.output, input => &*s.input,
-                    n => s.n, note => saltelli::note(s) },
+                Err(_) => {
+                    context! { row => g.row.clone(), output => &*s.output, input => &*s.input,
+                    n => s.n, note => saltelli::note(s) }
+                }
             })
         })
         .collect();
@@ -61,7 +79,7 @@ pub fn context(r: &MatrixResults, groups: &[GroupStats], units: &DisplayUnits) -
                     mean => (fmt_sig(c.declared_mean), fmt_sig(c.sampled_mean)),
                     sd => (fmt_sig(c.declared_sd), fmt_sig(c.sampled_sd)),
                     percentiles => c.percentiles.iter().map(|&(a, b)| (fmt_sig(a), fmt_sig(b))).collect::<Vec<_>>(),
-                    ks_d => opt(c.ks.map(|k| k.d)), ks_p => opt(c.ks.map(|k| k.p)),
+                    ks_d => opt(c.ks.map(|k| sig3(k.d))), ks_p => opt(c.ks.map(|k| sig3(k.p))),
                     matches => c.matches(),
                     lost => c.count - c.n,
                 }
@@ -79,7 +97,9 @@ pub fn context(r: &MatrixResults, groups: &[GroupStats], units: &DisplayUnits) -
         .map(|(g, c)| {
             let k = c.names.len();
             let cell = |m: &dyn Fn(usize) -> String| -> Vec<Vec<String>> {
-                (0..k).map(|i| (0..k).map(|j| m(i * k + j)).collect()).collect()
+                (0..k)
+                    .map(|i| (0..k).map(|j| m(i * k + j)).collect())
+                    .collect()
             };
             context! {
                 row => g.row.clone(),
@@ -102,6 +122,8 @@ pub fn context(r: &MatrixResults, groups: &[GroupStats], units: &DisplayUnits) -
                 } else {
                     shown.unit_label()
                 };
+                // A plain number has no unit to print after it.
+                let unit = if unit == "-" { String::new() } else { unit };
                 let scale = shown.reported_to_display(1.0) - shown.reported_to_display(0.0);
                 let full = c.points.last();
                 let at = |v: f64| fmt_sig(shown.reported_to_display(v));

@@ -661,11 +661,30 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
         };
     }
     // Summary: one group per combination of the varying inputs other than
-    // the fastest-changing one (the innermost sweep).
-    let inputs: Vec<usize> = (0..cols.len())
-        .filter(|&k| cols[k].role == Role::Input && st.changes[k] > 0)
+    // the fastest-changing one (the innermost sweep). Dispersed inputs are
+    // no key: their samples vary at random, so a sampled row is one group
+    // per sweep point, not one per sample.
+    let dispersed: std::collections::HashSet<&str> = r
+        .matrix
+        .sample_groups
+        .iter()
+        .flat_map(|g| {
+            let specs = r.matrix.solvers[g.solver].params();
+            g.inputs.iter().map(move |&p| &*specs[p].name)
+        })
         .collect();
-    let fastest = inputs.iter().copied().max_by_key(|&k| (st.changes[k], k));
+    let inputs: Vec<usize> = (0..cols.len())
+        .filter(|&k| {
+            cols[k].role == Role::Input && st.changes[k] > 0 && !dispersed.contains(cols[k].name)
+        })
+        .collect();
+    // In a sampled matrix the samples are the innermost variation: every
+    // other varying input is a key.
+    let fastest = if dispersed.is_empty() {
+        inputs.iter().copied().max_by_key(|&k| (st.changes[k], k))
+    } else {
+        None
+    };
     let keys: Vec<usize> = inputs.into_iter().filter(|&k| Some(k) != fastest).collect();
     struct Group {
         title: String,

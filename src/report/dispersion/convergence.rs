@@ -142,7 +142,7 @@ mod tests {
     }
 
     #[test]
-    fn the_interval_of_p99865_needs_2730_samples() {
+    fn the_interval_of_p99865_needs_2731_samples() {
         // (1 − 0.99865)^n ... the upper bound needs 0.99865ⁿ ≤ 0.025:
         // n ≥ ln 0.025 / ln 0.99865 = 2730.7.
         // Two ways: the closed form, and the interval's own ranks at n and n − 1.
