@@ -31,7 +31,12 @@
 //!   strata (Fisher–Yates, Durstenfeld 1964, with unbiased rejection for the
 //!   bounded integers) and sample `i` uses `u = (π(i) + uᵢ) / N`: exactly one
 //!   sample per stratum in every dimension (McKay, Beckman & Conover,
-//!   Technometrics 21(2), 1979).
+//!   Technometrics 21(2), 1979);
+//! * with `# sensitivity: sobol`, streams 2 and 3 give Saltelli's second,
+//!   independent sample B in the same way ([`Block::B`]).
+//!
+//! `# correlation:` then reorders a row's samples (see
+//! [`super::correlation`]), which leaves every value as drawn.
 //!
 //! Φ⁻¹ is Wichura's AS 241 (PPND16, Applied Statistics 37(3), 1988; relative
 //! accuracy about 1e-16); Φ is `erfc` from `libm`.
@@ -583,6 +588,63 @@ mod tests {
             check_moments(cell, Sampling::Random);
             check_moments(cell, Sampling::Lhs);
         }
+    }
+
+    #[test]
+    fn the_cdf_inverts_the_quantile_for_every_distribution() {
+        for cell in [
+            "normal:10:2",
+            "uniform:-1:3",
+            "triangular:0:1:4",
+            "triangular:0:0:4",
+            "triangular:0:4:4",
+            "lognormal:2:0.5",
+            "truncnormal:0:1:-1:2",
+            "truncnormal:0:1:1.5:9",
+            "truncnormal:0:1:-9:-1.5",
+        ] {
+            let d = parse(cell).unwrap();
+            for u in [1e-6, 0.01, 0.2, 0.5, 0.77, 0.99, 1.0 - 1e-6] {
+                let x = d.quantile(u);
+                let back = d.cdf(x);
+                assert!((back - u).abs() < 1e-9, "{cell}: F(F⁻¹({u})) = {back}");
+            }
+            // Outside the support (or far in the tails) the CDF is 0 and 1.
+            assert!(d.cdf(-1e9) < 1e-12 && d.cdf(1e9) > 1.0 - 1e-12, "{cell}");
+        }
+        // Published: Φ(1.959963984540054) = 0.975; a triangular CDF at its
+        // mode is (mode − lo)/(hi − lo).
+        assert!((parse("normal:0:1").unwrap().cdf(1.959963984540054) - 0.975).abs() < 1e-15);
+        assert!((parse("triangular:0:1:4").unwrap().cdf(1.0) - 0.25).abs() < 1e-15);
+        assert_eq!(parse("uniform:0:4").unwrap().cdf(1.0), 0.25);
+        assert_eq!(parse("lognormal:2:0.5").unwrap().cdf(2.0), 0.5);
+        assert_eq!(parse("lognormal:2:0.5").unwrap().cdf(0.0), 0.0);
+    }
+
+    #[test]
+    fn cells_are_written_back_as_they_read() {
+        for cell in [
+            "normal:10:2",
+            "uniform:-1:3",
+            "triangular:0:1:4",
+            "lognormal:2:0.5",
+            "truncnormal:0:1:-1:2",
+        ] {
+            let d = parse(cell).unwrap();
+            assert_eq!(d.cell(), cell);
+            assert_eq!(parse(&d.cell()).unwrap(), d);
+        }
+    }
+
+    #[test]
+    fn the_second_block_is_independent_of_the_first() {
+        let a = uniforms_of(Block::A, 1, "r", "p", 1000, Sampling::Lhs);
+        let b = uniforms_of(Block::B, 1, "r", "p", 1000, Sampling::Lhs);
+        assert_ne!(a, b);
+        assert_eq!(a, uniforms(1, "r", "p", 1000, Sampling::Lhs));
+        // Both are hypercubes; their correlation is sampling noise only.
+        let r = crate::stats::pearson(&a, &b).unwrap();
+        assert!(r.abs() < 0.1, "{r}");
     }
 
     #[test]
