@@ -8,6 +8,7 @@ pub mod artifacts;
 pub mod charts;
 pub mod dispersion;
 pub mod dispersion_charts;
+pub mod dispersion_figures;
 pub mod display;
 pub mod escape;
 /// Page numbers live with the other number formats ([`crate::format::number`]).

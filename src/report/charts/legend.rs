@@ -1,8 +1,9 @@
 //! Where the legend goes: in a corner of the plot area that provably holds no
-//! data — no drawn segment of any curve and no reference line crosses the
-//! legend's box (tested segment by segment, not sampled) — else outside the
-//! plot area, on the right (ggplot2's default). matplotlib's `loc="best"`
-//! minimises overlap instead; here any overlap disqualifies a corner.
+//! data — no drawn segment of any curve, no reference line and no filled box
+//! (a bar) meets the legend's box (tested segment by segment and box by box,
+//! not sampled) — else outside the plot area, on the right (ggplot2's
+//! default). matplotlib's `loc="best"` minimises overlap instead; here any
+//! overlap disqualifies a corner (figures.md, "Legends and labels").
 
 /// An axis-aligned rectangle in SVG pixels (y down).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,6 +20,10 @@ impl Rect {
     }
     fn bottom(&self) -> f64 {
         self.y + self.h
+    }
+    /// Whether the two boxes share an area (touching edges do not count).
+    pub fn meets(&self, o: &Rect) -> bool {
+        self.x < o.right() && o.x < self.right() && self.y < o.bottom() && o.y < self.bottom()
     }
     fn grow(&self, d: f64) -> Rect {
         Rect {
@@ -77,6 +82,18 @@ pub fn segment_hits(a: (f64, f64), b: (f64, f64), r: &Rect) -> bool {
 /// a one-point polyline is a marker). Corners are tried upper right, upper
 /// left, lower right, lower left.
 pub fn place(w: f64, h: f64, plot: &Rect, polylines: &[Vec<(f64, f64)>]) -> Placement {
+    place_clear(w, h, plot, polylines, &[])
+}
+
+/// [`place`], also keeping clear of filled `boxes` (bars, in pixels): a bar's
+/// outline alone would let a legend sit inside a tall bar unnoticed.
+pub fn place_clear(
+    w: f64,
+    h: f64,
+    plot: &Rect,
+    polylines: &[Vec<(f64, f64)>],
+    boxes: &[Rect],
+) -> Placement {
     if w + 2.0 * INSET > plot.w || h + 2.0 * INSET > plot.h {
         return Placement::Outside;
     }
@@ -88,7 +105,7 @@ pub fn place(w: f64, h: f64, plot: &Rect, polylines: &[Vec<(f64, f64)>]) -> Plac
         let free = polylines.iter().all(|line| match line.as_slice() {
             [p] => !segment_hits(*p, *p, &zone),
             pts => pts.windows(2).all(|s| !segment_hits(s[0], s[1], &zone)),
-        });
+        }) && boxes.iter().all(|b| !b.meets(&zone));
         if free {
             return Placement::Inside(rect);
         }
@@ -143,6 +160,36 @@ mod tests {
             Placement::Inside(r) => assert_eq!((r.x, r.y), (8.0, 8.0)),
             p => panic!("{p:?}"),
         }
+    }
+
+    #[test]
+    fn a_corner_over_a_bar_is_never_chosen() {
+        // A tall bar in the upper right holds the legend's whole box inside
+        // it: no outline crosses the box, the filled area does.
+        let bar = Rect {
+            x: 250.0,
+            y: 0.0,
+            w: 150.0,
+            h: 300.0,
+        };
+        match place_clear(100.0, 60.0, &PLOT, &[], &[bar]) {
+            Placement::Inside(r) => assert_eq!((r.x, r.y), (8.0, 8.0)),
+            p => panic!("{p:?}"),
+        }
+        // Without the box the upper right would have been taken.
+        match place(100.0, 60.0, &PLOT, &[]) {
+            Placement::Inside(r) => assert_eq!((r.x, r.y), (292.0, 8.0)),
+            p => panic!("{p:?}"),
+        }
+        let wide = Rect {
+            w: 400.0,
+            x: 0.0,
+            ..bar
+        };
+        assert_eq!(
+            place_clear(100.0, 60.0, &PLOT, &[], &[wide]),
+            Placement::Outside
+        );
     }
 
     #[test]

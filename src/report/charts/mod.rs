@@ -2,7 +2,10 @@
 //!
 //! One job per file: [`ticks`] (where ticks go), [`format`] (their labels),
 //! [`text`] (sub/superscript markup and text widths), [`style`] (palette,
-//! dashes, markers), [`legend`] (where the legend goes), [`render`] (the SVG).
+//! dashes, markers), [`legend`] (where the legend goes), [`render`] (the SVG
+//! of a chart on two numeric axes: curves, and vertical bars — [`Column`] —
+//! for histograms), [`bars`] (horizontal bars on a categorical axis, with
+//! interval whiskers).
 //! This file prepares the data — grouping, units, legend names, gaps,
 //! downsampling — apart from drawing, so it can be tested without SVG.
 //!
@@ -18,6 +21,7 @@
 //!   (a branch switch of an argmax, say). A smooth steep stretch keeps its
 //!   many comparable slopes and is not broken. See [`jump_breaks`].
 
+pub mod bars;
 pub mod format;
 pub mod legend;
 pub mod render;
@@ -48,6 +52,47 @@ pub struct Curve {
     /// Indices `i` where a new run starts: no line from point i−1 to i.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub breaks: Vec<usize>,
+    /// Where its markers go.
+    #[serde(default, skip_serializing_if = "Markers::is_spaced")]
+    pub markers: Markers,
+}
+
+/// Where a curve's markers go.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Markers {
+    /// Every 70 px of x, and only when the chart has several curves: they
+    /// tell dense curves apart in greyscale.
+    #[default]
+    Spaced,
+    /// On every point: few points, each a result of its own (an estimate at
+    /// a sample size), and a run of one point is still seen.
+    Points,
+}
+
+impl Markers {
+    fn is_spaced(&self) -> bool {
+        *self == Markers::Spaced
+    }
+}
+
+/// A vertical bar from y = 0 to `y` over `[x0, x1]` (a histogram bin).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Column {
+    pub x0: f64,
+    pub x1: f64,
+    pub y: f64,
+}
+
+/// A labelled vertical reference line (a percentile): dashed, its label
+/// above the plot area so it never covers data; `strong` ones (a design
+/// value) are drawn thicker and in vermillion.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct XMark {
+    pub x: f64,
+    /// [`text`] markup.
+    pub label: String,
+    pub strong: bool,
 }
 
 impl Curve {
@@ -97,6 +142,12 @@ pub struct ChartData {
     /// The legend, when it is not one entry per curve.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub legend: Vec<LegendEntry>,
+    /// Vertical bars, drawn under the curves.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub columns: Vec<Column>,
+    /// Labelled reference lines.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub marks: Vec<XMark>,
 }
 
 /// Draw a prepared chart as an SVG document.
@@ -106,7 +157,7 @@ pub fn render(data: &ChartData) -> Result<String, String> {
 
 /// A column name as markup: one underscore is a subscript (`T_peak`,
 /// `M_approx`); a name with several (`log_decrement_linear`) is literal.
-fn column_markup(name: &str) -> String {
+pub fn column_markup(name: &str) -> String {
     if name.matches('_').count() == 1 {
         name.to_string()
     } else {
@@ -195,6 +246,7 @@ fn prepare_series(
             dashed: false,
             breaks: jump_breaks(&points),
             points,
+            markers: Markers::Spaced,
         });
     }
     ChartData {
@@ -208,6 +260,8 @@ fn prepare_series(
         x_marks: spec.x_marks.clone(),
         curves,
         legend: Vec::new(),
+        columns: Vec::new(),
+        marks: Vec::new(),
     }
 }
 
@@ -351,6 +405,7 @@ fn prepare_columns(r: &MatrixResults, spec: &ChartSpec, units: &DisplayUnits) ->
                 dashed: dashed_y(yk, y),
                 points,
                 breaks,
+                markers: Markers::Spaced,
             });
         }
     }
@@ -396,6 +451,8 @@ fn prepare_columns(r: &MatrixResults, spec: &ChartSpec, units: &DisplayUnits) ->
         x_marks: spec.x_marks.clone(),
         curves,
         legend,
+        columns: Vec::new(),
+        marks: Vec::new(),
     }
 }
 
@@ -663,6 +720,7 @@ mod tests {
             dashed: false,
             points: pts.clone(),
             breaks: vec![10],
+            markers: Markers::Spaced,
         };
         assert_eq!(c.runs(), vec![&pts[..10], &pts[10..]]);
     }
@@ -734,8 +792,11 @@ mod tests {
                 dashed: true,
                 points: vec![(0.1, 1.0), (1.0, 2.0), (10.0, 1.5)],
                 breaks: vec![],
+                markers: Markers::Spaced,
             }],
             legend: vec![],
+            columns: vec![],
+            marks: vec![],
         };
         let a = render(&data).unwrap();
         assert!(!a.contains("<script>"), "{a}");
@@ -761,9 +822,12 @@ mod tests {
                     dashed: false,
                     points: vec![(1e5, 1e-4 * k as f64), (1e9, 2e-3)],
                     breaks: vec![],
+                    markers: Markers::Spaced,
                 })
                 .collect(),
             legend: vec![],
+            columns: vec![],
+            marks: vec![],
         };
         let svg = render(&data).unwrap();
         let sizes: Vec<f64> = svg

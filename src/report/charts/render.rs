@@ -15,7 +15,7 @@ use super::legend::{self, Placement, Rect};
 use super::style::{self, n};
 use super::text::{self, Anchor};
 use super::ticks::{self, Ticks};
-use super::{ChartData, LegendEntry};
+use super::{ChartData, LegendEntry, Markers};
 use std::fmt::Write;
 
 /// The chart's own size in px (pages scale it).
@@ -25,25 +25,35 @@ pub const HEIGHT: f64 = 520.0;
 pub const TICK_PX: f64 = 15.0;
 /// Axis titles, px.
 pub const TITLE_PX: f64 = 16.0;
-const LEGEND_PX: f64 = 15.0;
-const TICK_LEN: f64 = 5.0;
+pub(super) const LEGEND_PX: f64 = 15.0;
+pub(super) const TICK_LEN: f64 = 5.0;
 const KEY_LEN: f64 = 34.0;
+/// Height of one row of mark labels above the plot area, px.
+const MARK_ROW: f64 = TICK_PX * 1.35;
+/// Least horizontal gap between two mark labels of one row, px.
+const MARK_GAP: f64 = 8.0;
+/// Colours of marks: plain percentiles grey, design values vermillion
+/// (Okabe–Ito), so a design value stands out in colour and in weight.
+const MARK_COLOUR: &str = "#555";
+const STRONG_COLOUR: &str = "#D55E00";
+/// Histogram bars: Okabe–Ito blue, slightly transparent so grid lines show.
+const COLUMN_COLOUR: &str = "#0072B2";
 /// Marker spacing along x, px.
 const MARKER_EVERY: f64 = 70.0;
 const MARKER_SIZE: f64 = 8.0;
 
 /// One axis: range, scale and ticks.
-struct Axis {
-    lo: f64,
-    hi: f64,
+pub(super) struct Axis {
+    pub(super) lo: f64,
+    pub(super) hi: f64,
     log: bool,
-    ticks: Ticks,
-    labels: Labels,
+    pub(super) ticks: Ticks,
+    pub(super) labels: Labels,
 }
 
 impl Axis {
     /// Position in [0, 1] of value `v`.
-    fn frac(&self, v: f64) -> f64 {
+    pub(super) fn frac(&self, v: f64) -> f64 {
         if self.log {
             (v.ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
         } else {
@@ -80,7 +90,7 @@ impl Axis {
     /// The axis title with the ×10ⁿ factor of its labels.
     /// With a factor, the title's last `[unit]` becomes `[10ⁿ unit]`
     /// ("altitude [10³ ft]"); a title without a unit gets "×10ⁿ".
-    fn title(&self, title: &str) -> String {
+    pub(super) fn title(&self, title: &str) -> String {
         let Some(k) = self.labels.factor else {
             return title.to_string();
         };
@@ -116,7 +126,7 @@ pub fn bounds(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 }
 
 /// The x axis with as many ticks as fit without labels touching.
-fn x_axis(lo: f64, hi: f64, log: bool, width: f64, widen: bool) -> Axis {
+pub(super) fn x_axis(lo: f64, hi: f64, log: bool, width: f64, widen: bool) -> Axis {
     let mut max = 10;
     loop {
         let a = Axis::new(lo, hi, log, 3, max, widen);
@@ -168,7 +178,7 @@ fn dash(dashed: bool, colour: usize, declared: bool) -> Option<&'static str> {
     }
 }
 
-fn line_attrs(stroke: &str, dash: Option<&str>, width: f64) -> String {
+pub(super) fn line_attrs(stroke: &str, dash: Option<&str>, width: f64) -> String {
     let mut s = format!(
         "fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{}\" stroke-linejoin=\"round\" stroke-linecap=\"butt\"",
         n(width)
@@ -179,102 +189,86 @@ fn line_attrs(stroke: &str, dash: Option<&str>, width: f64) -> String {
     s
 }
 
-/// Draw `data` as a standalone SVG document.
-pub fn render(data: &ChartData) -> String {
-    let (x0, x1) = data.x_range.unwrap_or_else(|| {
-        bounds(
-            data.curves
-                .iter()
-                .flat_map(|c| c.points.iter().map(|p| p.0)),
-            data.log_x,
-        )
-    });
-    let (y0, y1) = data.y_range.unwrap_or_else(|| {
-        bounds(
-            data.curves
-                .iter()
-                .flat_map(|c| c.points.iter().map(|p| p.1)),
-            data.log_y,
-        )
-    });
-    let y = Axis::new(y0, y1, data.log_y, 4, 8, data.y_range.is_none());
-    let (y0, y1) = (y.lo, y.hi);
-    let entries = legend_entries(data);
-    let show_legend = entries.len() > 1;
-    let legend_w = entries
-        .iter()
-        .map(|e| text::width(&e.label, LEGEND_PX))
-        .fold(0.0, f64::max)
-        + KEY_LEN
-        + 26.0;
-    let row = LEGEND_PX * 1.45;
-    let legend_h = entries.len() as f64 * row + 12.0;
-
-    let left = 14.0 + TITLE_PX * 1.2 + 10.0 + y.widest_label() + TICK_LEN + 6.0;
-    let (top, bottom) = (16.0, TICK_LEN + 8.0 + TICK_PX + 12.0 + TITLE_PX + 12.0);
-    let mut right = 28.0;
-    let declared = data.curves.iter().any(|c| c.dashed);
-    // One curve needs no markers to be told apart.
-    let several = data.curves.len() > 1;
-
-    let plot_for = |right: f64| Rect {
-        x: left,
-        y: top,
-        w: WIDTH - left - right,
-        h: HEIGHT - top - bottom,
-    };
-    let mut plot = plot_for(right);
-    let mut x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
-    let to_px = |x: &Axis, plot: &Rect, p: (f64, f64)| {
-        (
-            plot.x + x.frac(p.0) * plot.w,
-            plot.y + (1.0 - y.frac(p.1)) * plot.h,
-        )
-    };
-    let polylines = |x: &Axis, plot: &Rect| -> Vec<Vec<(f64, f64)>> {
-        let mut lines = Vec::new();
-        for c in &data.curves {
-            for run in c.runs() {
-                lines.push(run.iter().map(|&p| to_px(x, plot, p)).collect());
+/// Mark labels laid out above the plot: for each mark (row, centre x), and
+/// the number of rows. A label is centred on its line (kept inside the
+/// chart) in the lowest row where it clears the labels already there.
+fn mark_rows(data: &ChartData, x: &Axis, plot: &Rect) -> (Vec<(usize, f64)>, usize) {
+    let mut rows: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut out = Vec::new();
+    for m in &data.marks {
+        let w = text::width(&m.label, TICK_PX);
+        let px = plot.x + x.frac(m.x).clamp(0.0, 1.0) * plot.w;
+        let cx = px.clamp(4.0 + w / 2.0, WIDTH - 4.0 - w / 2.0);
+        let (a, b) = (cx - w / 2.0, cx + w / 2.0);
+        let free = |row: &Vec<(f64, f64)>| {
+            row.iter()
+                .all(|&(l, r)| b + MARK_GAP <= l || a >= r + MARK_GAP)
+        };
+        let k = match rows.iter().position(free) {
+            Some(k) => k,
+            None => {
+                rows.push(Vec::new());
+                rows.len() - 1
             }
-        }
-        for &m in &data.x_marks {
-            lines.push(vec![to_px(x, plot, (m, y0)), to_px(x, plot, (m, y1))]);
-        }
-        lines
-    };
-    let mut legend_at = None;
-    if show_legend {
-        match legend::place(legend_w, legend_h, &plot, &polylines(&x, &plot)) {
-            Placement::Inside(r) => legend_at = Some(r),
-            Placement::Outside => {
-                right = legend_w + 24.0;
-                plot = plot_for(right);
-                x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
-                legend_at = Some(Rect {
-                    x: plot.x + plot.w + 14.0,
-                    y: plot.y,
-                    w: legend_w,
-                    h: legend_h,
-                });
-            }
-        }
+        };
+        rows[k].push((a, b));
+        out.push((k, cx));
     }
+    (out, rows.len())
+}
 
-    let mut s = String::new();
-    let _ = write!(
-        s,
+/// A pixel box from two corners in any order.
+fn px_rect(a: (f64, f64), b: (f64, f64)) -> Rect {
+    Rect {
+        x: a.0.min(b.0),
+        y: a.1.min(b.1),
+        w: (a.0 - b.0).abs(),
+        h: (a.1 - b.1).abs(),
+    }
+}
+
+/// The opening of a chart's SVG document: size, title, white background and
+/// the clip path of the plot area.
+pub(super) fn svg_head(title: &str, w: f64, h: f64, plot: &Rect) -> String {
+    format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"Helvetica, Arial, 'Liberation Sans', sans-serif\" fill=\"#222\">\n<title>{}</title>\n<rect width=\"{w}\" height=\"{h}\" fill=\"#fff\"/>\n<defs><clipPath id=\"plot\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
-        crate::report::escape::xml(&data.title),
+        crate::report::escape::xml(title),
         n(plot.x),
         n(plot.y),
         n(plot.w),
         n(plot.h),
-        w = WIDTH,
-        h = HEIGHT
-    );
-    // Grid (majors only) and ticks.
-    let (px0, py1) = (plot.x, plot.y + plot.h);
+        w = n(w),
+        h = n(h)
+    )
+}
+
+/// The plot frame, tagged `plot-area` (the browser test measures data and
+/// legend against it).
+pub(super) fn frame(plot: &Rect) -> String {
+    format!(
+        "<rect class=\"plot-area\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>\n",
+        n(plot.x),
+        n(plot.y),
+        n(plot.w),
+        n(plot.h)
+    )
+}
+
+/// The legend's box, tagged `legend` (the browser test checks that no data
+/// lies under it).
+pub(super) fn legend_box(r: &Rect) -> String {
+    format!(
+        "<rect class=\"legend\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"#fff\" fill-opacity=\"0.92\" stroke=\"#bbb\"/>\n",
+        n(r.x),
+        n(r.y),
+        n(r.w),
+        n(r.h)
+    )
+}
+
+/// The x tick marks, grid lines and labels below `plot`.
+pub(super) fn x_ticks(s: &mut String, x: &Axis, plot: &Rect) {
+    let py1 = plot.y + plot.h;
     for (v, l) in x.ticks.values.iter().zip(&x.labels.labels) {
         let px = plot.x + x.frac(*v) * plot.w;
         let _ = writeln!(
@@ -295,6 +289,129 @@ pub fn render(data: &ChartData) -> String {
         ));
         s.push('\n');
     }
+}
+
+/// Draw `data` as a standalone SVG document.
+pub fn render(data: &ChartData) -> String {
+    let (x0, x1) = data.x_range.unwrap_or_else(|| {
+        bounds(
+            data.curves
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| p.0))
+                .chain(data.columns.iter().flat_map(|c| [c.x0, c.x1]))
+                .chain(data.marks.iter().map(|m| m.x)),
+            data.log_x,
+        )
+    });
+    let (y0, y1) = data.y_range.unwrap_or_else(|| {
+        bounds(
+            data.curves
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| p.1))
+                .chain(data.columns.iter().flat_map(|c| [0.0, c.y])),
+            data.log_y,
+        )
+    });
+    let y = Axis::new(y0, y1, data.log_y, 4, 8, data.y_range.is_none());
+    let (y0, y1) = (y.lo, y.hi);
+    let entries = legend_entries(data);
+    let show_legend = entries.len() > 1;
+    let legend_w = entries
+        .iter()
+        .map(|e| text::width(&e.label, LEGEND_PX))
+        .fold(0.0, f64::max)
+        + KEY_LEN
+        + 26.0;
+    let row = LEGEND_PX * 1.45;
+    let legend_h = entries.len() as f64 * row + 12.0;
+
+    let left = 14.0 + TITLE_PX * 1.2 + 10.0 + y.widest_label() + TICK_LEN + 6.0;
+    let bottom = TICK_LEN + 8.0 + TICK_PX + 12.0 + TITLE_PX + 12.0;
+    let mut right = 28.0;
+    let declared = data.curves.iter().any(|c| c.dashed);
+    // One curve needs no markers to be told apart.
+    let several = data.curves.len() > 1;
+
+    // Mark labels take rows above the plot; their layout depends on the
+    // plot's width only, not on its top.
+    let plot_for = |right: f64, top: f64| Rect {
+        x: left,
+        y: top,
+        w: WIDTH - left - right,
+        h: HEIGHT - top - bottom,
+    };
+    let top_for = |rows: usize| {
+        if rows == 0 {
+            16.0
+        } else {
+            10.0 + rows as f64 * MARK_ROW + 6.0
+        }
+    };
+    let mut plot = plot_for(right, 16.0);
+    let mut x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
+    let (mut mark_at, rows) = mark_rows(data, &x, &plot);
+    plot = plot_for(right, top_for(rows));
+    let to_px = |x: &Axis, plot: &Rect, p: (f64, f64)| {
+        (
+            plot.x + x.frac(p.0) * plot.w,
+            plot.y + (1.0 - y.frac(p.1)) * plot.h,
+        )
+    };
+    let polylines = |x: &Axis, plot: &Rect| -> Vec<Vec<(f64, f64)>> {
+        let mut lines = Vec::new();
+        for c in &data.curves {
+            for run in c.runs() {
+                lines.push(run.iter().map(|&p| to_px(x, plot, p)).collect());
+            }
+        }
+        for m in data.x_marks.iter().chain(data.marks.iter().map(|m| &m.x)) {
+            lines.push(vec![to_px(x, plot, (*m, y0)), to_px(x, plot, (*m, y1))]);
+        }
+        lines
+    };
+    let column_base = if data.log_y { y0 } else { 0.0f64.clamp(y0, y1) };
+    let boxes = |x: &Axis, plot: &Rect| -> Vec<Rect> {
+        data.columns
+            .iter()
+            .map(|c| {
+                px_rect(
+                    to_px(x, plot, (c.x0, column_base)),
+                    to_px(x, plot, (c.x1, c.y.clamp(y0, y1))),
+                )
+            })
+            .collect()
+    };
+    let mut legend_at = None;
+    if show_legend {
+        match legend::place_clear(
+            legend_w,
+            legend_h,
+            &plot,
+            &polylines(&x, &plot),
+            &boxes(&x, &plot),
+        ) {
+            Placement::Inside(r) => legend_at = Some(r),
+            Placement::Outside => {
+                right = legend_w + 24.0;
+                plot = plot_for(right, 16.0);
+                x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
+                let (at, rows) = mark_rows(data, &x, &plot);
+                mark_at = at;
+                plot = plot_for(right, top_for(rows));
+                legend_at = Some(Rect {
+                    x: plot.x + plot.w + 14.0,
+                    y: plot.y,
+                    w: legend_w,
+                    h: legend_h,
+                });
+            }
+        }
+    }
+
+    let mut s = svg_head(&data.title, WIDTH, HEIGHT, &plot);
+    // Grid (majors only) and ticks.
+    let px0 = plot.x;
+    x_ticks(&mut s, &x, &plot);
     for (v, l) in y.ticks.values.iter().zip(&y.labels.labels) {
         let py = plot.y + (1.0 - y.frac(*v)) * plot.h;
         let _ = writeln!(
@@ -315,14 +432,7 @@ pub fn render(data: &ChartData) -> String {
         ));
         s.push('\n');
     }
-    let _ = writeln!(
-        s,
-        "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\" stroke-width=\"1\"/>",
-        n(plot.x),
-        n(plot.y),
-        n(plot.w),
-        n(plot.h)
-    );
+    s.push_str(&frame(&plot));
     // Axis titles.
     s.push_str(&text::svg(
         &x.title(&data.x_label),
@@ -342,18 +452,45 @@ pub fn render(data: &ChartData) -> String {
         true,
     ));
     s.push('\n');
-    // Reference lines and curves, clipped to the plot area.
+    // Bars, reference lines and curves, clipped to the plot area.
     s.push_str("<g clip-path=\"url(#plot)\">\n");
+    for r in boxes(&x, &plot) {
+        let _ = writeln!(
+            s,
+            "<rect class=\"data\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{COLUMN_COLOUR}\" fill-opacity=\"0.8\" stroke=\"#fff\" stroke-width=\"0.75\"/>",
+            n(r.x),
+            n(r.y),
+            n(r.w),
+            n(r.h)
+        );
+    }
     for &m in &data.x_marks {
         let (a, b) = (to_px(&x, &plot, (m, y0)), to_px(&x, &plot, (m, y1)));
         let _ = writeln!(
             s,
-            "<path d=\"M{} {}L{} {}\" {}/>",
+            "<path class=\"data\" d=\"M{} {}L{} {}\" {}/>",
             n(a.0),
             n(a.1),
             n(b.0),
             n(b.1),
             line_attrs("#777", Some("4 4"), 1.2)
+        );
+    }
+    for m in &data.marks {
+        let (a, b) = (to_px(&x, &plot, (m.x, y0)), to_px(&x, &plot, (m.x, y1)));
+        let (colour, width) = if m.strong {
+            (STRONG_COLOUR, 2.0)
+        } else {
+            (MARK_COLOUR, 1.2)
+        };
+        let _ = writeln!(
+            s,
+            "<path class=\"data\" d=\"M{} {}L{} {}\" {}/>",
+            n(a.0),
+            n(a.1),
+            n(b.0),
+            n(b.1),
+            line_attrs(colour, Some("5 4"), width)
         );
     }
     for c in &data.curves {
@@ -368,15 +505,19 @@ pub fn render(data: &ChartData) -> String {
             for (k, &p) in run.iter().enumerate() {
                 let q = to_px(&x, &plot, p);
                 let _ = write!(d, "{}{} {}", if k == 0 { "M" } else { "L" }, n(q.0), n(q.1));
-                if several && q.0 >= next_mark {
-                    marks.push(q);
-                    next_mark = q.0 + MARKER_EVERY;
+                match c.markers {
+                    Markers::Points => marks.push(q),
+                    Markers::Spaced if several && q.0 >= next_mark => {
+                        marks.push(q);
+                        next_mark = q.0 + MARKER_EVERY;
+                    }
+                    Markers::Spaced => {}
                 }
             }
         }
         let _ = writeln!(
             s,
-            "<path d=\"{d}\" {}/>",
+            "<path class=\"data\" d=\"{d}\" {}/>",
             line_attrs(colour, dash(c.dashed, c.colour, declared), 2.0)
         );
         for (mx, my) in marks {
@@ -392,16 +533,23 @@ pub fn render(data: &ChartData) -> String {
         s.push('\n');
     }
     s.push_str("</g>\n");
-    // Legend.
-    if let Some(r) = legend_at {
+    // Mark labels, in their rows above the plot (row 0 nearest to it).
+    for (m, &(row, cx)) in data.marks.iter().zip(&mark_at) {
+        let baseline = plot.y - 6.0 - row as f64 * MARK_ROW - TICK_PX * 0.25;
+        let (colour, weight) = if m.strong {
+            (STRONG_COLOUR, " font-weight=\"bold\"")
+        } else {
+            (MARK_COLOUR, "")
+        };
         let _ = writeln!(
             s,
-            "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"#fff\" fill-opacity=\"0.92\" stroke=\"#bbb\"/>",
-            n(r.x),
-            n(r.y),
-            n(r.w),
-            n(r.h)
+            "<g fill=\"{colour}\"{weight}>{}</g>",
+            text::svg(&m.label, cx, baseline, TICK_PX, Anchor::Middle, false)
         );
+    }
+    // Legend.
+    if let Some(r) = legend_at {
+        s.push_str(&legend_box(&r));
         for (i, e) in entries.iter().enumerate() {
             let cy = r.y + 6.0 + row * (i as f64 + 0.5);
             let colour = e.colour.map_or("#555", style::colour);
