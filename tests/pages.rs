@@ -161,3 +161,38 @@ fn a_figure_that_cannot_be_drawn_fails_its_matrix_everywhere() {
     assert!(!page(d, "index.html").contains("card failed"));
     assert!(!page(d, "summary.md").contains("could not be drawn"));
 }
+
+#[test]
+fn a_sampled_matrix_without_a_chart_shows_its_first_histogram_on_the_index() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let rows = "case,solver,n [-],tf_T [-]\na,parachute.linear,2,normal:3:0.2\n";
+    write(
+        d,
+        "mc.csv",
+        &format!("# samples: 40\n# design: M:p99\n{rows}"),
+    );
+    // With a line chart, the line chart stays the thumbnail.
+    write(
+        d,
+        "mcchart.csv",
+        &format!("# samples: 40\n# design: M:p99\n# chart: M | x=tf_T | y=M\n{rows}"),
+    );
+    write(
+        d,
+        "plain.csv",
+        "case,solver,n [-],tf_T [-]\na,parachute.linear,2,3\n",
+    );
+    let o = casebook(d, &["run", "mc.csv", "mcchart.csv", "plain.csv"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let index = page(d, "index.html");
+    assert!(
+        index.contains("src=\"mc/dispersion-1-M-hist.svg\""),
+        "the histogram as the thumbnail: {index}"
+    );
+    assert!(index.contains("src=\"mcchart/chart-1.svg\""));
+    assert!(!index.contains("src=\"mcchart/dispersion-"));
+    // A matrix with neither keeps its "no figure" card.
+    let plain = &index[index.find("plain/index.html").unwrap()..];
+    assert!(plain[..plain.find("</a>").unwrap()].contains("no figure"));
+}

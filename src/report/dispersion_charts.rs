@@ -75,17 +75,26 @@ fn opt(v: Option<f64>, conv: &impl Fn(f64) -> f64) -> String {
     v.map(|v| fmt_sig(conv(v))).unwrap_or_else(|| "–".into())
 }
 
+/// The dispersion section as written: the template context of
+/// `includes/dispersion.html` and the chart files written, in page order
+/// (the index takes its thumbnail from them).
+pub struct Section {
+    pub context: Value,
+    pub files: Vec<String>,
+}
+
 /// Write the section's charts into `sub` and return the template context
-/// (`None` for a matrix without samples).
+/// and the files (`None` for a matrix without samples).
 pub fn write_section(
     r: &MatrixResults,
     groups: &[GroupStats],
     units: &DisplayUnits,
     sub: &Path,
-) -> Result<Option<Value>, ReportError> {
+) -> Result<Option<Section>, ReportError> {
     if groups.is_empty() {
         return Ok(None);
     }
+    let mut written = Vec::new();
     let d = &r.matrix.directives;
     let charted = |name: &str| d.design.is_empty() || d.design.iter().any(|s| s.output == name);
     let mut table = Vec::new();
@@ -159,6 +168,7 @@ pub fn write_section(
                     Ok(svg) => {
                         let file = format!("{stem}-{kind}.svg");
                         write_file(&sub.join(&file), svg.as_bytes())?;
+                        written.push(file.clone());
                         files.push(file);
                     }
                     Err(e) => errors.push(format!("{stem}-{kind}: {e}")),
@@ -182,7 +192,7 @@ pub fn write_section(
         }
         chart_groups.push(context! { row => group.row.clone(), figures => figures });
     }
-    Ok(Some(context! {
+    let context = context! {
         samples => d.samples,
         seed => d.seed.unwrap_or(crate::matrix::distribution::DEFAULT_SEED),
         sampling => match d.sampling { Sampling::Random => "random", Sampling::Lhs => "Latin hypercube" },
@@ -194,6 +204,10 @@ pub fn write_section(
         groups => chart_groups,
         errors => errors,
         all_outputs => d.design.is_empty(),
+    };
+    Ok(Some(Section {
+        context,
+        files: written,
     }))
 }
 

@@ -147,8 +147,11 @@ fn write_page(
 ) -> Result<pages::Figures, ReportError> {
     let r = &run.matrices[mi];
     let units = display::DisplayUnits::resolve(r, run.options.units);
-    let figures = write_charts(r, sub, &units)?;
-    let section = dispersion_charts::write_section(r, groups, &units, sub)?;
+    let mut figures = write_charts(r, sub, &units)?;
+    let section = dispersion_charts::write_section(r, groups, &units, sub)?.map(|s| {
+        figures.dispersion = s.files;
+        s.context
+    });
     let page = pages::matrix_page(env, run, mi, &figures, &units, section, generated)
         .map_err(ReportError::Template)?;
     write_file(&sub.join("index.html"), page.as_bytes())?;

@@ -99,11 +99,26 @@ pub struct ChartRef {
 }
 
 /// The figures of one matrix as written: the charts drawn and the error of
-/// each chart that could not be drawn (which fails the matrix on the index).
+/// each chart that could not be drawn (which fails the matrix on the index),
+/// and the dispersion section's chart files, in page order.
 #[derive(Default)]
 pub struct Figures {
     pub charts: Vec<ChartRef>,
     pub errors: Vec<String>,
+    pub dispersion: Vec<String>,
+}
+
+impl Figures {
+    /// The index card's thumbnail: the first line chart, else the first
+    /// dispersion histogram (a sampled matrix often has no `# chart:`).
+    pub fn thumbnail(&self) -> Option<&str> {
+        self.charts.first().map(|c| c.file.as_str()).or_else(|| {
+            self.dispersion
+                .iter()
+                .find(|f| f.ends_with("-hist.svg"))
+                .map(String::as_str)
+        })
+    }
 }
 
 /// Where a claim is shown: on a matrix page, beside the figure of the
@@ -202,7 +217,8 @@ fn group_of(r: &MatrixResults) -> &str {
 }
 
 /// The index page: matrices under their groups (in order of first
-/// appearance), each with a thumbnail of its first figure and the verdict of
+/// appearance), each with a thumbnail of its first figure (see
+/// [`Figures::thumbnail`]) and the verdict of
 /// its claims; then every claim, linked to the page that shows it.
 pub fn index(
     env: &Environment<'_>,
@@ -216,8 +232,8 @@ pub fn index(
         let href = format!("{}/", crate::format::folder_name(&m.matrix.name));
         let fig = figures.get(mi);
         let thumb = fig
-            .and_then(|f| f.charts.first())
-            .map(|c| format!("{href}{}", c.file));
+            .and_then(Figures::thumbnail)
+            .map(|file| format!("{href}{file}"));
         let figure_errors = fig.map_or(0, |f| f.errors.len());
         // The Notes' claims shown on the page, and the matrix's own checks.
         let of = |user: bool, st: Status| {
