@@ -7,10 +7,15 @@
 //! results into its own DOM, which `chromium --dump-dom` prints. Asserted:
 //! no page-level horizontal overflow at 420 px, every image loads, no figure
 //! error, every matrix page prints to at most [`MAX_PRINT_PAGES`] A4 pages;
-//! and for every chart: ≥ 4 labelled y ticks and ≥ 3 x ticks, no two text
-//! boxes overlapping, no text under 12 px at the chart's own size, no
-//! round-off noise as a label. Screenshots (and the PDFs) go to
-//! `target/browser-screenshots/` for CI to publish.
+//! and for every chart: ≥ 4 labelled y ticks and ≥ 3 x ticks (a categorical
+//! y axis — tornado and Sobol bars — is exempt from the y count), no two
+//! text boxes overlapping, no text under 12 px at the chart's own size, no
+//! round-off noise as a label, and no data under the legend: the SVG layer
+//! tags the plot frame (`plot-area`), the legend box (`legend`) and every
+//! bar, curve and reference line (`data`); bars are tested box against box,
+//! lines by points every 1.5 px along their drawn length (inside the plot
+//! area, where the clip path lets them show). Screenshots (and the PDFs) go
+//! to `target/browser-screenshots/` for CI to publish.
 //!
 //! Without Chromium the test says so loudly and is skipped, except under CI
 //! (`CI` set), where it fails: it must never pass silently.
@@ -142,8 +147,40 @@ async function chart(src) {{
     return {{ text: text, cls: t.getAttribute('class') || '',
       left: r.left, right: r.right, top: r.top, bottom: r.bottom, size: size }};
   }}).filter(t => t.text.trim() !== '');
+  const legend = legendHits(f.contentDocument);
   f.remove();
-  return {{ src: src, width: w, height: h, texts: texts }};
+  return {{ src: src, width: w, height: h, texts: texts, legend: legend }};
+}}
+// The data drawn under the legend box: null when the chart has no legend.
+function legendHits(doc) {{
+  const box = doc.querySelector('.legend'), frame = doc.querySelector('.plot-area');
+  if (!box || !frame) return null;
+  const L = box.getBoundingClientRect(), P = frame.getBoundingClientRect();
+  // Strictly inside the legend, by half a pixel (a stroke along its edge is not over it).
+  const inL = (x, y) => x > L.left + 0.5 && x < L.right - 0.5 && y > L.top + 0.5 && y < L.bottom - 0.5;
+  const inP = (x, y) => x >= P.left && x <= P.right && y >= P.top && y <= P.bottom;
+  const hits = [];
+  let tested = 0;
+  for (const el of doc.querySelectorAll('.data')) {{
+    tested++;
+    if (el.tagName === 'rect') {{
+      const r = el.getBoundingClientRect();
+      const w = Math.min(r.right, L.right) - Math.max(r.left, L.left);
+      const h = Math.min(r.bottom, L.bottom) - Math.max(r.top, L.top);
+      if (w > 1 && h > 1) hits.push('bar at x ' + Math.round(r.left) + '–' + Math.round(r.right));
+      continue;
+    }}
+    if (!el.getTotalLength) continue;
+    const len = el.getTotalLength(), ctm = el.getScreenCTM();
+    for (let s = 0; s <= len; s += 1.5) {{
+      const p = new DOMPoint(el.getPointAtLength(s).x, el.getPointAtLength(s).y).matrixTransform(ctm);
+      if (inP(p.x, p.y) && inL(p.x, p.y)) {{
+        hits.push(el.tagName + ' through (' + Math.round(p.x) + ', ' + Math.round(p.y) + ')');
+        break;
+      }}
+    }}
+  }}
+  return {{ tested: tested, hits: hits }};
 }}
 async function page(p) {{
   const f = await load(p, WIDTH, 900);
@@ -315,9 +352,10 @@ fn chart_problems(chart: &serde_json::Value) -> Vec<String> {
     let ts = texts(chart);
     let mut out = Vec::new();
     let (x, y) = tick_counts(&ts);
-    // A tornado chart's y axis is categorical: one label per dispersed input
-    // (as many as there are inputs), so only its numeric x axis is counted.
-    let categorical_y = src.contains("-tornado");
+    // A tornado or Sobol chart's y axis is categorical: one label per
+    // dispersed input (as many as there are inputs), so only its numeric x
+    // axis is counted.
+    let categorical_y = is_categorical(src);
     if y < MIN_Y_TICKS && !categorical_y {
         out.push(format!(
             "{src}: {y} labelled y ticks (want ≥ {MIN_Y_TICKS})"
@@ -368,6 +406,29 @@ fn chart_problems(chart: &serde_json::Value) -> Vec<String> {
     out
 }
 
+/// Charts whose y axis lists the dispersed inputs rather than numbers.
+fn is_categorical(src: &str) -> bool {
+    src.ends_with("-tornado.svg") || src.ends_with("-sobol.svg")
+}
+
+/// Data under the legend (none when the chart has no legend).
+fn legend_problems(chart: &serde_json::Value) -> Vec<String> {
+    let src = chart["src"].as_str().unwrap_or("?");
+    let hits = chart["legend"]["hits"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    if hits.is_empty() {
+        return Vec::new();
+    }
+    let list: Vec<&str> = hits.iter().take(3).filter_map(|h| h.as_str()).collect();
+    vec![format!(
+        "{src}: the legend covers data ({} elements: {})",
+        hits.len(),
+        list.join(", ")
+    )]
+}
+
 fn pdf_pages(pdf: &[u8]) -> usize {
     let needle = b"/Type /Page";
     pdf.windows(needle.len() + 1)
@@ -409,6 +470,7 @@ fn default_report_in_chromium() {
     let mut problems = Vec::new();
     let mut heights: BTreeMap<(String, u32), u64> = BTreeMap::new();
     let mut charts_checked = 0;
+    let mut legends_checked = 0;
     for width in WIDTHS {
         let h = report.join(format!("harness-{width}.html"));
         std::fs::write(&h, harness(&pages, width)).unwrap();
@@ -445,11 +507,17 @@ fn default_report_in_chromium() {
             for c in p["charts"].as_array().unwrap() {
                 charts_checked += 1;
                 problems.extend(chart_problems(c));
+                problems.extend(legend_problems(c));
+                if c["legend"]["tested"].as_u64().unwrap_or(0) > 0 {
+                    legends_checked += 1;
+                }
             }
             heights.insert((page, width), p["height"].as_f64().unwrap_or(2000.0) as u64);
         }
     }
     assert!(charts_checked > 0, "no chart was measured");
+    // The legend check must have had legends and data to test.
+    assert!(legends_checked > 0, "no chart legend was measured");
     // Screenshots and prints: two Chromium processes at a time.
     let shoot = |page: &String| -> Option<String> {
         let stem = page
@@ -502,7 +570,7 @@ fn default_report_in_chromium() {
     });
     problems.extend(printed.into_iter().flatten());
     eprintln!(
-        "browser: {} pages, {charts_checked} charts measured; screenshots and PDFs in {}",
+        "browser: {} pages, {charts_checked} charts measured ({legends_checked} with a legend); screenshots and PDFs in {}",
         pages.len(),
         shots.display()
     );
@@ -528,6 +596,22 @@ fn label_parsing_and_noise() {
     assert!(!is_noise("1e-5"));
     assert!(!is_noise("0"));
     assert!(!is_noise("2×10⁻³"));
+}
+
+#[test]
+fn categorical_charts_and_legend_hits() {
+    assert!(is_categorical("m/dispersion-1-F_max-tornado.svg"));
+    assert!(is_categorical("m/dispersion-2-T_peak-sobol.svg"));
+    assert!(!is_categorical("m/dispersion-1-F_max-convergence-p99.svg"));
+    assert!(!is_categorical("m/dispersion-1-F_max-hist.svg"));
+    let chart = |hits: serde_json::Value| serde_json::json!({ "src": "c.svg", "legend": { "tested": 3, "hits": hits } });
+    assert!(legend_problems(&chart(serde_json::json!([]))).is_empty());
+    assert!(legend_problems(&serde_json::json!({ "src": "c.svg", "legend": null })).is_empty());
+    let p = legend_problems(&chart(serde_json::json!(["path through (10, 20)"])));
+    assert!(
+        p[0].contains("legend covers data") && p[0].contains("(10, 20)"),
+        "{p:?}"
+    );
 }
 
 #[test]
