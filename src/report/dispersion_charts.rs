@@ -4,28 +4,19 @@
 //! context of `includes/dispersion.html` (statistics table, design values).
 //!
 //! Charted outputs: those named by `# design:` directives, or every output
-//! when there are none. The ECDF is drawn by the common chart renderer
-//! ([`super::charts::render`]); bars (histogram, tornado) are drawn here with
-//! plotters directly.
+//! when there are none. The charts are drawn by [`super::dispersion_figures`].
 
-use super::charts::{self, ChartData, Curve};
 use super::dispersion::{CI_PERCENTILES, GroupStats, OutputStats, PERCENTILES};
+use super::dispersion_figures::{
+    ConvergencePoint, Estimate, Mark, convergence, ecdf, histogram, sobol, tornado,
+};
 use super::display::DisplayUnits;
 use super::{ReportError, stats, write_file};
 use crate::batch::MatrixResults;
 use crate::format::number::fmt_sig;
 use crate::matrix::distribution::Sampling;
 use minijinja::{Value, context};
-use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
-
-const WIDTH: u32 = 820;
-const HEIGHT: u32 = 440;
-const BAR: RGBColor = RGBColor(0, 114, 178);
-const BAR_2: RGBColor = RGBColor(213, 94, 0);
-const MARK: RGBColor = RGBColor(90, 90, 90);
-const DESIGN: RGBColor = RGBColor(213, 94, 0);
 
 /// How an output's values are shown on the page: the display unit's label
 /// (`# units:`, `--units`; see [`DisplayUnits`]), the conversion of a value
@@ -49,221 +40,6 @@ fn axis_label(name: &str, unit: &str) -> String {
     } else {
         format!("{name} [{unit}]")
     }
-}
-
-/// A percentile marked on a histogram or ECDF.
-struct Mark {
-    label: String,
-    x: f64,
-    design: bool,
-}
-
-/// Bins by the Freedman–Diaconis rule (width 2·IQR·n^(−1/3); Freedman &
-/// Diaconis, Z. Wahrscheinlichkeitstheorie 57, 1981), kept within 10..=60.
-fn bins(sorted: &[f64]) -> (f64, f64, Vec<usize>) {
-    let (lo, hi) = (sorted[0], sorted[sorted.len() - 1]);
-    if hi <= lo {
-        let w = lo.abs().max(1.0) * 1e-3;
-        return (lo - w, lo + w, vec![sorted.len()]);
-    }
-    let iqr = stats::percentile(sorted, 0.75) - stats::percentile(sorted, 0.25);
-    let fd = 2.0 * iqr * (sorted.len() as f64).powf(-1.0 / 3.0);
-    let k = if fd > 0.0 {
-        ((hi - lo) / fd).ceil() as usize
-    } else {
-        10
-    }
-    .clamp(10, 60);
-    let w = (hi - lo) / k as f64;
-    let mut counts = vec![0usize; k];
-    for &v in sorted {
-        counts[(((v - lo) / w) as usize).min(k - 1)] += 1;
-    }
-    (lo, hi, counts)
-}
-
-fn svg_err(e: impl std::fmt::Display) -> String {
-    e.to_string()
-}
-
-/// A histogram (bar heights: fraction of samples per bin) with marks.
-fn histogram(title: &str, x_label: &str, xs: &[f64], marks: &[Mark]) -> Result<String, String> {
-    let (lo, hi, counts) = bins(xs);
-    let n = xs.len() as f64;
-    let w = (hi - lo) / counts.len() as f64;
-    let top = counts.iter().copied().max().unwrap_or(1) as f64 / n * 1.12;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-        root.fill(&WHITE).map_err(svg_err)?;
-        let pad = 0.03 * (hi - lo);
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 18))
-            .margin(14)
-            .x_label_area_size(44)
-            .y_label_area_size(64)
-            .build_cartesian_2d(lo - pad..hi + pad, 0.0..top)
-            .map_err(svg_err)?;
-        chart
-            .configure_mesh()
-            .label_style(("sans-serif", 16))
-            .axis_desc_style(("sans-serif", 18))
-            .x_desc(x_label)
-            .y_desc("fraction of samples")
-            .x_label_formatter(&|v| fmt_sig(*v))
-            .y_label_formatter(&|v| fmt_sig(*v))
-            .disable_x_mesh()
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(svg_err)?;
-        chart
-            .draw_series(counts.iter().enumerate().map(|(i, &c)| {
-                let x0 = lo + i as f64 * w;
-                Rectangle::new([(x0, 0.0), (x0 + w, c as f64 / n)], BAR.mix(0.75).filled())
-            }))
-            .map_err(svg_err)?;
-        draw_marks(&mut chart, marks, top)?;
-        root.present().map_err(svg_err)?;
-    }
-    Ok(svg)
-}
-
-fn draw_marks<DB: DrawingBackend>(
-    chart: &mut ChartContext<
-        '_,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-    marks: &[Mark],
-    top: f64,
-) -> Result<(), String> {
-    for (k, m) in marks.iter().enumerate() {
-        let colour = if m.design { DESIGN } else { MARK };
-        let style = ShapeStyle::from(&colour).stroke_width(if m.design { 2 } else { 1 });
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(m.x, 0.0), (m.x, top * 0.93)],
-                5,
-                4,
-                style,
-            ))
-            .map_err(|e| e.to_string())?;
-        // Labels stagger in height so neighbouring marks stay readable.
-        let y = top * (0.985 - 0.05 * (k % 3) as f64);
-        chart
-            .draw_series(std::iter::once(Text::new(
-                m.label.clone(),
-                (m.x, y),
-                ("sans-serif", 16).into_font().color(&colour),
-            )))
-            .map_err(|e| e.to_string())?;
-    }
-    Ok(())
-}
-
-/// The empirical CDF as a step curve, through the common renderer.
-fn ecdf(title: &str, x_label: &str, xs: &[f64], marks: &[Mark]) -> Result<String, String> {
-    let n = xs.len() as f64;
-    let mut points = Vec::with_capacity(2 * xs.len());
-    for (i, &x) in xs.iter().enumerate() {
-        points.push((x, i as f64 / n));
-        points.push((x, (i + 1) as f64 / n));
-    }
-    let data = ChartData {
-        title: title.to_string(),
-        x_label: x_label.to_string(),
-        y_label: "fraction of samples ≤ x".into(),
-        log_x: false,
-        log_y: false,
-        x_range: None,
-        y_range: Some((0.0, 1.0)),
-        x_marks: marks.iter().map(|m| m.x).collect(),
-        curves: vec![Curve {
-            label: String::new(),
-            colour: 0,
-            dashed: false,
-            points: charts::downsample(points, charts::MAX_POINTS_PER_SERIES),
-            breaks: vec![],
-        }],
-        legend: vec![],
-    };
-    charts::render(&data)
-}
-
-/// Horizontal bars of Spearman and PRCC per input, largest |PRCC| on top.
-fn tornado(title: &str, bars: &[(&str, Option<f64>, Option<f64>)]) -> Result<String, String> {
-    let mut order: Vec<usize> = (0..bars.len()).collect();
-    let key = |i: usize| bars[i].2.or(bars[i].1).map_or(0.0, f64::abs);
-    order.sort_by(|&a, &b| key(a).total_cmp(&key(b)));
-    let k = bars.len();
-    let height = 130 + 46 * k as u32;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(svg_err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 18))
-            .margin(14)
-            .x_label_area_size(44)
-            .y_label_area_size(110)
-            .build_cartesian_2d(-1.0..1.0, 0.0..k.max(1) as f64)
-            .map_err(svg_err)?;
-        chart
-            .configure_mesh()
-            .label_style(("sans-serif", 16))
-            .axis_desc_style(("sans-serif", 18))
-            .x_desc("rank correlation with the output")
-            .x_label_formatter(&|v| fmt_sig(*v))
-            .y_labels(0)
-            .disable_y_mesh()
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(svg_err)?;
-        let label_font = TextStyle::from(("sans-serif", 16).into_font())
-            .pos(Pos::new(HPos::Right, VPos::Center));
-        // Slot 0 at the bottom: the largest |PRCC| is drawn last, on top.
-        for (slot, &i) in order.iter().enumerate() {
-            let y = slot as f64;
-            let (name, sp, pr) = bars[i];
-            if let Some(v) = pr {
-                chart
-                    .draw_series(std::iter::once(Rectangle::new(
-                        [(0.0, y + 0.52), (v, y + 0.86)],
-                        BAR.filled(),
-                    )))
-                    .map_err(svg_err)?;
-            }
-            if let Some(v) = sp {
-                chart
-                    .draw_series(std::iter::once(Rectangle::new(
-                        [(0.0, y + 0.14), (v, y + 0.48)],
-                        BAR_2.mix(0.8).filled(),
-                    )))
-                    .map_err(svg_err)?;
-            }
-            chart
-                .draw_series(std::iter::once(
-                    EmptyElement::at((-1.0, y + 0.5))
-                        + Text::new(name.to_string(), (-8, 0), label_font.clone()),
-                ))
-                .map_err(svg_err)?;
-        }
-        // Legend (drawn by hand: the bars are not line series).
-        let (px, py) = (WIDTH as i32 - 150, 6);
-        let font = ("sans-serif", 16).into_font();
-        for (j, (label, colour)) in [("PRCC", BAR), ("Spearman", BAR_2)].iter().enumerate() {
-            let y = py + 16 * j as i32;
-            root.draw(&Rectangle::new(
-                [(px, y), (px + 18, y + 12)],
-                colour.filled(),
-            ))
-            .map_err(svg_err)?;
-            root.draw(&Text::new(*label, (px + 24, y), font.clone()))
-                .map_err(svg_err)?;
-        }
-        root.present().map_err(svg_err)?;
-    }
-    Ok(svg)
 }
 
 /// The percentiles marked on an output's charts: p05, p50, p95, p99.865 and
@@ -301,17 +77,26 @@ fn opt(v: Option<f64>, conv: &impl Fn(f64) -> f64) -> String {
     v.map(|v| fmt_sig(conv(v))).unwrap_or_else(|| "–".into())
 }
 
+/// The dispersion section as written: the template context of
+/// `includes/dispersion.html` and the chart files written, in page order
+/// (the index takes its thumbnail from them).
+pub struct Section {
+    pub context: Value,
+    pub files: Vec<String>,
+}
+
 /// Write the section's charts into `sub` and return the template context
-/// (`None` for a matrix without samples).
+/// and the files (`None` for a matrix without samples).
 pub fn write_section(
     r: &MatrixResults,
     groups: &[GroupStats],
     units: &DisplayUnits,
     sub: &Path,
-) -> Result<Option<Value>, ReportError> {
+) -> Result<Option<Section>, ReportError> {
     if groups.is_empty() {
         return Ok(None);
     }
+    let mut written = Vec::new();
     let d = &r.matrix.directives;
     let charted = |name: &str| d.design.is_empty() || d.design.iter().any(|s| s.output == name);
     let mut table = Vec::new();
@@ -371,21 +156,91 @@ pub fn write_section(
                 .filter(|s| s.output == o.output)
                 .map(|s| (&*s.input, s.spearman, s.prcc))
                 .collect();
-            let rendered = [
-                ("hist", histogram(&title("histogram"), &label, &xs, &m)),
-                ("ecdf", ecdf(&title("empirical CDF"), &label, &xs, &m)),
+            let mut rendered = vec![
                 (
-                    "tornado",
+                    "hist".to_string(),
+                    histogram(&title("histogram"), &label, &xs, &m),
+                ),
+                (
+                    "ecdf".to_string(),
+                    ecdf(&title("empirical CDF"), &label, &xs, &m),
+                ),
+                (
+                    "tornado".to_string(),
                     tornado(&format!("{row} — sensitivity of {}", o.output), &bars),
                 ),
             ];
+            // Sobol' indices beside the tornado.
+            let sobol_bars: Vec<(&str, Option<Estimate>, Option<Estimate>)> = group
+                .sobol
+                .iter()
+                .filter(|s| s.output == o.output)
+                .map(|s| {
+                    let i = s.indices.as_ref().ok();
+                    let est = |v: f64, (lo, hi): (f64, f64)| Estimate {
+                        value: v,
+                        lo: Some(lo),
+                        hi: Some(hi),
+                    };
+                    (
+                        &*s.input,
+                        i.map(|i| est(i.s1, i.s1_ci)),
+                        i.map(|i| est(i.st, i.st_ci)),
+                    )
+                })
+                .collect();
+            if !sobol_bars.is_empty() {
+                rendered.push((
+                    "sobol".to_string(),
+                    sobol(
+                        &format!("{row} — Sobol' indices of {}", o.output),
+                        &sobol_bars,
+                    ),
+                ));
+            }
+            // Each design value against N.
+            for c in group.convergence.iter().filter(|c| c.output == o.output) {
+                let points: Vec<ConvergencePoint> = c
+                    .points
+                    .iter()
+                    .map(|p| ConvergencePoint {
+                        n: p.n,
+                        value: conv(p.value),
+                        lo: p.lo.map(&conv),
+                        hi: p.hi.map(&conv),
+                    })
+                    .collect();
+                rendered.push((
+                    format!("convergence-{}", c.label),
+                    convergence(
+                        &format!(
+                            "{row} — {} of {} against the sample count",
+                            c.label, o.output
+                        ),
+                        &axis_label(&format!("{} of {}", c.label, o.output), &unit),
+                        &points,
+                    ),
+                ));
+            }
             let mut files = Vec::new();
             for (kind, svg) in rendered {
                 match svg {
                     Ok(svg) => {
                         let file = format!("{stem}-{kind}.svg");
                         write_file(&sub.join(&file), svg.as_bytes())?;
-                        files.push(file);
+                        written.push(file.clone());
+                        let caption = match kind.as_str() {
+                            "hist" => "Histogram",
+                            "ecdf" => "Empirical CDF",
+                            "tornado" => "Tornado: PRCC and Spearman per dispersed input",
+                            "sobol" => {
+                                "Sobol' indices: first order S<sub>1</sub> and total S<sub>T</sub> per dispersed input, with 95&nbsp;% bootstrap intervals"
+                            }
+                            _ => {
+                                "Design value against the number of samples (nested subsamples of the run), with its 95&nbsp;% interval"
+                            }
+                        };
+                        files.push(context! { file => file, kind => kind, caption => caption });
                     }
                     Err(e) => errors.push(format!("{stem}-{kind}: {e}")),
                 }
@@ -408,7 +263,7 @@ pub fn write_section(
         }
         chart_groups.push(context! { row => group.row.clone(), figures => figures });
     }
-    Ok(Some(context! {
+    let context = context! {
         samples => d.samples,
         seed => d.seed.unwrap_or(crate::matrix::distribution::DEFAULT_SEED),
         sampling => match d.sampling { Sampling::Random => "random", Sampling::Lhs => "Latin hypercube" },
@@ -421,6 +276,10 @@ pub fn write_section(
         errors => errors,
         all_outputs => d.design.is_empty(),
         tables => super::dispersion_tables::context(r, groups, units),
+    };
+    Ok(Some(Section {
+        context,
+        files: written,
     }))
 }
 
