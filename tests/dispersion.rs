@@ -556,7 +556,7 @@ fn design_values_say_whether_n_is_enough() {
         .nth(12)
         .unwrap()
         .to_string();
-    let last = rows.iter().filter(|r| r[0] == "b").last().unwrap();
+    let last = rows.iter().rfind(|r| r[0] == "b").unwrap();
     assert_eq!(last[col(&h, "value")], p99);
     let page = std::fs::read_to_string(t.path().join("r/m/index.html")).unwrap();
     assert!(
