@@ -28,7 +28,7 @@
 //! or the column order.
 
 use super::directives::CorrelationSpec;
-use super::distribution::{below, generator, normal_quantile};
+use super::distribution::{generator, normal_quantile, permutation};
 use nalgebra::DMatrix;
 
 /// The target rank correlations of every input named by `# correlation:`.
@@ -169,22 +169,20 @@ pub fn impose(
 ) {
     let k = columns.len();
     let n = columns.first().map_or(0, Vec::len);
-    // Fewer samples than inputs + 1 leave the scores' correlation singular:
-    // there is nothing to impose.
-    if k < 2 || n < k + 1 {
+    if k < 2 {
         return;
     }
+    // With fewer samples than inputs + 1 the scores' correlation is
+    // singular: it has no Cholesky factor below, and nothing is imposed.
     let base: Vec<f64> = (1..=n)
         .map(|i| normal_quantile(i as f64 / (n as f64 + 1.0)))
         .collect();
     let mut r = DMatrix::<f64>::zeros(n, k);
     for (j, name) in names.iter().enumerate() {
-        let mut perm: Vec<usize> = (0..n).collect();
-        let mut rng = generator(b"casebook-correlation\0", seed, row, name, 0);
-        for i in (1..n).rev() {
-            let s = below(&mut rng, i as u64 + 1) as usize;
-            perm.swap(i, s);
-        }
+        let perm = permutation(
+            &mut generator(b"casebook-correlation\0", seed, row, name, 0),
+            n,
+        );
         for i in 0..n {
             r[(i, j)] = base[perm[i]];
         }
@@ -346,9 +344,39 @@ mod tests {
         assert_eq!(pos, vec![1, 2, 3]);
         assert_eq!(m[(0, 1)], 0.5);
         assert_eq!(m[(0, 2)], 0.0);
+        // Exactly one pair.
+        let (pos, m) = t.restricted(&["b", "x", "a"]).unwrap();
+        assert_eq!(pos, vec![0, 2]);
+        assert_eq!((m[(0, 1)], m[(1, 0)], m[(0, 0)]), (0.5, 0.5, 1.0));
         // Only c of the pair c–d: nothing correlated here.
         assert!(t.restricted(&["c", "x"]).is_none());
         assert!(t.restricted(&["a", "c"]).is_none());
+    }
+
+    #[test]
+    fn too_few_samples_leave_the_order_alone() {
+        let t = target(&[spec("a", "b", 0.9, 1)]).unwrap().unwrap();
+        for n in 0..=2 {
+            let mut cols = vec![
+                draw("uniform:0:1", "a", n, Sampling::Random),
+                draw("uniform:0:1", "b", n, Sampling::Random),
+            ];
+            let before = cols.clone();
+            impose(&mut cols, &["a", "b"], &t.rank, 9, "row");
+            assert_eq!(cols, before, "n = {n}");
+        }
+        // From n = 3 (inputs + 1) on, the order follows the target: with
+        // ρ = 0.9 the two columns' ranks agree in most of 50 rows of 3.
+        let mut agree = 0;
+        for r in 0..50 {
+            let mut cols = vec![
+                draw("uniform:0:1", "a", 3, Sampling::Random),
+                draw("uniform:0:1", "b", 3, Sampling::Random),
+            ];
+            impose(&mut cols, &["a", "b"], &t.rank, r, "row");
+            agree += usize::from(spearman(&cols[0], &cols[1]).unwrap() > 0.0);
+        }
+        assert!(agree >= 40, "{agree} of 50");
     }
 
     #[test]

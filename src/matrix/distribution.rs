@@ -458,6 +458,17 @@ fn unit(x: u64) -> f64 {
     ((x >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
 }
 
+/// A uniformly random permutation of `0..n`: Fisher–Yates (Durstenfeld
+/// 1964), position i swapped with one of `0..=i`, from the last down.
+pub(crate) fn permutation(rng: &mut ChaCha8Rng, n: usize) -> Vec<usize> {
+    let mut p: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        let j = below(rng, i as u64 + 1) as usize;
+        p.swap(i, j);
+    }
+    p
+}
+
 /// An unbiased integer in `0..m` (`m ≥ 1`): draws below 2⁶⁴ mod m are rejected.
 pub(crate) fn below(rng: &mut ChaCha8Rng, m: u64) -> u64 {
     let reject = m.wrapping_neg() % m;
@@ -507,12 +518,7 @@ pub fn uniforms_of(
     match sampling {
         Sampling::Random => (0..n).map(|_| unit(draws.next_u64())).collect(),
         Sampling::Lhs => {
-            let mut strata: Vec<u64> = (0..n as u64).collect();
-            let mut perm = generator(DOMAIN, seed, row, param, stream + 1);
-            for i in (1..n).rev() {
-                let j = below(&mut perm, i as u64 + 1) as usize;
-                strata.swap(i, j);
-            }
+            let strata = permutation(&mut generator(DOMAIN, seed, row, param, stream + 1), n);
             strata
                 .iter()
                 .map(|&s| {
@@ -634,6 +640,25 @@ mod tests {
             assert_eq!(d.cell(), cell);
             assert_eq!(parse(&d.cell()).unwrap(), d);
         }
+    }
+
+    #[test]
+    fn permutations_are_uniform_fisher_yates() {
+        // All 6 orders of 3 items, each about 1/6 of 6000 draws (SD 29);
+        // Sattolo's variant (j in 0..i) gives only the 2 cyclic ones, and a
+        // swap with any of 0..n the wrong frequencies.
+        let mut rng = generator(b"test\0", 1, "r", "p", 0);
+        let mut counts = std::collections::BTreeMap::new();
+        for _ in 0..6000 {
+            *counts.entry(permutation(&mut rng, 3)).or_insert(0) += 1;
+        }
+        assert_eq!(counts.len(), 6, "{counts:?}");
+        assert!(
+            counts.values().all(|&c| (850..1150).contains(&c)),
+            "{counts:?}"
+        );
+        assert_eq!(permutation(&mut rng, 0), Vec::<usize>::new());
+        assert_eq!(permutation(&mut rng, 1), vec![0]);
     }
 
     #[test]

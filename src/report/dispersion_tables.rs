@@ -7,23 +7,24 @@ use super::dispersion::convergence::Verdict;
 use super::dispersion::{GroupStats, inputs, saltelli};
 use super::display::DisplayUnits;
 use crate::batch::MatrixResults;
-use crate::format::number::fmt_sig;
+use crate::format::number::{fmt_sig, page_number};
 use crate::matrix::directives::SensitivityKind;
 use minijinja::{Value, context};
 
+/// A number as pages print it (8 digits, a real minus).
+fn page(v: f64) -> String {
+    page_number(v, v.abs())
+}
+
 fn opt(v: Option<f64>) -> String {
-    v.map(fmt_sig).unwrap_or_else(|| "–".into())
+    v.map(page).unwrap_or_else(|| "–".into())
 }
 
 /// An index with its interval: `0.3128 (0.2983 … 0.3280)`.
 fn with_interval(v: f64, (lo, hi): (f64, f64)) -> (String, String) {
     (
-        fmt_sig(round4(v)),
-        format!(
-            "{}\u{a0}…\u{a0}{}",
-            fmt_sig(round4(lo)),
-            fmt_sig(round4(hi))
-        ),
+        page(round4(v)),
+        format!("{}\u{a0}…\u{a0}{}", page(round4(lo)), page(round4(hi))),
     )
 }
 
@@ -76,9 +77,9 @@ pub fn context(r: &MatrixResults, groups: &[GroupStats], units: &DisplayUnits) -
                 context! {
                     row => g.row.clone(), input => &*c.input, unit => c.unit.clone(),
                     distribution => c.distribution.clone(), n => c.n, count => c.count,
-                    mean => (fmt_sig(c.declared_mean), fmt_sig(c.sampled_mean)),
-                    sd => (fmt_sig(c.declared_sd), fmt_sig(c.sampled_sd)),
-                    percentiles => c.percentiles.iter().map(|&(a, b)| (fmt_sig(a), fmt_sig(b))).collect::<Vec<_>>(),
+                    mean => (page(c.declared_mean), page(c.sampled_mean)),
+                    sd => (page(c.declared_sd), page(c.sampled_sd)),
+                    percentiles => c.percentiles.iter().map(|&(a, b)| (page(a), page(b))).collect::<Vec<_>>(),
                     ks_d => opt(c.ks.map(|k| sig3(k.d))), ks_p => opt(c.ks.map(|k| sig3(k.p))),
                     matches => c.matches(),
                     lost => c.count - c.n,
@@ -104,7 +105,7 @@ pub fn context(r: &MatrixResults, groups: &[GroupStats], units: &DisplayUnits) -
             context! {
                 row => g.row.clone(),
                 names => c.names.iter().map(|n| n.to_string()).collect::<Vec<_>>(),
-                target => cell(&|x| fmt_sig(round4(c.target[x]))),
+                target => cell(&|x| page(round4(c.target[x]))),
                 sampled => cell(&|x| opt(c.sampled[x].map(round4))),
             }
         })
@@ -126,23 +127,31 @@ pub fn context(r: &MatrixResults, groups: &[GroupStats], units: &DisplayUnits) -
                 let unit = if unit == "-" { String::new() } else { unit };
                 let scale = shown.reported_to_display(1.0) - shown.reported_to_display(0.0);
                 let full = c.points.last();
-                let at = |v: f64| fmt_sig(shown.reported_to_display(v));
+                let at = |v: f64| page(shown.reported_to_display(v));
+                // "by 1.2 lbf", "by 0.0009" for a plain number.
+                let by = |v: f64| {
+                    if unit.is_empty() {
+                        page(v)
+                    } else {
+                        format!("{} {unit}", page(v))
+                    }
+                };
                 let (verdict, settled) = match c.verdict {
                     Verdict::Settled { moved } => (
                         format!(
-                            "the last doubling ({} → {} samples) moved it by {} {unit}, inside its interval at N: N is enough",
+                            "the last doubling ({} → {} samples) moved it by {}, inside its interval at N: N is enough",
                             c.points.len().checked_sub(2).map_or(0, |i| c.points[i].n),
                             full.map_or(0, |p| p.n),
-                            fmt_sig(moved * scale),
+                            by(moved * scale),
                         ),
                         Some(true),
                     ),
                     Verdict::Moving { moved } => (
                         format!(
-                            "the last doubling ({} → {} samples) moved it by {} {unit}, outside its interval at N: more samples are needed",
+                            "the last doubling ({} → {} samples) moved it by {}, outside its interval at N: more samples are needed",
                             c.points.len().checked_sub(2).map_or(0, |i| c.points[i].n),
                             full.map_or(0, |p| p.n),
-                            fmt_sig(moved * scale),
+                            by(moved * scale),
                         ),
                         Some(false),
                     ),
