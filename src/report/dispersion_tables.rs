@@ -136,21 +136,25 @@ pub fn context(r: &MatrixResults, groups: &[GroupStats], units: &DisplayUnits) -
                         format!("{} {unit}", page(v))
                     }
                 };
+                // The last two subsample sizes (N/2 and N).
+                let half = c.points.len().checked_sub(2).map_or(0, |i| c.points[i].n);
+                let doubling = format!(
+                    "the last doubling ({half} → {} samples) moved it by ",
+                    full.map_or(0, |p| p.n)
+                );
                 let (verdict, settled) = match c.verdict {
                     Verdict::Settled { moved } => (
                         format!(
-                            "the last doubling ({} → {} samples) moved it by {}, inside its interval at N: N is enough",
-                            c.points.len().checked_sub(2).map_or(0, |i| c.points[i].n),
-                            full.map_or(0, |p| p.n),
+                            "{}{}, inside its interval at N: N is enough",
+                            doubling,
                             by(moved * scale),
                         ),
                         Some(true),
                     ),
                     Verdict::Moving { moved } => (
                         format!(
-                            "the last doubling ({} → {} samples) moved it by {}, outside its interval at N: more samples are needed",
-                            c.points.len().checked_sub(2).map_or(0, |i| c.points[i].n),
-                            full.map_or(0, |p| p.n),
+                            "{}{}, outside its interval at N: more samples are needed",
+                            doubling,
                             by(moved * scale),
                         ),
                         Some(false),
