@@ -5,7 +5,7 @@ use casebook::matrix::Limits;
 use casebook::report::{self, ReportOptions};
 use casebook::run::{self, RunOptions};
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write as _};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -194,12 +194,30 @@ struct DiffArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = DiffFormat::Text)]
     format: DiffFormat,
-    /// Also write an HTML diff page (changed cells, old and new curves overlaid).
+    /// Also write an HTML diff page (summary, examples, old and new curves
+    /// overlaid) and the full list of differences (differences.csv) into DIR.
     #[arg(long, value_name = "DIR")]
     html: Option<PathBuf>,
-    /// Changes listed per kind and matrix in the text format.
-    #[arg(long, default_value_t = 50)]
-    limit: usize,
+    /// Write the full list of differences as CSV (matrix, case, kind,
+    /// column, old, new, abs, rel, message).
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+    /// Example rows per column (largest first) and groups per list.
+    #[arg(long, visible_alias = "limit", value_name = "N", default_value_t = casebook::diff::DEFAULT_EXAMPLES)]
+    rows: usize,
+    /// List every difference after the summary (text, md, json).
+    #[arg(long)]
+    all: bool,
+    /// How cases are matched: by id, or by row and input values (numbers
+    /// equal within a relative 1e-12), for a sweep whose grid changed.
+    #[arg(long, value_enum, default_value_t = DiffAlign::Id)]
+    align: DiffAlign,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum DiffAlign {
+    Id,
+    Inputs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -703,29 +721,84 @@ fn diff_command(a: &DiffArgs) -> u8 {
             return exit::USAGE;
         }
     };
-    let d = match diff::compare(&old, &new, &tol) {
-        Ok(d) => d,
+    let opts = diff::Options {
+        tol,
+        align: match a.align {
+            DiffAlign::Id => diff::Align::Id,
+            DiffAlign::Inputs => diff::Align::Inputs,
+        },
+        examples: a.rows,
+    };
+    match diff_outputs(a, &old, &new, &opts) {
+        Ok(true) => exit::OK,
+        Ok(false) => exit::FAILED,
         Err(e) => {
             eprintln!("error: {}", shown(&e));
-            return exit::USAGE;
+            exit::USAGE
         }
-    };
-    let out = match a.format {
+    }
+}
+
+/// Compare, write the full list where asked (`--csv`, `--html`, or a
+/// temporary file for `--all`) and print the chosen format; `true` when
+/// the reports are equal within tolerance.
+fn diff_outputs(
+    a: &DiffArgs,
+    old: &casebook::diff::read::ReportData,
+    new: &casebook::diff::read::ReportData,
+    opts: &casebook::diff::Options,
+) -> Result<bool, String> {
+    use casebook::diff;
+    if let Some(dir) = &a.html {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            format!(
+                "cannot create {}: {e}",
+                from_input(&dir.display().to_string())
+            )
+        })?;
+    }
+    let scratch = tempfile::NamedTempFile::new().map_err(|e| format!("a temporary file: {e}"))?;
+    let html_list = a.html.as_ref().map(|d| d.join("differences.csv"));
+    let path = a
+        .csv
+        .clone()
+        .or_else(|| html_list.clone())
+        .or_else(|| a.all.then(|| scratch.path().to_path_buf()));
+    let mut list = path
+        .as_deref()
+        .map(diff::list::FullList::create)
+        .transpose()
+        .map_err(|e| e.to_string())?;
+    let d = diff::compare(old, new, opts, list.as_mut()).map_err(|e| e.to_string())?;
+    if let Some(list) = list {
+        list.finish().map_err(|e| e.to_string())?;
+    }
+    let same = |x: &PathBuf, y: &PathBuf| matches!((x.canonicalize(), y.canonicalize()), (Ok(p), Ok(q)) if p == q);
+    if let (Some(from), Some(to)) = (&a.csv, &html_list)
+        && !same(from, to)
+    {
+        std::fs::copy(from, to).map_err(|e| format!("cannot write {}: {e}", to.display()))?;
+    }
+    let all = if a.all { path.as_deref() } else { None };
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    match a.format {
         DiffFormat::Text => {
             let colour = std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none();
-            diff::render::text(&d, colour, a.limit)
+            diff::render::text(&d, colour, a.rows, all, &mut out)?
         }
-        DiffFormat::Md => diff::render::markdown(&d),
-        DiffFormat::Json => diff::render::json(&d),
-    };
-    print!("{out}");
-    if let Some(dir) = &a.html
-        && let Err(e) = diff::render::html(&d, dir)
-    {
-        eprintln!("error: {}", shown(&e));
-        return exit::USAGE;
+        DiffFormat::Md => {
+            let md = diff::render::markdown(&d, a.rows, all)?;
+            out.write_all(md.as_bytes())
+                .map_err(|e| format!("writing the diff: {e}"))?
+        }
+        DiffFormat::Json => diff::render::json(&d, all, &mut out)?,
     }
-    if d.is_empty() { exit::OK } else { exit::FAILED }
+    out.flush().map_err(|e| format!("writing the diff: {e}"))?;
+    if let Some(dir) = &a.html {
+        diff::render::html(&d, dir, a.rows)?;
+    }
+    Ok(d.is_empty())
 }
 
 fn solvers_command(name: Option<&str>, format: Format, solver_paths: &[PathBuf]) -> u8 {

@@ -46,26 +46,34 @@ fn changes_cases_and_statuses_are_listed() {
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     let s = stdout(&o);
     for needle in [
-        "- case c",
-        "+ case d",
-        "status a: ok → error",
-        "n [-]",
-        "M [-]",
-        "input changes",
-        "output changes",
+        "case c removed",
+        "case d added",
+        "1 case ok → error: a (first: line 3, column 3 `n`: -2 is out of range",
+        "n [-] 2 → 2.5 in 1 case: b",
+        "M [-]               1      all up",
+        "largest changes (10 per column)",
     ] {
         assert!(s.contains(needle), "`{needle}` missing from:\n{s}");
     }
     // Only b's outputs are compared (a failed on one side).
-    assert!(!s.contains("a  M [-]"), "{s}");
+    assert!(!s.contains("a     M [-]"), "{s}");
     let page = std::fs::read_to_string(t.path().join("diffpage/index.html")).unwrap();
-    assert!(page.contains("Outputs changed"));
+    assert!(page.contains("Outputs changed") && page.contains("href=\"#m-m\""));
     // The chart changed, so an overlay with old (dashed) and new curves exists.
     let svg = std::fs::read_to_string(t.path().join("diffpage/m-chart-1.svg")).unwrap();
     assert!(
         svg.contains("old: n = 2") && svg.contains("new: n = 2.5"),
         "overlay legend missing"
     );
+    // The full list beside the page: one line per difference.
+    let list = std::fs::read_to_string(t.path().join("diffpage/differences.csv")).unwrap();
+    assert!(list.starts_with("matrix,case,kind,column,old,new,abs,rel,message\n"));
+    assert_eq!(list.lines().count(), 1 + 10, "{list}");
+    assert!(
+        list.contains("\nm,b,input,n [-],2.0,2.5,0.5,0.2,\n"),
+        "{list}"
+    );
+    assert!(list.contains("\nm,d,added,,,ok,,,\n") && list.contains("\nm,c,removed,,ok,,,,\n"));
 
     let md = stdout(&casebook(
         t.path(),
@@ -73,6 +81,7 @@ fn changes_cases_and_statuses_are_listed() {
     ));
     assert!(md.starts_with("## casebook diff"));
     assert!(md.contains("| b | M \\[-\\] |"), "{md}");
+    assert!(md.contains("| m | 2 | 10 | 2 | 5 | 1 / 1 |"), "{md}");
 
     let js = stdout(&casebook(
         t.path(),
@@ -80,15 +89,36 @@ fn changes_cases_and_statuses_are_listed() {
     ));
     let v: serde_json::Value = serde_json::from_str(&js).unwrap();
     assert_eq!(v["equal"], false);
+    assert_eq!(v["differences"], 10);
     let m = &v["matrices"][0];
-    assert_eq!(m["cases_added"][0], "d");
-    assert_eq!(m["cases_removed"][0], "c");
-    assert_eq!(m["status_changes"][0]["case"], "a");
+    assert_eq!(m["cases_added"]["rows"][0]["row"], "d");
+    assert_eq!(m["cases_removed"]["rows"][0]["cases"]["ids"], "c");
+    assert_eq!(m["status_changes"][0]["cases"]["ids"], "a");
     let outs = m["output_changes"].as_array().unwrap();
-    assert!(outs.iter().all(|c| c["case"] == "b"));
-    let mc = outs.iter().find(|c| c["column"] == "M [-]").unwrap();
+    assert!(
+        outs.iter()
+            .all(|c| c["examples"][0]["case"] == "b" && c["cases"] == 1)
+    );
+    let mc = &outs.iter().find(|c| c["column"] == "M [-]").unwrap()["examples"][0];
     let (old, new) = (mc["old"].as_f64().unwrap(), mc["new"].as_f64().unwrap());
     assert!((mc["abs"].as_f64().unwrap() - (new - old).abs()).abs() < 1e-15);
+    // --all: every difference, also in the JSON, in the list's order.
+    let js = stdout(&casebook(
+        t.path(),
+        &[
+            "diff",
+            "old_report",
+            "new_report",
+            "--format",
+            "json",
+            "--all",
+        ],
+    ));
+    let v: serde_json::Value = serde_json::from_str(&js).unwrap();
+    let all = v["matrices"][0]["differences"].as_array().unwrap();
+    assert_eq!(all.len(), 10);
+    assert_eq!(all[0]["kind"], "status");
+    assert_eq!(all[9]["kind"], "removed");
 }
 
 /// Rewrite the M value of case `b` in a results.csv, scaled by `factor`.
@@ -202,36 +232,114 @@ fn unreadable_reports_are_errors() {
     assert!(stderr(&o).contains("format version 99"), "{}", stderr(&o));
 }
 
+/// A matrix of `n` cases, all in one row swept over tf_T, with n = `k`.
+fn sweep(n: usize, k: &str) -> String {
+    format!("case,solver,n,tf_T\nr,parachute.linear,{k},lin:0.1:5:{n}\n")
+}
+
+/// 20,000 changed cases × 7 columns: the summary keeps exact counts, the
+/// Markdown stays under 1 MiB (truncated with `--all`, saying how much was
+/// left out), the HTML page under 2 MB, and the full list holds every one.
 #[test]
-fn markdown_is_truncated() {
-    use casebook::diff::{Change, Diff, MatrixDiff, read::Value, render};
-    let changes: Vec<Change> = (0..50_000)
-        .map(|i| Change {
-            case: format!("case{i}"),
-            column: "M [-]".into(),
-            role: "output".into(),
-            old: Value::Number(1.0),
-            new: Value::Number(2.0),
-            abs: Some(1.0),
-            rel: Some(0.5),
-        })
-        .collect();
-    let d = Diff {
-        matrices: vec![MatrixDiff {
-            name: "big".into(),
-            output_changes: changes,
-            ..MatrixDiff::default()
-        }],
-        ..Diff::default()
-    };
-    let md = render::markdown(&d);
-    assert!(md.len() < render::MARKDOWN_LIMIT);
-    assert!(md.contains(" more lines"));
-    let small = render::markdown_limited(&d, 2_000);
-    assert!(
-        small.len() <= 2_000 && small.ends_with("more lines\n"),
-        "{small}"
+fn pages_stay_bounded_however_many_cases_differ() {
+    let t = tempfile::tempdir().unwrap();
+    run_matrix(t.path(), "a", &sweep(20_000, "2"), "ra");
+    run_matrix(t.path(), "b", &sweep(20_000, "2.5"), "rb");
+    let o = casebook(
+        t.path(),
+        &[
+            "diff", "ra", "rb", "--format", "md", "--html", "page", "--csv", "all.csv",
+        ],
     );
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let md = stdout(&o);
+    assert!(
+        md.len() < 20_000,
+        "the summary is short: {} bytes",
+        md.len()
+    );
+    assert!(
+        md.contains("n \\[-\\] 2 → 2.5 in 20000 cases: r.00001 … r.20000"),
+        "{md}"
+    );
+    let list = std::fs::read_to_string(t.path().join("all.csv")).unwrap();
+    let lines = list.lines().count() - 1;
+    assert!(
+        md.contains(&format!("**{lines} differences beyond tolerance")),
+        "{md}"
+    );
+    assert!(lines > 100_000, "{lines}");
+    assert_eq!(
+        list,
+        std::fs::read_to_string(t.path().join("page/differences.csv")).unwrap()
+    );
+    let page = std::fs::metadata(t.path().join("page/index.html"))
+        .unwrap()
+        .len();
+    assert!(page < 2_000_000, "{page}");
+    let all = stdout(&casebook(
+        t.path(),
+        &["diff", "ra", "rb", "--format", "md", "--all"],
+    ));
+    assert!(
+        all.len() <= casebook::diff::render::MARKDOWN_LIMIT,
+        "{}",
+        all.len()
+    );
+    assert!(
+        all.trim_end().ends_with(" more lines"),
+        "{}",
+        &all[all.len() - 200..]
+    );
+    // So many example rows that the page would pass 2 MB: cut, and said.
+    let o = casebook(
+        t.path(),
+        &["diff", "ra", "rb", "--html", "big", "--rows", "5000"],
+    );
+    assert_eq!(code(&o), 1);
+    let page = std::fs::read_to_string(t.path().join("big/index.html")).unwrap();
+    assert!(page.len() < 2_000_000, "{}", page.len());
+    assert!(page.contains("Examples are cut to"), "the cut is said");
+    // The text lists --rows examples per column, --all every difference.
+    let o = casebook(t.path(), &["diff", "ra", "rb", "--rows", "3"]);
+    let s = stdout(&o);
+    assert_eq!(s.matches("\n    r.").count(), 3 * 7, "{s}");
+    let o = casebook(t.path(), &["diff", "ra", "rb", "--all"]);
+    assert_eq!(stdout(&o).matches("\n    r.").count(), lines);
+}
+
+/// Refining a sweep: by id, every common id holds another point and the
+/// diff says so, suggesting `--align inputs`; aligned by inputs, the common
+/// points compare equal and the new ones are added.
+#[test]
+fn a_refined_sweep_is_aligned_by_its_inputs() {
+    let t = tempfile::tempdir().unwrap();
+    let log = |n: usize| format!("case,solver,n,tf_T\nr,parachute.linear,2,log:0.02:5:{n}\n");
+    run_matrix(t.path(), "a", &log(241), "ra");
+    run_matrix(t.path(), "b", &log(481), "rb");
+    let by_id = stdout(&casebook(t.path(), &["diff", "ra", "rb"]));
+    assert!(
+        by_id.contains("240 of 241 cases compared hold other input values"),
+        "{by_id}"
+    );
+    assert!(by_id.contains("--align inputs"), "{by_id}");
+    let o = casebook(t.path(), &["diff", "ra", "rb", "--align", "inputs"]);
+    assert_eq!(code(&o), 1, "the new points are differences");
+    let s = stdout(&o);
+    assert!(s.contains("241 cases compared by row and inputs"), "{s}");
+    assert!(s.contains("240 cases added to row r"), "{s}");
+    assert!(!s.contains("outputs:") && !s.contains("note:"), "{s}");
+    // The other way round, the refinement's extra points are removed.
+    let s = stdout(&casebook(
+        t.path(),
+        &["diff", "rb", "ra", "--align", "inputs"],
+    ));
+    assert!(s.contains("240 cases removed from row r"), "{s}");
+    // A deliberate input change is one pattern, not a regrid.
+    run_matrix(t.path(), "c", &log(241).replace(",2,", ",3,"), "rc");
+    let s = stdout(&casebook(t.path(), &["diff", "ra", "rc"]));
+    assert!(s.contains("n [-] 2 → 3 in 241 cases: r.001 … r.241"), "{s}");
+    assert!(!s.contains("note:"), "{s}");
 }
 
 #[test]
@@ -259,9 +367,10 @@ fn reordered_rows_compare_by_id() {
     ));
     let v: serde_json::Value = serde_json::from_str(&js).unwrap();
     let m = &v["matrices"][0];
-    assert_eq!(m["cases_added"], serde_json::json!(["e"]));
-    assert_eq!(m["cases_removed"], serde_json::json!(["c"]));
-    assert_eq!(m["status_changes"][0]["case"], "b");
+    assert_eq!(m["cases_added"]["rows"][0]["row"], "e");
+    assert_eq!(m["cases_added"]["count"], 1);
+    assert_eq!(m["cases_removed"]["rows"][0]["row"], "c");
+    assert_eq!(m["status_changes"][0]["cases"]["ids"], "b");
     assert_eq!(m["status_changes"][0]["new"], "error");
     assert_eq!(m["compared"], 2);
     // The flip back is a status change too.

@@ -22,10 +22,14 @@ fuzz_target!(|data: &[u8]| {
     ) else {
         return;
     };
-    let mut d = diff::MatrixDiff::default();
-    if stream::compare_tables(a, b, &schema, &schema, &diff::Tolerances::default(), &mut d).is_ok() {
+    let pairs = stream::pairs(&schema, &schema, &diff::Tolerances::default());
+    let mut counts = stream::Counts::default();
+    let mut builder = diff::summary::Builder::new("m", pairs.clone(), 10, None);
+    if stream::compare_tables(a, b, pairs, stream::Align::Id, &mut counts, &mut builder).is_ok() {
+        let summary = builder.finish();
         // Duplicate ids may pair up differently, so only the structure is checked.
-        assert!(d.cases_added.is_empty() && d.cases_removed.is_empty());
-        let _ = diff::render::markdown(&diff::Diff { matrices: vec![d], ..Default::default() });
+        assert!(summary.cases_added() == 0 && summary.cases_removed() == 0);
+        let d = diff::MatrixDiff { summary, counts, ..Default::default() };
+        let _ = diff::render::markdown(&diff::Diff { matrices: vec![d], ..Default::default() }, 10, None);
     }
 });

@@ -10,15 +10,18 @@
 //! The tables are streamed ([`stream`]): memory stays bounded whatever their
 //! size; only the differences found are held.
 
+pub mod list;
 pub mod read;
 pub mod render;
 pub mod stats;
 pub mod stream;
+pub mod summary;
 pub mod value;
 
 use crate::format::results::Role;
 use read::{MatrixData, ReadError, ReportData, Value};
 use std::collections::HashMap;
+pub use stream::{Align, Counts};
 
 /// Default relative tolerance: far above the last-digit noise of double
 /// precision (~1e-16) and of libm differences between platforms (~1e-15), far
@@ -106,13 +109,14 @@ impl Tolerances {
     }
 }
 
-/// One value that differs.
+/// One value that differs (a statistic of `stats.csv`; the tables'
+/// differences are streamed as [`stream::Event`]s instead).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Change {
     pub case: String,
     /// Column header, e.g. `M [-]`.
     pub column: String,
-    /// `input` or `output`.
+    /// `input`, `output` or `stats`.
     pub role: String,
     pub old: Value,
     pub new: Value,
@@ -121,15 +125,27 @@ pub struct Change {
     pub rel: Option<f64>,
 }
 
-/// A case whose status changed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StatusChange {
-    pub case: String,
-    pub old: String,
-    pub new: String,
-    /// The error message on the side that failed.
-    pub message: String,
+/// How two reports are compared.
+#[derive(Debug, Clone)]
+pub struct Options {
+    pub tol: Tolerances,
+    pub align: Align,
+    /// Example changes kept per column (`--rows`).
+    pub examples: usize,
 }
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            tol: Tolerances::default(),
+            align: Align::Id,
+            examples: DEFAULT_EXAMPLES,
+        }
+    }
+}
+
+/// Example changes shown per column unless `--rows` says otherwise.
+pub const DEFAULT_EXAMPLES: usize = 10;
 
 /// Differences within one matrix present in both reports.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -137,15 +153,10 @@ pub struct MatrixDiff {
     pub name: String,
     pub columns_added: Vec<String>,
     pub columns_removed: Vec<String>,
-    pub cases_added: Vec<String>,
-    pub cases_removed: Vec<String>,
-    pub status_changes: Vec<StatusChange>,
-    pub input_changes: Vec<Change>,
-    pub output_changes: Vec<Change>,
-    /// Statistics of sampled rows that differ (`stats.csv`).
-    pub stats_changes: Vec<Change>,
-    /// Cases compared (present on both sides).
-    pub compared: usize,
+    /// Cases compared, and how many of them had inputs that differ.
+    pub counts: Counts,
+    pub align: Align,
+    pub summary: summary::Summary,
     /// Charts whose curves differ: (chart stem, old, new).
     pub charts: Vec<(
         String,
@@ -156,26 +167,28 @@ pub struct MatrixDiff {
 
 impl MatrixDiff {
     pub fn is_empty(&self) -> bool {
-        self.columns_added.is_empty()
-            && self.columns_removed.is_empty()
-            && self.cases_added.is_empty()
-            && self.cases_removed.is_empty()
-            && self.status_changes.is_empty()
-            && self.input_changes.is_empty()
-            && self.output_changes.is_empty()
-            && self.stats_changes.is_empty()
+        self.columns_added.is_empty() && self.columns_removed.is_empty() && self.summary.is_empty()
     }
 
     /// Number of reported differences.
-    pub fn count(&self) -> usize {
-        self.columns_added.len()
-            + self.columns_removed.len()
-            + self.cases_added.len()
-            + self.cases_removed.len()
-            + self.status_changes.len()
-            + self.input_changes.len()
-            + self.output_changes.len()
-            + self.stats_changes.len()
+    pub fn count(&self) -> u64 {
+        (self.columns_added.len() + self.columns_removed.len()) as u64 + self.summary.count()
+    }
+
+    /// Whether matching by id looks wrong: most cases compared hold other
+    /// input values under the same id, and those changes follow no pattern
+    /// — more than 10 distinct old → new changes, and at least √n of them
+    /// for n cases — as when a sweep's grid changed (Fig. 2 refined from 241
+    /// to 481 points: 960 cases, 240 distinct changes). A deliberate input
+    /// change (α_s 0.5 → 0.52 in every case) is one pattern, and is not
+    /// flagged.
+    pub fn regridded(&self) -> bool {
+        let changed = self.counts.inputs_changed;
+        let distinct = self.summary.input_groups();
+        self.align == Align::Id
+            && 2 * changed > self.counts.compared
+            && distinct > 10
+            && distinct.saturating_mul(distinct) >= changed
     }
 }
 
@@ -238,10 +251,9 @@ impl Diff {
             && self.matrices.iter().all(MatrixDiff::is_empty)
     }
 
-    pub fn count(&self) -> usize {
-        self.matrices_added.len()
-            + self.matrices_removed.len()
-            + self.matrices.iter().map(MatrixDiff::count).sum::<usize>()
+    pub fn count(&self) -> u64 {
+        (self.matrices_added.len() + self.matrices_removed.len()) as u64
+            + self.matrices.iter().map(MatrixDiff::count).sum::<u64>()
     }
 }
 
@@ -266,11 +278,13 @@ pub(crate) fn cell_change(
     }
 }
 
-/// Compare one matrix present in both reports, streaming both tables.
+/// Compare one matrix present in both reports, streaming both tables; every
+/// difference is also written to `list` when there is one.
 pub fn compare_matrix(
     old: &MatrixData,
     new: &MatrixData,
-    tol: &Tolerances,
+    opts: &Options,
+    mut list: Option<&mut list::FullList>,
 ) -> Result<MatrixDiff, ReadError> {
     let open = |m: &MatrixData| {
         std::fs::File::open(&m.table)
@@ -285,19 +299,38 @@ pub fn compare_matrix(
     let (ot, nt) = (open(old)?, open(new)?);
     let mut d = MatrixDiff {
         name: new.name.clone(),
+        align: opts.align,
         ..column_changes(&old.schema, &new.schema)
     };
-    stream::compare_tables(ot, nt, &old.schema, &new.schema, tol, &mut d)?;
+    if let Some(list) = list.as_deref_mut() {
+        for (cols, kind) in [(&d.columns_removed, "removed"), (&d.columns_added, "added")] {
+            for c in cols {
+                let sides = if kind == "added" {
+                    ("", kind)
+                } else {
+                    (kind, "")
+                };
+                list.line(&d.name, "", list::Kind::Column, c, sides)?;
+            }
+        }
+    }
+    let pairs = stream::pairs(&old.schema, &new.schema, &opts.tol);
+    let mut builder = summary::Builder::new(&d.name, pairs.clone(), opts.examples, list);
+    stream::compare_tables(ot, nt, pairs, opts.align, &mut d.counts, &mut builder)?;
     // stats.csv is small (one row per matrix row and output): read whole.
     if old.stats.is_some() || new.stats.is_some() {
         let empty = stats::StatsTable::default();
-        d.stats_changes = stats::compare(
+        let changes = stats::compare(
             old.stats.as_ref().unwrap_or(&empty),
             new.stats.as_ref().unwrap_or(&empty),
-            tol,
+            &opts.tol,
         );
+        for (k, c) in changes.iter().enumerate() {
+            builder.statistic(k as u64, c)?;
+        }
     }
-    d.charts = changed_charts(old, new, tol);
+    d.summary = builder.finish();
+    d.charts = changed_charts(old, new, &opts.tol);
     Ok(d)
 }
 
@@ -360,8 +393,14 @@ fn charts_differ(
     })
 }
 
-/// Compare two report folders.
-pub fn compare(old: &ReportData, new: &ReportData, tol: &Tolerances) -> Result<Diff, ReadError> {
+/// Compare two report folders; every difference is also written to `list`
+/// when there is one.
+pub fn compare(
+    old: &ReportData,
+    new: &ReportData,
+    opts: &Options,
+    mut list: Option<&mut list::FullList>,
+) -> Result<Diff, ReadError> {
     let mut d = Diff {
         old: old.root.display().to_string(),
         new: new.root.display().to_string(),
@@ -374,10 +413,22 @@ pub fn compare(old: &ReportData, new: &ReportData, tol: &Tolerances) -> Result<D
         .filter(|m| !new.matrices.iter().any(|n| n.name == m.name))
         .map(|m| m.name.clone())
         .collect();
+    if let Some(list) = list.as_deref_mut() {
+        for m in &d.matrices_removed {
+            list.line(m, "", list::Kind::Matrix, "", ("present", ""))?;
+        }
+    }
     for m in &new.matrices {
         match old.matrices.iter().find(|o| o.name == m.name) {
-            Some(o) => d.matrices.push(compare_matrix(o, m, tol)?),
-            None => d.matrices_added.push(m.name.clone()),
+            Some(o) => d
+                .matrices
+                .push(compare_matrix(o, m, opts, list.as_deref_mut())?),
+            None => {
+                if let Some(list) = list.as_deref_mut() {
+                    list.line(&m.name, "", list::Kind::Matrix, "", ("", "present"))?;
+                }
+                d.matrices_added.push(m.name.clone())
+            }
         }
     }
     Ok(d)

@@ -7,12 +7,16 @@
 //! number). From the first row where the ids disagree, the rest of both
 //! tables is split by a hash of the case id into partitions — kept in memory
 //! when small, spilled to temporary files otherwise — and each partition is
-//! matched by id on its own. Every row carries its position, so the changes
-//! come out in the order of the new table (removed cases in the order of the
-//! old one), exactly as if both tables had been held whole.
+//! matched on its own: by id, or under [`Align::Inputs`] by sorting on the
+//! row and input values. Every row carries its position: each partition's
+//! differences go to a run in that order, and the runs are merged, so the
+//! differences come out in the order of the new table (removed cases in the
+//! order of the old one), exactly as if both tables had been held whole.
+//! They go to an [`Events`] sink, one at a time; nothing here holds them.
 
 use super::read::{ReadError, Value};
-use super::{Change, MatrixDiff, StatusChange, Tolerances, cell_change};
+use super::value::parse_number;
+use super::{Tolerances, cell_change};
 use crate::format::FormatError;
 use crate::format::results::{ResultsSchema, Role};
 use csv::ByteRecord;
@@ -325,135 +329,442 @@ impl std::hash::Hasher for Fnv {
     }
 }
 
-/// A pair of columns compared: positions in the old and new tables.
-struct Pair {
-    old: usize,
-    new: usize,
-    role: Role,
-    header: String,
-    tol: (f64, f64),
+/// How the cases of two tables are matched.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Align {
+    /// By case id: two runs of one matrix, whose ids are stable.
+    #[default]
+    Id,
+    /// By row and every input value, numbers equal within [`INPUTS_RTOL`]: a
+    /// refined or reordered sweep compares the points both grids have.
+    Inputs,
 }
 
-/// Compares matched rows, collecting the differences.
+/// Relative tolerance within which two input numbers are the same point
+/// under [`Align::Inputs`]: far below any grid's spacing, far above the few
+/// ulps (2.2e-16 relative each) by which a regenerated grid point may differ.
+pub const INPUTS_RTOL: f64 = 1e-12;
+
+/// A pair of columns compared: positions in the old and new tables.
+#[derive(Debug, Clone)]
+pub struct Pair {
+    pub old: usize,
+    pub new: usize,
+    pub role: Role,
+    /// `name [unit]`, as the tables' headers write it.
+    pub header: String,
+    pub tol: (f64, f64),
+}
+
+/// One difference, borrowed from the rows that show it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Event<'a> {
+    /// A case only the new table has, with its status.
+    Added { case: &'a [u8], status: &'a [u8] },
+    /// A case only the old table has, with its status.
+    Removed { case: &'a [u8], status: &'a [u8] },
+    /// A case whose status changed; `message` is the failing side's.
+    Status {
+        case: &'a [u8],
+        old: &'a [u8],
+        new: &'a [u8],
+        message: &'a [u8],
+    },
+    /// A cell that differs beyond tolerance: `pair` indexes the compared
+    /// columns ([`pairs`]); `case` is the new side's id.
+    Cell {
+        case: &'a [u8],
+        pair: usize,
+        old: &'a [u8],
+        new: &'a [u8],
+    },
+}
+
+/// Where the differences go, in a fixed order: by position in the new table
+/// (added cases, status changes and cells; a row's cells in column order),
+/// then the removed cases by position in the old table — exactly as if both
+/// tables had been held whole and walked in order.
+///
+/// `seq` is the case's position in its table (the new one, or the old one
+/// for a removed case): consecutive cases have consecutive positions.
+pub trait Events {
+    fn event(&mut self, seq: u64, e: Event<'_>) -> Result<(), ReadError>;
+}
+
+/// What is counted rather than listed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Cases matched and compared.
+    pub compared: u64,
+    /// Compared cases with at least one input beyond tolerance (under
+    /// [`Align::Id`], a regridded sweep makes this most of them).
+    pub inputs_changed: u64,
+}
+
+/// Compares matched rows.
 struct Comparer {
     pairs: Vec<Pair>,
-}
-
-/// Where a difference goes, tagged with the row position that orders it.
-trait Sink {
-    fn status(&mut self, seq: u64, s: StatusChange);
-    fn change(&mut self, seq: u64, input: bool, c: Change);
-}
-
-impl Sink for MatrixDiff {
-    fn status(&mut self, _: u64, s: StatusChange) {
-        self.status_changes.push(s);
-    }
-    fn change(&mut self, _: u64, input: bool, c: Change) {
-        if input {
-            self.input_changes.push(c);
-        } else {
-            self.output_changes.push(c);
-        }
-    }
-}
-
-fn text(field: &[u8]) -> String {
-    String::from_utf8_lossy(field).into_owned()
+    align: Align,
+    /// Positions of the input columns (the key under [`Align::Inputs`]) in
+    /// the old and new tables.
+    old_inputs: Vec<usize>,
+    new_inputs: Vec<usize>,
 }
 
 impl Comparer {
-    /// Compare the rows of one case (same id) and count it as compared.
-    fn rows(&self, o: &impl Row, n: &impl Row, seq: u64, sink: &mut impl Sink) {
+    fn new(pairs: Vec<Pair>, align: Align) -> Self {
+        let inputs = pairs.iter().filter(|p| p.role == Role::Input);
+        let (old_inputs, new_inputs) = inputs.map(|p| (p.old, p.new)).unzip();
+        Comparer {
+            pairs,
+            align,
+            old_inputs,
+            new_inputs,
+        }
+    }
+
+    /// Compare the rows of one case, counting it.
+    fn rows(
+        &self,
+        o: &impl Row,
+        n: &impl Row,
+        seq: u64,
+        counts: &mut Counts,
+        sink: &mut impl Events,
+    ) -> Result<(), ReadError> {
+        counts.compared += 1;
         let (os, ns) = (o.field(2), n.field(2));
+        let case = n.field(0);
         if os != ns {
             let message = if ns == b"error" {
                 n.field(3)
             } else {
                 o.field(3)
             };
-            sink.status(
+            sink.event(
                 seq,
-                StatusChange {
-                    case: text(n.field(0)),
-                    old: text(os),
-                    new: text(ns),
-                    message: text(message),
+                Event::Status {
+                    case,
+                    old: os,
+                    new: ns,
+                    message,
                 },
-            );
+            )?;
         }
         // Outputs of a case that failed on either side are not compared: the
         // status change says it all.
         let both_ok = os == b"ok" && ns == b"ok";
-        for p in &self.pairs {
+        let mut inputs_changed = false;
+        for (k, p) in self.pairs.iter().enumerate() {
             let (a, b) = (o.field(p.old), n.field(p.new));
             if a == b || (matches!(p.role, Role::Output | Role::Derived) && !both_ok) {
                 continue;
             }
-            let (va, vb) = (Value::parse(a, p.role), Value::parse(b, p.role));
-            if let Some((abs, rel)) = cell_change(&va, &vb, p.tol) {
-                sink.change(
+            if cell_change(&Value::parse(a, p.role), &Value::parse(b, p.role), p.tol).is_some() {
+                inputs_changed |= p.role == Role::Input;
+                sink.event(
                     seq,
-                    p.role == Role::Input,
-                    Change {
-                        case: text(n.field(0)),
-                        column: p.header.clone(),
-                        role: p.role.as_str().to_string(),
-                        old: va,
-                        new: vb,
-                        abs,
-                        rel,
+                    Event::Cell {
+                        case,
+                        pair: k,
+                        old: a,
+                        new: b,
                     },
-                );
+                )?;
+            }
+        }
+        counts.inputs_changed += u64::from(inputs_changed);
+        Ok(())
+    }
+
+    /// Whether two rows read in step are the same case.
+    fn same_case(&self, o: &impl Row, n: &impl Row) -> bool {
+        match self.align {
+            Align::Id => o.field(0) == n.field(0),
+            Align::Inputs => {
+                row_of(o.field(0)) == row_of(n.field(0))
+                    && self
+                        .old_inputs
+                        .iter()
+                        .zip(&self.new_inputs)
+                        .all(|(&i, &j)| field_order(o.field(i), n.field(j), true).is_eq())
+            }
+        }
+    }
+
+    /// What a row is partitioned by: its id, or under [`Align::Inputs`] its
+    /// matrix row (numbers within a tolerance cannot be hashed, so the
+    /// points of a row are matched in one partition, by sorting).
+    fn partition_key<'r>(&self, rec: &'r ByteRecord) -> &'r [u8] {
+        match self.align {
+            Align::Id => &rec[0],
+            Align::Inputs => row_of(&rec[0]),
+        }
+    }
+
+    /// Under [`Align::Inputs`]: the old row each new row of a partition
+    /// matches. Both sides are sorted by (row, inputs) — exactly, so that the
+    /// sort has a total order — and walked together comparing with the
+    /// tolerance: points of a grid lie many tolerances apart, so points
+    /// equal within it are neighbours in both orders. Equal keys pair up in
+    /// table order.
+    fn match_inputs(&self, olds: &Flat, news: &Flat) -> Vec<Option<usize>> {
+        let numbers = |flat: &Flat, cols: &[usize]| -> Vec<f64> {
+            (0..flat.len())
+                .flat_map(|r| cols.iter().map(move |&c| (r, c)))
+                .map(|(r, c)| parse_number(flat.field(r, c)).unwrap_or(f64::NAN))
+                .collect()
+        };
+        let (on, nn) = (
+            numbers(olds, &self.old_inputs),
+            numbers(news, &self.new_inputs),
+        );
+        fn key<'k>(flat: &'k Flat, nums: &'k [f64], cols: &'k [usize], row: usize) -> Key<'k> {
+            let w = cols.len();
+            Key {
+                flat,
+                row,
+                nums: &nums[row * w..(row + 1) * w],
+                cols,
+            }
+        }
+        let sorted = |flat: &Flat, nums: &[f64], cols: &[usize]| {
+            let mut idx: Vec<usize> = (0..flat.len()).collect();
+            idx.sort_by(|&a, &b| {
+                key(flat, nums, cols, a)
+                    .cmp(&key(flat, nums, cols, b), false)
+                    .then(a.cmp(&b))
+            });
+            idx
+        };
+        let (os, ns) = (
+            sorted(olds, &on, &self.old_inputs),
+            sorted(news, &nn, &self.new_inputs),
+        );
+        let mut matched = vec![None; news.len()];
+        let (mut i, mut j) = (0, 0);
+        while i < os.len() && j < ns.len() {
+            let (ko, kn) = (
+                key(olds, &on, &self.old_inputs, os[i]),
+                key(news, &nn, &self.new_inputs, ns[j]),
+            );
+            match ko.cmp(&kn, true) {
+                std::cmp::Ordering::Equal => {
+                    matched[ns[j]] = Some(os[i]);
+                    i += 1;
+                    j += 1;
+                }
+                std::cmp::Ordering::Less => i += 1,
+                std::cmp::Ordering::Greater => j += 1,
+            }
+        }
+        matched
+    }
+}
+
+/// A row's place under [`Align::Inputs`]: its matrix row, then its inputs
+/// (`nums`: each input as a number, NaN where it is text).
+struct Key<'a> {
+    flat: &'a Flat,
+    row: usize,
+    nums: &'a [f64],
+    cols: &'a [usize],
+}
+
+impl Key<'_> {
+    fn cmp(&self, other: &Key<'_>, tolerant: bool) -> std::cmp::Ordering {
+        use std::cmp::Ordering;
+        let r = row_of(self.flat.field(self.row, 0)).cmp(row_of(other.flat.field(other.row, 0)));
+        if r != Ordering::Equal {
+            return r;
+        }
+        for k in 0..self.nums.len() {
+            let (x, y) = (self.nums[k], other.nums[k]);
+            let c = match (x.is_nan(), y.is_nan()) {
+                (false, false) => number_order(x, y, tolerant),
+                (false, true) => Ordering::Less,
+                (true, false) => Ordering::Greater,
+                (true, true) => self
+                    .flat
+                    .field(self.row, self.cols[k])
+                    .cmp(other.flat.field(other.row, other.cols[k])),
+            };
+            if c != Ordering::Equal {
+                return c;
+            }
+        }
+        Ordering::Equal
+    }
+}
+
+/// Two numbers in order; equal when within [`INPUTS_RTOL`] if `tolerant`.
+fn number_order(x: f64, y: f64, tolerant: bool) -> std::cmp::Ordering {
+    if tolerant && (x - y).abs() <= INPUTS_RTOL * x.abs().max(y.abs()) {
+        std::cmp::Ordering::Equal
+    } else {
+        x.total_cmp(&y)
+    }
+}
+
+/// Two input fields in the order of [`Key::cmp`]: numbers before text.
+fn field_order(a: &[u8], b: &[u8], tolerant: bool) -> std::cmp::Ordering {
+    use std::cmp::Ordering;
+    if a == b {
+        return Ordering::Equal;
+    }
+    match (parse_number(a), parse_number(b)) {
+        (Some(x), Some(y)) => number_order(x, y, tolerant),
+        (Some(_), None) => Ordering::Less,
+        (None, Some(_)) => Ordering::Greater,
+        (None, None) => a.cmp(b),
+    }
+}
+
+/// The matrix row a case id belongs to: the id without its sweep suffixes
+/// (`.017`, one per swept column) and sample suffixes (`.s00017`, `.b00017`,
+/// `.ab2`). `fig2.03.117` → `fig2`; `disp.ab2.s00017` → `disp`. A row whose
+/// own name ends in such a segment (`run.2`) reads as `run`: a label for the
+/// summary and a partition, never a reason to match two cases whose inputs
+/// differ.
+pub fn row_of(id: &[u8]) -> &[u8] {
+    let mut end = id.len();
+    while let Some(dot) = id[..end].iter().rposition(|&b| b == b'.') {
+        let seg = &id[dot + 1..end];
+        let digits = |s: &[u8]| !s.is_empty() && s.iter().all(u8::is_ascii_digit);
+        let suffix = digits(seg)
+            || (seg.len() > 1 && matches!(seg[0], b's' | b'b') && digits(&seg[1..]))
+            || (seg.len() > 2 && seg.starts_with(b"ab") && digits(&seg[2..]));
+        if !suffix || dot == 0 {
+            break;
+        }
+        end = dot;
+    }
+    &id[..end]
+}
+
+/// An event written into a run: `[tag, case, …]` fields of one record.
+fn encode(e: &Event<'_>, rec: &mut ByteRecord) {
+    rec.clear();
+    match *e {
+        Event::Added { case, status } => {
+            for f in [&b"A"[..], case, status] {
+                rec.push_field(f);
+            }
+        }
+        Event::Removed { case, status } => {
+            for f in [&b"R"[..], case, status] {
+                rec.push_field(f);
+            }
+        }
+        Event::Status {
+            case,
+            old,
+            new,
+            message,
+        } => {
+            for f in [&b"S"[..], case, old, new, message] {
+                rec.push_field(f);
+            }
+        }
+        Event::Cell {
+            case,
+            pair,
+            old,
+            new,
+        } => {
+            let pair = (pair as u64).to_le_bytes();
+            for f in [&b"C"[..], case, &pair[..], old, new] {
+                rec.push_field(f);
             }
         }
     }
 }
 
-/// The differences found after the tables diverged, each with the position
-/// (row number in its table) that orders it.
-#[derive(Default)]
-struct Tagged {
-    added: Vec<(u64, String)>,
-    removed: Vec<(u64, String)>,
-    status: Vec<(u64, StatusChange)>,
-    inputs: Vec<(u64, Change)>,
-    outputs: Vec<(u64, Change)>,
-}
-
-impl Sink for Tagged {
-    fn status(&mut self, seq: u64, s: StatusChange) {
-        self.status.push((seq, s));
-    }
-    fn change(&mut self, seq: u64, input: bool, c: Change) {
-        if input {
-            self.inputs.push((seq, c));
-        } else {
-            self.outputs.push((seq, c));
+/// The event [`encode`] wrote into `rec`.
+fn decode_event(rec: &ByteRecord) -> Event<'_> {
+    match &rec[0] {
+        b"A" => Event::Added {
+            case: &rec[1],
+            status: &rec[2],
+        },
+        b"R" => Event::Removed {
+            case: &rec[1],
+            status: &rec[2],
+        },
+        b"S" => Event::Status {
+            case: &rec[1],
+            old: &rec[2],
+            new: &rec[3],
+            message: &rec[4],
+        },
+        _ => {
+            let mut pair = [0u8; 8];
+            pair.copy_from_slice(&rec[2]);
+            Event::Cell {
+                case: &rec[1],
+                pair: u64::from_le_bytes(pair) as usize,
+                old: &rec[3],
+                new: &rec[4],
+            }
         }
     }
 }
 
-impl Tagged {
-    /// Append to `d` in row order (stable: a row's columns stay in order).
-    fn append_to(mut self, d: &mut MatrixDiff) {
-        fn sorted<T>(mut v: Vec<(u64, T)>) -> impl Iterator<Item = T> {
-            v.sort_by_key(|(seq, _)| *seq);
-            v.into_iter().map(|(_, x)| x)
-        }
-        d.cases_added
-            .extend(sorted(std::mem::take(&mut self.added)));
-        d.cases_removed
-            .extend(sorted(std::mem::take(&mut self.removed)));
-        d.status_changes.extend(sorted(self.status));
-        d.input_changes.extend(sorted(self.inputs));
-        d.output_changes.extend(sorted(self.outputs));
+/// The events of one partition, in their order, tagged with the row
+/// position that orders them across partitions.
+struct Run {
+    part: Part,
+    rec: ByteRecord,
+    scratch: PathBuf,
+}
+
+impl Events for Run {
+    fn event(&mut self, seq: u64, e: Event<'_>) -> Result<(), ReadError> {
+        encode(&e, &mut self.rec);
+        self.part
+            .push(seq, &self.rec)
+            .map_err(io_error(&self.scratch))
     }
 }
 
-/// One side's rows of one partition, encoded as `seq (u64 LE), field count
-/// (u32 LE), per field length (u32 LE) + bytes`: in memory, or in a
-/// temporary file when the tables are big.
+/// Hand the events of sorted runs to `sink` in `seq` order (a k-way merge:
+/// one event per run in memory).
+fn merge_runs(runs: Vec<Run>, sink: &mut impl Events) -> Result<(), ReadError> {
+    use std::cmp::Reverse;
+    let Some(scratch) = runs.first().map(|r| r.scratch.clone()) else {
+        return Ok(());
+    };
+    let mut readers = Vec::with_capacity(runs.len());
+    for r in runs {
+        readers.push(r.part.reader().map_err(io_error(&scratch))?);
+    }
+    let mut heads = std::collections::BinaryHeap::new();
+    for (k, r) in readers.iter_mut().enumerate() {
+        if let Some(seq) = r.next().map_err(io_error(&scratch))? {
+            heads.push(Reverse((seq, k)));
+        }
+    }
+    while let Some(Reverse((seq, k))) = heads.pop() {
+        sink.event(seq, decode_event(&readers[k].rec))?;
+        if let Some(seq) = readers[k].next().map_err(io_error(&scratch))? {
+            heads.push(Reverse((seq, k)));
+        }
+    }
+    Ok(())
+}
+
+fn io_error(path: &Path) -> impl Fn(io::Error) -> ReadError + '_ {
+    move |source| {
+        ReadError::Format(FormatError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+}
+
+/// One side's rows of one partition (or one run of events), encoded as
+/// `seq (u64 LE), field count (u32 LE), per field length (u32 LE) + bytes`:
+/// in memory, or in a temporary file when the tables are big.
 enum Part {
     Memory(Vec<u8>),
     File(BufWriter<std::fs::File>),
@@ -484,71 +795,80 @@ impl Part {
         }
     }
 
-    /// Every row pushed, in push order, decoded into one reused record.
-    fn drain(self, mut each: impl FnMut(u64, &ByteRecord)) -> io::Result<()> {
-        match self {
-            Part::Memory(v) => decode(&v[..], &mut each),
+    /// A reader of what was pushed, in push order.
+    fn reader(self) -> io::Result<PartReader> {
+        let source: Box<dyn Read> = match self {
+            Part::Memory(v) => Box::new(io::Cursor::new(v)),
             Part::File(w) => {
                 let mut file = w.into_inner().map_err(|e| e.into_error())?;
                 file.rewind()?;
-                decode(BufReader::with_capacity(1 << 16, file), &mut each)
+                Box::new(BufReader::with_capacity(1 << 16, file))
             }
-        }
+        };
+        Ok(PartReader {
+            source,
+            rec: ByteRecord::new(),
+            field: Vec::new(),
+        })
     }
 }
 
-fn decode(mut r: impl Read, each: &mut impl FnMut(u64, &ByteRecord)) -> io::Result<()> {
-    let mut rec = ByteRecord::new();
-    let mut field = Vec::new();
-    let mut word = [0u8; 8];
-    let mut half = [0u8; 4];
-    loop {
-        match r.read_exact(&mut word) {
+/// Reads a [`Part`] back one record at a time into one reused record.
+struct PartReader {
+    source: Box<dyn Read>,
+    rec: ByteRecord,
+    field: Vec<u8>,
+}
+
+impl PartReader {
+    /// The next record into `self.rec`, and its seq; `None` at the end.
+    fn next(&mut self) -> io::Result<Option<u64>> {
+        let mut word = [0u8; 8];
+        let mut half = [0u8; 4];
+        match self.source.read_exact(&mut word) {
             Ok(()) => {}
-            Err(e) if e.kind() == io::ErrorKind::UnexpectedEof => return Ok(()),
+            Err(e) if e.kind() == io::ErrorKind::UnexpectedEof => return Ok(None),
             Err(e) => return Err(e),
         }
-        r.read_exact(&mut half)?;
-        rec.clear();
+        self.source.read_exact(&mut half)?;
+        self.rec.clear();
         for _ in 0..u32::from_le_bytes(half) {
-            r.read_exact(&mut half)?;
-            field.resize(u32::from_le_bytes(half) as usize, 0);
-            r.read_exact(&mut field)?;
-            rec.push_field(&field);
+            self.source.read_exact(&mut half)?;
+            self.field.resize(u32::from_le_bytes(half) as usize, 0);
+            self.source.read_exact(&mut self.field)?;
+            self.rec.push_field(&self.field);
         }
-        each(u64::from_le_bytes(word), &rec);
+        Ok(Some(u64::from_le_bytes(word)))
+    }
+
+    /// Every remaining record into a [`Flat`] arena.
+    fn into_flat(mut self) -> io::Result<Flat> {
+        let mut flat = Flat::default();
+        while let Some(seq) = self.next()? {
+            flat.push(seq, self.rec.iter());
+        }
+        Ok(flat)
     }
 }
 
-/// Compare the rows of two tables whose columns have been matched; fills the
-/// case and cell differences of `d` (its column lists are left as they are).
+/// Compare the rows of two tables, their columns matched as `pairs`
+/// ([`pairs`]): the differences go to `sink` in the order [`Events`] gives,
+/// the compared cases are counted in `counts`.
 ///
 /// The old table is parsed on a second thread ([`ReadAhead`]) while this one
 /// parses the new table and compares.
 pub fn compare_tables<A: Read + Send, B: Read>(
     old: Table<A>,
     new: Table<B>,
-    old_schema: &ResultsSchema,
-    new_schema: &ResultsSchema,
-    tol: &Tolerances,
-    d: &mut MatrixDiff,
+    pairs: Vec<Pair>,
+    align: Align,
+    counts: &mut Counts,
+    sink: &mut impl Events,
 ) -> Result<(), ReadError> {
-    compare_read_ahead(old, new, old_schema, new_schema, tol, d, ROWS_PER_PARTITION)
-}
-
-/// [`compare_tables`] with the partition size as a parameter.
-fn compare_read_ahead<A: Read + Send, B: Read>(
-    old: Table<A>,
-    new: Table<B>,
-    old_schema: &ResultsSchema,
-    new_schema: &ResultsSchema,
-    tol: &Tolerances,
-    d: &mut MatrixDiff,
-    rows_per_partition: u64,
-) -> Result<(), ReadError> {
+    let cmp = Comparer::new(pairs, align);
     std::thread::scope(|scope| {
         let old = ReadAhead::start(scope, old);
-        compare_in_partitions(old, new, old_schema, new_schema, tol, d, rows_per_partition)
+        compare_in_partitions(old, new, &cmp, counts, sink, ROWS_PER_PARTITION)
     })
 }
 
@@ -557,67 +877,54 @@ fn compare_read_ahead<A: Read + Send, B: Read>(
 fn compare_in_partitions(
     mut old: impl Rows,
     mut new: impl Rows,
-    old_schema: &ResultsSchema,
-    new_schema: &ResultsSchema,
-    tol: &Tolerances,
-    d: &mut MatrixDiff,
+    cmp: &Comparer,
+    counts: &mut Counts,
+    sink: &mut impl Events,
     rows_per_partition: u64,
 ) -> Result<(), ReadError> {
-    let cmp = Comparer {
-        pairs: pairs(old_schema, new_schema, tol),
-    };
     let (mut o, mut n) = (ByteRecord::new(), ByteRecord::new());
     let mut seq = 0u64;
     // Same order: compare as read.
     let (more_old, more_new) = loop {
         let (a, b) = (old.next(&mut o)?, new.next(&mut n)?);
-        if !(a && b && o[0] == n[0]) {
+        if !(a && b && cmp.same_case(&o, &n)) {
             break (a, b);
         }
-        d.compared += 1;
-        cmp.rows(&o, &n, seq, d);
+        cmp.rows(&o, &n, seq, counts, sink)?;
         seq += 1;
     };
     if !more_old && !more_new {
         return Ok(());
     }
-    // Diverged: partition the rest of both tables by id.
+    // Diverged: partition the rest of both tables.
     let parts = old
         .remaining()
         .max(new.remaining())
         .div_ceil(rows_per_partition)
         .max(1);
     let spill = parts > 1;
-    let io_err = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| {
-            ReadError::Format(FormatError::Io {
-                path: path.clone(),
-                source,
-            })
-        }
-    };
     let scratch = std::env::temp_dir();
     let mut old_parts = Vec::new();
     let mut new_parts = Vec::new();
     for _ in 0..parts {
-        old_parts.push(Part::new(spill).map_err(io_err(&scratch))?);
-        new_parts.push(Part::new(spill).map_err(io_err(&scratch))?);
+        old_parts.push(Part::new(spill).map_err(io_error(&scratch))?);
+        new_parts.push(Part::new(spill).map_err(io_error(&scratch))?);
     }
-    let part_of = |rec: &ByteRecord| (crate::format::fnv1a(&rec[0]) % parts) as usize;
+    let part_of =
+        |rec: &ByteRecord| (crate::format::fnv1a(cmp.partition_key(rec)) % parts) as usize;
     let (mut so, mut sn) = (seq, seq);
     let mut pending = (more_old, more_new);
     loop {
         if pending.0 {
             old_parts[part_of(&o)]
                 .push(so, &o)
-                .map_err(io_err(&scratch))?;
+                .map_err(io_error(&scratch))?;
             so += 1;
         }
         if pending.1 {
             new_parts[part_of(&n)]
                 .push(sn, &n)
-                .map_err(io_err(&scratch))?;
+                .map_err(io_error(&scratch))?;
             sn += 1;
         }
         pending = (
@@ -628,43 +935,94 @@ fn compare_in_partitions(
             break;
         }
     }
-    let mut tagged = Tagged::default();
-    for (op, np) in old_parts.into_iter().zip(new_parts) {
-        let mut olds = Flat::default();
-        op.drain(|s, r| olds.push(s, r.iter()))
-            .map_err(io_err(&scratch))?;
-        // A later duplicate id replaces an earlier one, as in a map.
-        let mut by_id: HashMap<&[u8], usize, BuildHasherDefault<Fnv>> =
-            HashMap::with_capacity_and_hasher(olds.len(), Default::default());
-        for row in 0..olds.len() {
-            by_id.insert(olds.field(row, 0), row);
-        }
-        let mut matched = vec![false; olds.len()];
-        np.drain(|s, r| match by_id.get(&r[0]) {
-            Some(&row) if !matched[row] => {
-                matched[row] = true;
-                d.compared += 1;
-                cmp.rows(&olds.row(row), r, s, &mut tagged);
-            }
-            _ => tagged.added.push((s, text(&r[0]))),
+    // Each partition's events in new-table order into a run, its removed
+    // cases in old-table order into another; the runs are merged after.
+    let run = || -> Result<Run, ReadError> {
+        Ok(Run {
+            part: Part::new(spill).map_err(io_error(&scratch))?,
+            rec: ByteRecord::new(),
+            scratch: scratch.clone(),
         })
-        .map_err(io_err(&scratch))?;
-        tagged.removed.extend(
-            by_id
-                .values()
-                .filter(|&&row| !matched[row])
-                .map(|&row| (olds.seqs[row], text(olds.field(row, 0)))),
-        );
+    };
+    let (mut runs, mut removed_runs) = (Vec::new(), Vec::new());
+    for (op, np) in old_parts.into_iter().zip(new_parts) {
+        let (mut events, mut removed) = (run()?, run()?);
+        let olds = op
+            .reader()
+            .and_then(PartReader::into_flat)
+            .map_err(io_error(&scratch))?;
+        let mut matched = vec![false; olds.len()];
+        match cmp.align {
+            Align::Id => {
+                // A later duplicate id replaces an earlier one, as in a map.
+                let mut by_id: HashMap<&[u8], usize, BuildHasherDefault<Fnv>> =
+                    HashMap::with_capacity_and_hasher(olds.len(), Default::default());
+                for row in 0..olds.len() {
+                    by_id.insert(olds.field(row, 0), row);
+                }
+                let mut reader = np.reader().map_err(io_error(&scratch))?;
+                while let Some(s) = reader.next().map_err(io_error(&scratch))? {
+                    let r = &reader.rec;
+                    match by_id.get(&r[0]) {
+                        Some(&row) if !matched[row] => {
+                            matched[row] = true;
+                            cmp.rows(&olds.row(row), r, s, counts, &mut events)?;
+                        }
+                        _ => events.event(
+                            s,
+                            Event::Added {
+                                case: &r[0],
+                                status: &r[2],
+                            },
+                        )?,
+                    }
+                }
+            }
+            Align::Inputs => {
+                let news = np
+                    .reader()
+                    .and_then(PartReader::into_flat)
+                    .map_err(io_error(&scratch))?;
+                for (j, m) in cmp.match_inputs(&olds, &news).into_iter().enumerate() {
+                    let s = news.seqs[j];
+                    match m {
+                        Some(row) => {
+                            matched[row] = true;
+                            cmp.rows(&olds.row(row), &news.row(j), s, counts, &mut events)?;
+                        }
+                        None => events.event(
+                            s,
+                            Event::Added {
+                                case: news.field(j, 0),
+                                status: news.field(j, 2),
+                            },
+                        )?,
+                    }
+                }
+            }
+        }
+        // The arena holds the rows in old-table order.
+        for row in (0..olds.len()).filter(|&row| !matched[row]) {
+            removed.event(
+                olds.seqs[row],
+                Event::Removed {
+                    case: olds.field(row, 0),
+                    status: olds.field(row, 2),
+                },
+            )?;
+        }
+        runs.push(events);
+        removed_runs.push(removed);
     }
-    tagged.append_to(d);
-    Ok(())
+    merge_runs(runs, sink)?;
+    merge_runs(removed_runs, sink)
 }
 
 /// Columns compared: matched by header (name and unit) and role — a unit
 /// change makes the values incomparable, so it shows as one column removed
 /// and one added. `case` is the key and `status`/`message` are compared as a
 /// status change, so no meta column is paired.
-fn pairs(old: &ResultsSchema, new: &ResultsSchema, tol: &Tolerances) -> Vec<Pair> {
+pub fn pairs(old: &ResultsSchema, new: &ResultsSchema, tol: &Tolerances) -> Vec<Pair> {
     old.columns
         .iter()
         .enumerate()
@@ -723,12 +1081,45 @@ mod tests {
         s.into_bytes()
     }
 
+    /// Events as text, for comparing.
+    #[derive(Default, Debug, PartialEq)]
+    struct Log(Vec<String>);
+
+    impl Events for Log {
+        fn event(&mut self, _: u64, e: Event<'_>) -> Result<(), ReadError> {
+            let t = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+            self.0.push(match e {
+                Event::Added { case, status } => format!("+ {} {}", t(case), t(status)),
+                Event::Removed { case, status } => format!("- {} {}", t(case), t(status)),
+                Event::Status { case, old, new, .. } => {
+                    format!("~ {} {}→{}", t(case), t(old), t(new))
+                }
+                Event::Cell {
+                    case,
+                    pair,
+                    old,
+                    new,
+                } => format!("{} {pair} {}→{}", t(case), t(old), t(new)),
+            });
+            Ok(())
+        }
+    }
+
     /// Compare two tables read on this thread, and again with the old one
     /// read ahead on another ([`compare_tables`]' way): both must agree,
     /// errors included.
-    fn diff(old: &[u8], new: &[u8], per_partition: u64) -> Result<MatrixDiff, ReadError> {
+    fn diff(old: &[u8], new: &[u8], per_partition: u64) -> Result<(Log, Counts), ReadError> {
+        diff_aligned(old, new, per_partition, Align::Id)
+    }
+
+    fn diff_aligned(
+        old: &[u8],
+        new: &[u8],
+        per_partition: u64,
+        align: Align,
+    ) -> Result<(Log, Counts), ReadError> {
         let rows = |t: &[u8]| t.iter().filter(|&&b| b == b'\n').count() as u64 - 1;
-        diff_as(old, new, rows(old), rows(new), per_partition)
+        diff_as(old, new, rows(old), rows(new), per_partition, align)
     }
 
     fn diff_as(
@@ -737,33 +1128,38 @@ mod tests {
         old_rows: u64,
         new_rows: u64,
         per_partition: u64,
-    ) -> Result<MatrixDiff, ReadError> {
+        align: Align,
+    ) -> Result<(Log, Counts), ReadError> {
         let (os, ns) = (schema(old_rows), schema(new_rows));
         let p = Path::new("results.csv");
-        let (mut plain, mut ahead) = (MatrixDiff::default(), MatrixDiff::default());
         let tol = Tolerances::default();
+        let cmp = Comparer::new(pairs(&os, &ns, &tol), align);
+        let (mut plain, mut ahead) = (Log::default(), Log::default());
+        let (mut pc, mut ac) = (Counts::default(), Counts::default());
         let a = compare_in_partitions(
             Table::new(p, old, &os)?,
             Table::new(p, new, &ns)?,
-            &os,
-            &ns,
-            &tol,
+            &cmp,
+            &mut pc,
             &mut plain,
             per_partition,
         );
-        let b = compare_read_ahead(
-            Table::new(p, old, &os)?,
-            Table::new(p, new, &ns)?,
-            &os,
-            &ns,
-            &tol,
-            &mut ahead,
-            per_partition,
-        );
+        let b = std::thread::scope(|scope| {
+            let old = ReadAhead::start(scope, Table::new(p, old, &os)?);
+            compare_in_partitions(
+                old,
+                Table::new(p, new, &ns)?,
+                &cmp,
+                &mut ac,
+                &mut ahead,
+                per_partition,
+            )
+        });
         match (a, b) {
             (Ok(()), Ok(())) => {
                 assert_eq!(plain, ahead, "read ahead or not, the same differences");
-                Ok(plain)
+                assert_eq!(pc, ac);
+                Ok((plain, pc))
             }
             (Err(x), Err(y)) => {
                 assert_eq!(x.to_string(), y.to_string());
@@ -793,53 +1189,39 @@ mod tests {
         }
         let t = table(&rows(0..2_500));
         for schema_rows in [2_499, 2_501, 1_024] {
-            let e = diff_as(&t, &t, schema_rows, 2_500, 64)
+            let e = diff_as(&t, &t, schema_rows, 2_500, 64, Align::Id)
                 .unwrap_err()
                 .to_string();
             assert!(e.contains("results.schema.json"), "{schema_rows}: {e}");
         }
     }
 
-    /// The same comparison done the obvious way, whole tables in memory.
-    fn naive(old: &[(String, &str, f64, f64)], new: &[(String, &str, f64, f64)]) -> MatrixDiff {
-        let mut d = MatrixDiff::default();
-        let find = |id: &str| old.iter().find(|r| r.0 == id);
-        d.cases_removed = old
-            .iter()
-            .filter(|o| !new.iter().any(|n| n.0 == o.0))
-            .map(|o| o.0.clone())
-            .collect();
+    /// The same comparison done the obvious way, whole tables in memory,
+    /// matched by id: the events in table order and the counts.
+    fn naive(old: &[(String, &str, f64, f64)], new: &[(String, &str, f64, f64)]) -> (Log, Counts) {
+        let mut log = Log::default();
+        let mut counts = Counts::default();
         for n in new {
-            let Some(o) = find(&n.0) else {
-                d.cases_added.push(n.0.clone());
+            let Some(o) = old.iter().find(|r| r.0 == n.0) else {
+                log.0.push(format!("+ {} {}", n.0, n.1));
                 continue;
             };
-            d.compared += 1;
+            counts.compared += 1;
             if o.1 != n.1 {
-                d.status_changes.push(StatusChange {
-                    case: n.0.clone(),
-                    old: o.1.into(),
-                    new: n.1.into(),
-                    message: "bad".into(),
-                });
+                log.0.push(format!("~ {} {}→{}", n.0, o.1, n.1));
             }
-            let change = |col: &str, role: &str, a: f64, b: f64| Change {
-                case: n.0.clone(),
-                column: col.into(),
-                role: role.into(),
-                old: Value::Number(a),
-                new: Value::Number(b),
-                abs: Some((b - a).abs()),
-                rel: Some((b - a).abs() / a.abs().max(b.abs())),
-            };
             if o.2 != n.2 {
-                d.input_changes.push(change("x [-]", "input", o.2, n.2));
+                log.0.push(format!("{} 0 {}→{}", n.0, o.2, n.2));
+                counts.inputs_changed += 1;
             }
             if o.3 != n.3 && o.1 == "ok" && n.1 == "ok" {
-                d.output_changes.push(change("y [-]", "output", o.3, n.3));
+                log.0.push(format!("{} 1 {}→{}", n.0, o.3, n.3));
             }
         }
-        d
+        for o in old.iter().filter(|o| !new.iter().any(|n| n.0 == o.0)) {
+            log.0.push(format!("- {} {}", o.0, o.1));
+        }
+        (log, counts)
     }
 
     fn rows(ids: impl Iterator<Item = usize>) -> Vec<(String, &'static str, f64, f64)> {
@@ -871,8 +1253,9 @@ mod tests {
             }
         }
         let want = naive(&old, &new);
-        assert!(!want.cases_added.is_empty() && !want.cases_removed.is_empty());
-        assert!(!want.status_changes.is_empty() && !want.output_changes.is_empty());
+        for kind in ["+ ", "- ", "~ "] {
+            assert!(want.0.0.iter().any(|e| e.starts_with(kind)), "{kind}");
+        }
         let (ot, nt) = (table(&old), table(&new));
         // In memory (one partition) and spilled to files (many).
         for per in [u64::MAX, 1_000, 16, 1] {
@@ -899,14 +1282,131 @@ mod tests {
             diff(&table(&old), &table(&new), 8).unwrap(),
             naive(&old, &new)
         );
-        assert_eq!(naive(&old, &new).cases_removed, ["c200"]);
+        assert_eq!(naive(&old, &new).0.0.last().unwrap(), "- c200 ok");
     }
 
     #[test]
-    fn equal_text_is_never_parsed_and_equal_tables_have_no_changes() {
+    fn equal_tables_have_no_changes() {
         let old = rows(0..50);
-        let d = diff(&table(&old), &table(&old), 4).unwrap();
-        assert!(d.is_empty() && d.compared == 50);
+        let (log, counts) = diff(&table(&old), &table(&old), 4).unwrap();
+        assert!(log.0.is_empty() && counts.compared == 50 && counts.inputs_changed == 0);
+    }
+
+    /// A sweep of `x` over `n` points of [1, 2] in row `r`, ids `r.001`…;
+    /// y = x².
+    fn sweep(n: usize, wobble: f64) -> Vec<(String, &'static str, f64, f64)> {
+        (0..n)
+            .map(|i| {
+                let x = (1.0 + i as f64 / (n - 1) as f64) * (1.0 + wobble);
+                (format!("r.{:03}", i + 1), "ok", x, x * x)
+            })
+            .collect()
+    }
+
+    /// A refined sweep (5 → 9 points, the new ones between the old) matched
+    /// by inputs: the 5 common points compare equal though their ids moved
+    /// and their x differ by an ulp or so; the 4 new ones are added. By id,
+    /// every common id compares different x and y.
+    #[test]
+    fn a_refined_sweep_aligned_by_inputs_compares_its_common_points() {
+        let old = sweep(5, 0.0);
+        let new = sweep(9, 3e-16);
+        assert_ne!(old[1].2, new[2].2, "the wobble moves x by an ulp");
+        for per in [u64::MAX, 2] {
+            let (log, counts) =
+                diff_aligned(&table(&old), &table(&new), per, Align::Inputs).unwrap();
+            assert_eq!(
+                log.0,
+                ["+ r.002 ok", "+ r.004 ok", "+ r.006 ok", "+ r.008 ok"],
+                "{per}"
+            );
+            assert_eq!(counts.compared, 5);
+        }
+        let (log, counts) = diff(&table(&old), &table(&new), u64::MAX).unwrap();
+        assert_eq!(counts.compared, 5);
+        assert_eq!(counts.inputs_changed, 4, "r.002 … r.005 hold other points");
+        assert!(log.0.iter().any(|e| e == "+ r.009 ok"));
+        // Beyond the tolerance, points are different points: a wobble of
+        // 1e-9 adds all 9 and removes all 5.
+        let far = sweep(9, 1e-9);
+        let (log, counts) = diff_aligned(&table(&old), &table(&far), 3, Align::Inputs).unwrap();
+        assert_eq!(counts.compared, 0);
+        assert_eq!(log.0.iter().filter(|e| e.starts_with("+ ")).count(), 9);
+        assert_eq!(log.0.iter().filter(|e| e.starts_with("- ")).count(), 5);
+    }
+
+    /// Reordered rows and a changed output under inputs alignment: matched
+    /// by (row, x), the change is reported on the new table's id, in new
+    /// table order; a point in another row never matches.
+    #[test]
+    fn inputs_alignment_matches_by_row_and_value_in_any_order() {
+        let old = sweep(6, 0.0);
+        let mut new: Vec<_> = old.iter().rev().cloned().collect();
+        for (k, r) in new.iter_mut().enumerate() {
+            r.0 = format!("r.{:03}", k + 1);
+        }
+        new[2].3 += 1.0;
+        new[5].0 = "q.001".into();
+        let (log, counts) =
+            diff_aligned(&table(&old), &table(&new), u64::MAX, Align::Inputs).unwrap();
+        let y_old = old[3].3;
+        assert_eq!(
+            log.0,
+            [
+                format!("r.003 1 {y_old}→{}", y_old + 1.0),
+                "+ q.001 ok".to_string(),
+                "- r.001 ok".to_string()
+            ]
+        );
+        assert_eq!(counts.compared, 5);
+    }
+
+    #[test]
+    fn rows_of_case_ids() {
+        for (id, row) in [
+            ("fig2.03.117", "fig2"),
+            ("disp.ab2.s00017", "disp"),
+            ("disp.b00017", "disp"),
+            ("becu.01", "becu"),
+            ("plain", "plain"),
+            ("v1.2a", "v1.2a"),
+            ("a.sx", "a.sx"),
+            (".5", ".5"),
+            ("x.ab", "x.ab"),
+        ] {
+            assert_eq!(row_of(id.as_bytes()), row.as_bytes(), "{id}");
+        }
+    }
+
+    #[test]
+    fn events_survive_a_run_file() {
+        let events = [
+            Event::Added {
+                case: b"a",
+                status: b"ok",
+            },
+            Event::Removed {
+                case: b"b",
+                status: b"error",
+            },
+            Event::Status {
+                case: b"c",
+                old: b"ok",
+                new: b"error",
+                message: b"m",
+            },
+            Event::Cell {
+                case: b"d",
+                pair: 70_000,
+                old: b"1",
+                new: b"",
+            },
+        ];
+        let mut rec = ByteRecord::new();
+        for e in events {
+            encode(&e, &mut rec);
+            assert_eq!(decode_event(&rec), e);
+        }
     }
 
     #[test]
@@ -924,10 +1424,9 @@ mod tests {
             compare_in_partitions(
                 Table::new(p, t, &s).unwrap(),
                 Table::new(p, t, &s).unwrap(),
-                &s,
-                &s,
-                &Tolerances::default(),
-                &mut MatrixDiff::default(),
+                &Comparer::new(pairs(&s, &s, &Tolerances::default()), Align::Id),
+                &mut Counts::default(),
+                &mut Log::default(),
                 10,
             )
             .unwrap_err()

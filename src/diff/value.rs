@@ -57,16 +57,24 @@ impl Value {
             b"" => Value::Null,
             b"true" => Value::Bool(true),
             b"false" => Value::Bool(false),
-            [c, ..] if c.is_ascii_digit() || matches!(c, b'-' | b'+' | b'.') => {
-                match std::str::from_utf8(field)
-                    .ok()
-                    .and_then(|t| t.parse::<f64>().ok())
-                {
-                    Some(v) if v.is_finite() => Value::Number(v),
-                    _ => Value::Text(String::from_utf8_lossy(field).into_owned()),
-                }
-            }
-            _ => Value::Text(String::from_utf8_lossy(field).into_owned()),
+            _ => match parse_number(field) {
+                Some(v) => Value::Number(v),
+                None => Value::Text(String::from_utf8_lossy(field).into_owned()),
+            },
         }
+    }
+}
+
+/// A field that is a finite decimal number (what [`Value::parse`] reads as
+/// [`Value::Number`]), without allocating.
+pub fn parse_number(field: &[u8]) -> Option<f64> {
+    match field {
+        [c, ..] if c.is_ascii_digit() || matches!(c, b'-' | b'+' | b'.') => {
+            std::str::from_utf8(field)
+                .ok()
+                .and_then(|t| t.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+        }
+        _ => None,
     }
 }
