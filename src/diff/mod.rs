@@ -1,14 +1,21 @@
-//! Result-set comparison: two report folders → what changed, beyond tolerance.
+//! Result-set comparison: two report folders → what changed, beyond
+//! tolerance, summarised for a reviewer.
 //!
-//! Matrices are matched by name and cases by id. Reported: matrices and cases
-//! added or removed, status changes (ok ↔ error), inputs that differ for the
-//! same case (which makes the comparison of its outputs suspect), and outputs
-//! that differ beyond tolerance, with old and new values and the absolute and
-//! relative change. Two numbers `a`, `b` are equal within tolerance when
-//! `|a − b| ≤ atol + rtol · max(|a|, |b|)`.
+//! Matrices are matched by name and cases by id, or with [`Align::Inputs`]
+//! by row and input values. Two numbers `a`, `b` are equal within tolerance
+//! when `|a − b| ≤ atol + rtol · max(|a|, |b|)`.
 //!
-//! The tables are streamed ([`stream`]): memory stays bounded whatever their
-//! size; only the differences found are held.
+//! The data flow keeps memory bounded whatever the tables' size and however
+//! many cases differ:
+//!
+//! * [`stream`] reads both tables and hands each difference, in table order,
+//!   to an [`stream::Events`] sink; it holds none of them;
+//! * [`summary`] is that sink: it groups them by pattern (inputs by column
+//!   and old → new, outputs per column, cases per row) and keeps the largest
+//!   few per column as examples, and copies each to the full list
+//!   ([`list`], a CSV) when one is asked for;
+//! * [`render`] writes the summary as text, Markdown, JSON or an HTML page
+//!   (with [`panels`]' difference panels under each overlay chart).
 
 pub mod list;
 pub mod read;

@@ -665,16 +665,16 @@ pub fn markdown_limited(
     out.push("");
     for c in &d.models_changed {
         out.push(&format!(
-            "- model {} changed: {}",
+            "- model `{}` changed: {}",
             markdown_cell(&c.name),
             markdown_cell(&c.what.join("; "))
         ));
     }
     for m in &d.matrices_removed {
-        out.push(&format!("- matrix {} removed", markdown_cell(m)));
+        out.push(&format!("- matrix `{}` removed", markdown_cell(m)));
     }
     for m in &d.matrices_added {
-        out.push(&format!("- matrix {} added", markdown_cell(m)));
+        out.push(&format!("- matrix `{}` added", markdown_cell(m)));
     }
     let rows = overview(d);
     if !rows.is_empty() {

@@ -29,53 +29,307 @@ use std::path::{Path, PathBuf};
 const ROWS_PER_PARTITION: u64 = 250_000;
 
 /// A `results.csv` being read, checked against its schema.
+///
+/// Records are split without being parsed wherever that is exact: a record
+/// with no quote, no lone `\r` and one newline ends at that newline, and its
+/// fields are the pieces between commas (what any CSV parser makes of it).
+/// Anything else — a quoted field, a blank line, the end of the file — goes
+/// through csv-core, the csv crate's own parser, so that boundaries and
+/// fields are always the csv crate's. Identical records of two tables are
+/// then compared as bytes, unparsed ([`compare_tables`]).
 pub struct Table<R: Read> {
     path: PathBuf,
-    reader: csv::Reader<R>,
+    source: R,
+    buf: Vec<u8>,
+    /// Unread bytes: `buf[start..end]`.
+    start: usize,
+    end: usize,
+    eof: bool,
+    core: csv_core::Reader,
+    /// The last record read: `buf[rec_start..rec_end]`, and whether its
+    /// fields were parsed into `out`/`ends` (a record csv-core read).
+    rec_start: usize,
+    rec_end: usize,
+    parsed: bool,
+    /// csv-core ended the last record at the `\r` of a CRLF: the `\n` is
+    /// still to skip.
+    ended_at_cr: bool,
+    out: Vec<u8>,
+    ends: Vec<usize>,
+    /// Bytes and fields of `out`/`ends` the parsed record uses.
+    parsed_len: (usize, usize),
+    width: usize,
     rows: u64,
     expected: u64,
+    /// Lines consumed, for error messages.
+    line: u64,
 }
 
 const WHAT: &str = "results table";
 
+/// The longest record read: a table is casebook's, whose longest cells are
+/// error messages; a longer record is a corrupt or hostile file.
+const MAX_RECORD: usize = 64 << 20;
+
+/// Bytes read from the source at a time.
+const READ_CHUNK: usize = 1 << 20;
+
 impl<R: Read> Table<R> {
     /// Open a table: its header must be the schema's columns.
     pub fn new(path: &Path, source: R, schema: &ResultsSchema) -> Result<Self, ReadError> {
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .buffer_capacity(1 << 20)
-            .from_reader(source);
-        let mut header = ByteRecord::new();
-        let found = reader
-            .read_byte_record(&mut header)
-            .map_err(|e| csv_error(path, e))?;
+        let mut t = Table {
+            path: path.to_path_buf(),
+            source,
+            buf: vec![0; READ_CHUNK],
+            start: 0,
+            end: 0,
+            eof: false,
+            core: csv_core::Reader::new(),
+            rec_start: 0,
+            rec_end: 0,
+            parsed: false,
+            ended_at_cr: false,
+            out: Vec::new(),
+            ends: Vec::new(),
+            parsed_len: (0, 0),
+            width: schema.columns.len(),
+            rows: 0,
+            expected: schema.rows,
+            line: 0,
+        };
         let want: Vec<String> = schema.columns.iter().map(|c| c.header()).collect();
-        let got: Vec<&[u8]> = header.iter().collect();
-        if !found
-            || got.len() != want.len()
-            || got.iter().zip(&want).any(|(g, w)| *g != w.as_bytes())
-        {
+        // A UTF-8 byte-order mark is skipped, as the csv crate does.
+        while t.end < 3 && t.fill()? {}
+        if t.buf[..t.end].starts_with(b"\xef\xbb\xbf") {
+            t.start = 3;
+        }
+        // A header of another width is not the schema's (not a width error).
+        let header = match t.next_record() {
+            Ok(true) => {
+                let mut h = ByteRecord::new();
+                t.fields(&mut h);
+                Some(h)
+            }
+            Ok(false) => None,
+            Err(ReadError::Format(FormatError::Io { path, source })) => {
+                return Err(ReadError::Format(FormatError::Io { path, source }));
+            }
+            Err(_) => None,
+        };
+        let ok = header.is_some_and(|h| {
+            h.len() == want.len() && h.iter().zip(&want).all(|(g, w)| g == w.as_bytes())
+        });
+        if !ok {
             return Err(ReadError::corrupt(
                 path,
                 WHAT,
                 "the header row is not the columns of results.schema.json",
             ));
         }
-        Ok(Table {
-            path: path.to_path_buf(),
-            reader,
-            rows: 0,
-            expected: schema.rows,
+        Ok(t)
+    }
+
+    fn io(&self, source: io::Error) -> ReadError {
+        ReadError::Format(FormatError::Io {
+            path: self.path.clone(),
+            source,
         })
     }
 
-    /// Read the next row into `rec`; `false` at the end (after checking that
-    /// the table holds as many rows as its schema says).
-    fn next(&mut self, rec: &mut ByteRecord) -> Result<bool, ReadError> {
-        let more = self
-            .reader
-            .read_byte_record(rec)
-            .map_err(|e| csv_error(&self.path, e))?;
+    /// Read more bytes, moving the unread ones (`buf[start..end]`, which
+    /// holds a record being read) to the front; `false` at the end of the
+    /// source.
+    fn fill(&mut self) -> Result<bool, ReadError> {
+        if self.eof {
+            return Ok(false);
+        }
+        if self.start > 0 {
+            self.buf.copy_within(self.start..self.end, 0);
+            self.end -= self.start;
+            self.start = 0;
+        }
+        if self.buf.len() - self.end < READ_CHUNK / 2 {
+            if self.end > MAX_RECORD {
+                return Err(self.too_long());
+            }
+            self.buf.resize(self.end + READ_CHUNK, 0);
+        }
+        loop {
+            match self.source.read(&mut self.buf[self.end..]) {
+                Ok(0) => {
+                    self.eof = true;
+                    return Ok(false);
+                }
+                Ok(n) => {
+                    self.end += n;
+                    return Ok(true);
+                }
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(self.io(e)),
+            }
+        }
+    }
+
+    /// Find the next record, `buf[rec_start..rec_end]`, checking its width
+    /// and the row count; `false` at the end.
+    fn next_record(&mut self) -> Result<bool, ReadError> {
+        loop {
+            let hay = &self.buf[self.start..self.end];
+            match memchr::memchr2(b'\n', b'"', hay) {
+                Some(i) if hay[i] == b'\n' => {
+                    let line = &hay[..i];
+                    let body = line.strip_suffix(b"\r").unwrap_or(line);
+                    if i == 0 && self.ended_at_cr {
+                        // The `\n` of a CRLF that csv-core ended a record at `\r` before.
+                        self.start += 1;
+                        self.line += 1;
+                        continue;
+                    }
+                    if body.is_empty() || memchr::memchr(b'\r', body).is_some() {
+                        return self.next_parsed();
+                    }
+                    let commas = body.iter().filter(|&&b| b == b',').count();
+                    self.rec_start = self.start;
+                    self.rec_end = self.start + i + 1;
+                    self.start = self.rec_end;
+                    self.parsed = false;
+                    self.ended_at_cr = false;
+                    self.line += 1;
+                    return self.check_width(commas + 1);
+                }
+                Some(_) => return self.next_parsed(),
+                None if self.eof => {
+                    return if self.start == self.end {
+                        Ok(false)
+                    } else {
+                        self.next_parsed()
+                    };
+                }
+                None => {
+                    self.fill()?;
+                }
+            }
+        }
+    }
+
+    /// Read the next record with csv-core (quotes, blank lines, a last
+    /// record without newline), its fields into `out`/`ends`.
+    fn next_parsed(&mut self) -> Result<bool, ReadError> {
+        use csv_core::ReadRecordResult as R;
+        let (mut nout, mut nend) = (0, 0);
+        if self.out.is_empty() {
+            self.out.resize(1024, 0);
+        }
+        if self.ends.len() < self.width + 1 {
+            self.ends.resize(self.width + 1, 0);
+        }
+        let mut at = self.start;
+        loop {
+            let (res, nin, o, e) = self.core.read_record(
+                &self.buf[at..self.end],
+                &mut self.out[nout..],
+                &mut self.ends[nend..],
+            );
+            self.line += memchr::memchr_iter(b'\n', &self.buf[at..at + nin]).count() as u64;
+            at += nin;
+            nout += o;
+            nend += e;
+            match res {
+                R::Record => {
+                    self.rec_start = self.start;
+                    self.rec_end = at;
+                    self.start = at;
+                    self.parsed = true;
+                    self.ended_at_cr = at > 0 && self.buf[at - 1] == b'\r';
+                    self.parsed_len = (nout, nend);
+                    return self.check_width(nend);
+                }
+                R::End => {
+                    self.start = at;
+                    return Ok(false);
+                }
+                R::OutputFull => {
+                    if self.out.len() > MAX_RECORD {
+                        return Err(self.too_long());
+                    }
+                    let n = self.out.len();
+                    self.out.resize(2 * n, 0);
+                }
+                R::OutputEndsFull => {
+                    if nend > self.width {
+                        // More fields than the header has: no need to count them all.
+                        return self.check_width(nend + 1);
+                    }
+                    let n = self.ends.len();
+                    self.ends.resize(2 * n, 0);
+                }
+                R::InputEmpty => {
+                    // Keep the record's bytes (moved to the front) for comparing.
+                    let moved = self.start;
+                    self.fill()?;
+                    at -= moved;
+                }
+            }
+        }
+    }
+
+    fn too_long(&self) -> ReadError {
+        ReadError::corrupt(
+            &self.path,
+            WHAT,
+            format!(
+                "line {}: a record longer than {} MiB",
+                self.line + 1,
+                MAX_RECORD >> 20
+            ),
+        )
+    }
+
+    /// A record of `n` fields was read: it must have the header's width, and
+    /// the table no more rows than its schema lists (the header is record 0).
+    fn check_width(&mut self, n: usize) -> Result<bool, ReadError> {
+        if n != self.width {
+            return Err(ReadError::corrupt(
+                &self.path,
+                WHAT,
+                format!(
+                    "line {}: {n} fields, the header has {}",
+                    self.line, self.width
+                ),
+            ));
+        }
+        Ok(true)
+    }
+
+    /// The bytes of the last record read.
+    fn raw(&self) -> &[u8] {
+        &self.buf[self.rec_start..self.rec_end]
+    }
+
+    /// The fields of the last record read, into `rec`.
+    fn fields(&self, rec: &mut ByteRecord) {
+        rec.clear();
+        if self.parsed {
+            let (nout, nend) = self.parsed_len;
+            let mut from = 0;
+            for &to in &self.ends[..nend] {
+                rec.push_field(&self.out[from..to.min(nout)]);
+                from = to;
+            }
+        } else {
+            let line = self.raw();
+            let line = line.strip_suffix(b"\n").unwrap_or(line);
+            let line = line.strip_suffix(b"\r").unwrap_or(line);
+            for f in line.split(|&b| b == b',') {
+                rec.push_field(f);
+            }
+        }
+    }
+
+    /// The next row, unparsed (`raw()`); `false` at the end, after checking
+    /// that the table holds as many rows as its schema says.
+    fn next_row(&mut self) -> Result<bool, ReadError> {
+        let more = self.next_record()?;
         if more {
             self.rows += 1;
             if self.rows > self.expected {
@@ -83,6 +337,15 @@ impl<R: Read> Table<R> {
             }
         } else if self.rows != self.expected {
             return Err(self.count_error());
+        }
+        Ok(more)
+    }
+
+    /// Read the next row into `rec`; `false` at the end.
+    fn next(&mut self, rec: &mut ByteRecord) -> Result<bool, ReadError> {
+        let more = self.next_row()?;
+        if more {
+            self.fields(rec);
         }
         Ok(more)
     }
@@ -107,28 +370,6 @@ impl<R: Read> Table<R> {
 
     fn remaining(&self) -> u64 {
         self.expected.saturating_sub(self.rows)
-    }
-}
-
-fn csv_error(path: &Path, e: csv::Error) -> ReadError {
-    match e.into_kind() {
-        csv::ErrorKind::Io(source) => ReadError::Format(FormatError::Io {
-            path: path.to_path_buf(),
-            source,
-        }),
-        csv::ErrorKind::UnequalLengths {
-            pos,
-            expected_len,
-            len,
-        } => ReadError::corrupt(
-            path,
-            WHAT,
-            format!(
-                "line {}: {len} fields, the header has {expected_len}",
-                pos.map_or(0, |p| p.line())
-            ),
-        ),
-        other => ReadError::corrupt(path, WHAT, format!("{other:?}")),
     }
 }
 
@@ -855,51 +1096,96 @@ impl PartReader {
 /// ([`pairs`]): the differences go to `sink` in the order [`Events`] gives,
 /// the compared cases are counted in `counts`.
 ///
-/// The old table is parsed on a second thread ([`ReadAhead`]) while this one
-/// parses the new table and compares.
+/// While the tables hold the same cases in the same order they are read in
+/// step, and a record identical to its counterpart, byte for byte, is
+/// counted and not parsed. From the first row where they part, the old table
+/// is parsed on a second thread ([`ReadAhead`]) while this one parses the
+/// new table and matches the rest partition by partition.
 pub fn compare_tables<A: Read + Send, B: Read>(
-    old: Table<A>,
-    new: Table<B>,
+    mut old: Table<A>,
+    mut new: Table<B>,
     pairs: Vec<Pair>,
     align: Align,
     counts: &mut Counts,
     sink: &mut impl Events,
 ) -> Result<(), ReadError> {
     let cmp = Comparer::new(pairs, align);
+    let Some(parted) = compare_in_step(&mut old, &mut new, &cmp, counts, sink)? else {
+        return Ok(());
+    };
     std::thread::scope(|scope| {
         let old = ReadAhead::start(scope, old);
-        compare_in_partitions(old, new, &cmp, counts, sink, ROWS_PER_PARTITION)
+        compare_in_partitions(old, new, parted, &cmp, counts, sink, ROWS_PER_PARTITION)
     })
 }
 
-/// [`compare_tables`] with the partition size as a parameter (tests use tiny
-/// partitions to exercise the spill files).
+/// Where two tables part: the rows read and not yet matched (`None` for a
+/// table that ended), at position `seq`.
+struct Parted {
+    old: Option<ByteRecord>,
+    new: Option<ByteRecord>,
+    seq: u64,
+}
+
+/// Compare the rows of two tables in step while they are the same cases;
+/// `None` when both ended so, else where they parted.
+fn compare_in_step<A: Read, B: Read>(
+    old: &mut Table<A>,
+    new: &mut Table<B>,
+    cmp: &Comparer,
+    counts: &mut Counts,
+    sink: &mut impl Events,
+) -> Result<Option<Parted>, ReadError> {
+    let (mut o, mut n) = (ByteRecord::new(), ByteRecord::new());
+    let mut seq = 0u64;
+    loop {
+        let (a, b) = (old.next_row()?, new.next_row()?);
+        if a && b && old.raw() == new.raw() {
+            counts.compared += 1;
+            seq += 1;
+            continue;
+        }
+        if a {
+            old.fields(&mut o);
+        }
+        if b {
+            new.fields(&mut n);
+        }
+        if a && b && cmp.same_case(&o, &n) {
+            cmp.rows(&o, &n, seq, counts, sink)?;
+            seq += 1;
+            continue;
+        }
+        if !a && !b {
+            return Ok(None);
+        }
+        return Ok(Some(Parted {
+            old: a.then_some(o),
+            new: b.then_some(n),
+            seq,
+        }));
+    }
+}
+
+/// Match the rest of two tables that parted, partition by partition
+/// (tests use tiny partitions to exercise the spill files).
 fn compare_in_partitions(
     mut old: impl Rows,
     mut new: impl Rows,
+    parted: Parted,
     cmp: &Comparer,
     counts: &mut Counts,
     sink: &mut impl Events,
     rows_per_partition: u64,
 ) -> Result<(), ReadError> {
-    let (mut o, mut n) = (ByteRecord::new(), ByteRecord::new());
-    let mut seq = 0u64;
-    // Same order: compare as read.
-    let (more_old, more_new) = loop {
-        let (a, b) = (old.next(&mut o)?, new.next(&mut n)?);
-        if !(a && b && cmp.same_case(&o, &n)) {
-            break (a, b);
-        }
-        cmp.rows(&o, &n, seq, counts, sink)?;
-        seq += 1;
-    };
-    if !more_old && !more_new {
-        return Ok(());
-    }
-    // Diverged: partition the rest of both tables.
-    let parts = old
-        .remaining()
-        .max(new.remaining())
+    let pending_old = parted.old.is_some();
+    let pending_new = parted.new.is_some();
+    let mut o = parted.old.unwrap_or_default();
+    let mut n = parted.new.unwrap_or_default();
+    let seq = parted.seq;
+    // Partition the rest of both tables (the pending rows included).
+    let parts = (old.remaining() + u64::from(pending_old))
+        .max(new.remaining() + u64::from(pending_new))
         .div_ceil(rows_per_partition)
         .max(1);
     let spill = parts > 1;
@@ -913,7 +1199,7 @@ fn compare_in_partitions(
     let part_of =
         |rec: &ByteRecord| (crate::format::fnv1a(cmp.partition_key(rec)) % parts) as usize;
     let (mut so, mut sn) = (seq, seq);
-    let mut pending = (more_old, more_new);
+    let mut pending = (pending_old, pending_new);
     loop {
         if pending.0 {
             old_parts[part_of(&o)]
@@ -1134,32 +1420,41 @@ mod tests {
         let p = Path::new("results.csv");
         let tol = Tolerances::default();
         let cmp = Comparer::new(pairs(&os, &ns, &tol), align);
-        let (mut plain, mut ahead) = (Log::default(), Log::default());
-        let (mut pc, mut ac) = (Counts::default(), Counts::default());
-        let a = compare_in_partitions(
-            Table::new(p, old, &os)?,
-            Table::new(p, new, &ns)?,
-            &cmp,
-            &mut pc,
-            &mut plain,
-            per_partition,
-        );
-        let b = std::thread::scope(|scope| {
-            let old = ReadAhead::start(scope, Table::new(p, old, &os)?);
-            compare_in_partitions(
-                old,
-                Table::new(p, new, &ns)?,
-                &cmp,
-                &mut ac,
-                &mut ahead,
-                per_partition,
-            )
-        });
-        match (a, b) {
-            (Ok(()), Ok(())) => {
-                assert_eq!(plain, ahead, "read ahead or not, the same differences");
-                assert_eq!(pc, ac);
-                Ok((plain, pc))
+        let run = |ahead: bool| -> Result<(Log, Counts), ReadError> {
+            let (mut ot, mut nt) = (Table::new(p, old, &os)?, Table::new(p, new, &ns)?);
+            let (mut log, mut counts) = (Log::default(), Counts::default());
+            if let Some(parted) = compare_in_step(&mut ot, &mut nt, &cmp, &mut counts, &mut log)? {
+                if ahead {
+                    std::thread::scope(|scope| {
+                        let ot = ReadAhead::start(scope, ot);
+                        compare_in_partitions(
+                            ot,
+                            nt,
+                            parted,
+                            &cmp,
+                            &mut counts,
+                            &mut log,
+                            per_partition,
+                        )
+                    })?;
+                } else {
+                    compare_in_partitions(
+                        ot,
+                        nt,
+                        parted,
+                        &cmp,
+                        &mut counts,
+                        &mut log,
+                        per_partition,
+                    )?;
+                }
+            }
+            Ok((log, counts))
+        };
+        match (run(false), run(true)) {
+            (Ok(a), Ok(b)) => {
+                assert_eq!(a, b, "read ahead or not, the same differences");
+                Ok(a)
             }
             (Err(x), Err(y)) => {
                 assert_eq!(x.to_string(), y.to_string());
@@ -1409,6 +1704,146 @@ mod tests {
         }
     }
 
+    /// Every record as the csv crate reads it.
+    fn csv_records(bytes: &[u8]) -> Result<Vec<Vec<Vec<u8>>>, String> {
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(bytes);
+        r.byte_records()
+            .map(|rec| {
+                rec.map(|rec| rec.iter().map(<[u8]>::to_vec).collect())
+                    .map_err(|e| e.to_string())
+            })
+            .collect()
+    }
+
+    /// Every record as [`Table`] reads it (header included), or its error.
+    fn table_records(bytes: &[u8], width: usize) -> Result<Vec<Vec<Vec<u8>>>, String> {
+        let mut s = schema(0);
+        s.columns.truncate(width);
+        let header: Vec<String> = s.columns.iter().map(|c| c.header()).collect();
+        let mut full = header.join(",").into_bytes();
+        full.extend_from_slice(b"\r\n");
+        full.extend_from_slice(bytes);
+        s.rows = u64::MAX;
+        let mut t = Table::new(Path::new("t.csv"), &full[..], &s).map_err(|e| e.to_string())?;
+        let mut out = vec![header.iter().map(|h| h.as_bytes().to_vec()).collect()];
+        let mut rec = ByteRecord::new();
+        while t.next_record().map_err(|e| e.to_string())? {
+            t.fields(&mut rec);
+            out.push(rec.iter().map(<[u8]>::to_vec).collect());
+        }
+        Ok(out)
+    }
+
+    /// Quoted fields with commas, quotes and newlines, CRLF and LF, blank
+    /// lines, no newline at the end, a byte-order mark: the records and
+    /// fields are the csv crate's, and identical records stay identical
+    /// bytes after a quoted one (the CRLF the parser left half read).
+    #[test]
+    fn records_are_the_csv_crates() {
+        for body in [
+            &b"a,1\r\nb,2\r\n"[..],
+            b"a,1\nb,2",
+            b"\"a,\"\"x\"\"\",1\r\nb,2\r\nc,3\r\n",
+            b"\"multi\r\nline\",1\r\n\r\nb,\"2\"\n\nc,3",
+            b"a,1\r\n\r\n\r\nb,2\r\n",
+            b"\"q\",1\r",
+        ] {
+            let want = csv_records(&[&b"case,solver\r\n"[..], body].concat()).unwrap();
+            assert_eq!(
+                table_records(body, 2).unwrap(),
+                want,
+                "{}",
+                String::from_utf8_lossy(body)
+            );
+        }
+        // After a quoted record the fast path resumes: raw bytes compare.
+        let s = schema(2);
+        let t =
+            b"case,solver,status,message,x [-],y [-]\r\nq,s,error,\"a, b\",1,2\r\nr,s,ok,,1,2\r\n";
+        let mut table = Table::new(Path::new("t"), &t[..], &s).unwrap();
+        assert!(table.next_row().unwrap() && table.parsed);
+        assert!(table.next_row().unwrap() && !table.parsed);
+        assert_eq!(table.raw(), b"r,s,ok,,1,2\r\n");
+        assert!(!table.next_row().unwrap());
+        // A byte-order mark before the header is skipped.
+        let bom = [&b"\xef\xbb\xbf"[..], &t[..]].concat();
+        assert!(Table::new(Path::new("t"), &bom[..], &s).is_ok());
+    }
+
+    proptest::proptest! {
+        /// Random tables of quoted and plain fields (commas, quotes, CR,
+        /// LF inside), CRLF or LF, blank lines: read as the csv crate reads
+        /// them, or refused where it refuses a ragged row.
+        #[test]
+        fn records_match_the_csv_crate(
+            rows in proptest::collection::vec(
+                proptest::collection::vec("[a-c,\"\r\n]{0,4}", 3), 0..12),
+            crlf in proptest::bool::ANY,
+            blank in 0usize..12,
+            chunked in proptest::bool::ANY,
+        ) {
+            let mut body = Vec::new();
+            for (k, row) in rows.iter().enumerate() {
+                let fields: Vec<String> = row.iter().map(|f| {
+                    if f.contains([',', '"', '\r', '\n']) || f.is_empty() && k % 2 == 0 {
+                        format!("\"{}\"", f.replace('"', "\"\""))
+                    } else {
+                        f.clone()
+                    }
+                }).collect();
+                body.extend_from_slice(fields.join(",").as_bytes());
+                body.extend_from_slice(if crlf { b"\r\n" } else { b"\n" });
+                if k == blank {
+                    body.extend_from_slice(b"\r\n");
+                }
+            }
+            let header = b"case,solver,status\r\n";
+            let want = csv_records(&[&header[..], &body].concat());
+            let got = if chunked {
+                // Through a reader that gives 3 bytes at a time.
+                struct Slow<'a>(&'a [u8]);
+                impl Read for Slow<'_> {
+                    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+                        let n = buf.len().min(3).min(self.0.len());
+                        buf[..n].copy_from_slice(&self.0[..n]);
+                        self.0 = &self.0[n..];
+                        Ok(n)
+                    }
+                }
+                let mut s = schema(u64::MAX);
+                s.columns.truncate(3);
+                let full = [&header[..], &body].concat();
+                let mut t = Table::new(Path::new("t"), Slow(&full), &s).unwrap();
+                let mut out = vec![vec![b"case".to_vec(), b"solver".to_vec(), b"status".to_vec()]];
+                let mut rec = ByteRecord::new();
+                let mut err = None;
+                loop {
+                    match t.next_record() {
+                        Ok(true) => {
+                            t.fields(&mut rec);
+                            out.push(rec.iter().map(<[u8]>::to_vec).collect());
+                        }
+                        Ok(false) => break,
+                        Err(e) => {
+                            err = Some(e.to_string());
+                            break;
+                        }
+                    }
+                }
+                err.map_or(Ok(out), Err)
+            } else {
+                table_records(&body, 3)
+            };
+            match (want, got) {
+                (Ok(w), Ok(g)) => proptest::prop_assert_eq!(w, g),
+                (Err(_), Err(_)) => {}
+                (w, g) => proptest::prop_assert!(false, "csv {:?}, table {:?}", w, g),
+            }
+        }
+    }
+
     #[test]
     fn tables_that_disagree_with_their_schema_are_refused() {
         let t = table(&rows(0..5));
@@ -1420,17 +1855,9 @@ mod tests {
         assert!(Table::new(p, bad.as_bytes(), &schema(5)).is_err());
         // The error of comparing table `t` with itself under a schema of `rows` rows.
         let self_diff_error = |t: &[u8], rows: u64| {
-            let s = schema(rows);
-            compare_in_partitions(
-                Table::new(p, t, &s).unwrap(),
-                Table::new(p, t, &s).unwrap(),
-                &Comparer::new(pairs(&s, &s, &Tolerances::default()), Align::Id),
-                &mut Counts::default(),
-                &mut Log::default(),
-                10,
-            )
-            .unwrap_err()
-            .to_string()
+            diff_as(t, t, rows, rows, 10, Align::Id)
+                .unwrap_err()
+                .to_string()
         };
         // Fewer or more rows than the schema says.
         for rows in [4, 6] {
