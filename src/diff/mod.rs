@@ -10,6 +10,7 @@
 //! The tables are streamed ([`stream`]): memory stays bounded whatever their
 //! size; only the differences found are held.
 
+pub mod panels;
 pub mod read;
 pub mod render;
 pub mod stats;

@@ -406,7 +406,10 @@ pub fn html(d: &Diff, dir: &Path) -> Result<(), String> {
     for m in &d.matrices {
         let mut chart_files = Vec::new();
         for (stem, old, new) in &m.charts {
-            let svg = charts::render(&overlay(old, new))?;
+            let svg = match super::panels::difference(old, new) {
+                Some(panel) => charts::stacked::render_stacked(&overlay(old, new), &panel),
+                None => charts::render(&overlay(old, new))?,
+            };
             let file = format!("{}-{stem}.svg", crate::format::folder_name(&m.name));
             std::fs::write(dir.join(&file), svg)
                 .map_err(|e| format!("cannot write {file}: {e}"))?;

@@ -5,7 +5,7 @@
 //! dashes, markers), [`legend`] (where the legend goes), [`render`] (the SVG
 //! of a chart on two numeric axes: curves, and vertical bars — [`Column`] —
 //! for histograms), [`bars`] (horizontal bars on a categorical axis, with
-//! interval whiskers).
+//! interval whiskers), [`stacked`] (a chart over a panel on its x axis).
 //! This file prepares the data — grouping, units, legend names, gaps,
 //! downsampling — apart from drawing, so it can be tested without SVG.
 //!
@@ -25,6 +25,7 @@ pub mod bars;
 pub mod format;
 pub mod legend;
 pub mod render;
+pub mod stacked;
 pub mod style;
 pub mod text;
 pub mod ticks;

@@ -8,7 +8,9 @@
 //! them. What remains for a drawing layer — lines, polygons, a clip path —
 //! is a few lines of SVG, so this module writes it directly: coordinates
 //! with two decimals, text via [`super::text`], ticks via [`super::ticks`]
-//! and [`super::format`], the legend via [`super::legend`].
+//! and [`super::format`], the legend via [`super::legend`]. The pieces of a
+//! chart — axes, ticks, titles, layout, data, legend — are functions of their
+//! own, so [`super::stacked`] draws a chart and its panel with the same code.
 
 use super::format::{self, Labels};
 use super::legend::{self, Placement, Rect};
@@ -79,7 +81,7 @@ impl Axis {
         }
     }
 
-    fn widest_label(&self) -> f64 {
+    pub(super) fn widest_label(&self) -> f64 {
         self.labels
             .labels
             .iter()
@@ -231,14 +233,30 @@ fn px_rect(a: (f64, f64), b: (f64, f64)) -> Rect {
 /// the clip path of the plot area.
 pub(super) fn svg_head(title: &str, w: f64, h: f64, plot: &Rect) -> String {
     format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"Helvetica, Arial, 'Liberation Sans', sans-serif\" fill=\"#222\">\n<title>{}</title>\n<rect width=\"{w}\" height=\"{h}\" fill=\"#fff\"/>\n<defs><clipPath id=\"plot\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
+        "{}<defs>{}</defs>\n",
+        svg_open(title, w, h),
+        clip_path("plot", plot)
+    )
+}
+
+/// The `<svg>` element, its title and its white background.
+pub(super) fn svg_open(title: &str, w: f64, h: f64) -> String {
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"Helvetica, Arial, 'Liberation Sans', sans-serif\" fill=\"#222\">\n<title>{}</title>\n<rect width=\"{w}\" height=\"{h}\" fill=\"#fff\"/>\n",
         crate::report::escape::xml(title),
+        w = n(w),
+        h = n(h)
+    )
+}
+
+/// A clip path `id` of one plot area.
+pub(super) fn clip_path(id: &str, plot: &Rect) -> String {
+    format!(
+        "<clipPath id=\"{id}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\"/></clipPath>",
         n(plot.x),
         n(plot.y),
         n(plot.w),
-        n(plot.h),
-        w = n(w),
-        h = n(h)
+        n(plot.h)
     )
 }
 
@@ -268,6 +286,12 @@ pub(super) fn legend_box(r: &Rect) -> String {
 
 /// The x tick marks, grid lines and labels below `plot`.
 pub(super) fn x_ticks(s: &mut String, x: &Axis, plot: &Rect) {
+    x_ticks_labelled(s, x, plot, true);
+}
+
+/// The x tick marks and grid lines of `plot`, with their labels below it
+/// when `labels` (a plot stacked over another leaves them to the lower one).
+pub(super) fn x_ticks_labelled(s: &mut String, x: &Axis, plot: &Rect, labels: bool) {
     let py1 = plot.y + plot.h;
     for (v, l) in x.ticks.values.iter().zip(&x.labels.labels) {
         let px = plot.x + x.frac(*v) * plot.w;
@@ -279,6 +303,9 @@ pub(super) fn x_ticks(s: &mut String, x: &Axis, plot: &Rect) {
             n(py1),
             n(TICK_LEN)
         );
+        if !labels {
+            continue;
+        }
         s.push_str(&text::svg(
             l,
             px,
@@ -291,127 +318,9 @@ pub(super) fn x_ticks(s: &mut String, x: &Axis, plot: &Rect) {
     }
 }
 
-/// Draw `data` as a standalone SVG document.
-pub fn render(data: &ChartData) -> String {
-    let (x0, x1) = data.x_range.unwrap_or_else(|| {
-        bounds(
-            data.curves
-                .iter()
-                .flat_map(|c| c.points.iter().map(|p| p.0))
-                .chain(data.columns.iter().flat_map(|c| [c.x0, c.x1]))
-                .chain(data.marks.iter().map(|m| m.x)),
-            data.log_x,
-        )
-    });
-    let (y0, y1) = data.y_range.unwrap_or_else(|| {
-        bounds(
-            data.curves
-                .iter()
-                .flat_map(|c| c.points.iter().map(|p| p.1))
-                .chain(data.columns.iter().flat_map(|c| [0.0, c.y])),
-            data.log_y,
-        )
-    });
-    let y = Axis::new(y0, y1, data.log_y, 4, 8, data.y_range.is_none());
-    let (y0, y1) = (y.lo, y.hi);
-    let entries = legend_entries(data);
-    let show_legend = entries.len() > 1;
-    let legend_w = entries
-        .iter()
-        .map(|e| text::width(&e.label, LEGEND_PX))
-        .fold(0.0, f64::max)
-        + KEY_LEN
-        + 26.0;
-    let row = LEGEND_PX * 1.45;
-    let legend_h = entries.len() as f64 * row + 12.0;
-
-    let left = 14.0 + TITLE_PX * 1.2 + 10.0 + y.widest_label() + TICK_LEN + 6.0;
-    let bottom = TICK_LEN + 8.0 + TICK_PX + 12.0 + TITLE_PX + 12.0;
-    let mut right = 28.0;
-    let declared = data.curves.iter().any(|c| c.dashed);
-    // One curve needs no markers to be told apart.
-    let several = data.curves.len() > 1;
-
-    // Mark labels take rows above the plot; their layout depends on the
-    // plot's width only, not on its top.
-    let plot_for = |right: f64, top: f64| Rect {
-        x: left,
-        y: top,
-        w: WIDTH - left - right,
-        h: HEIGHT - top - bottom,
-    };
-    let top_for = |rows: usize| {
-        if rows == 0 {
-            16.0
-        } else {
-            10.0 + rows as f64 * MARK_ROW + 6.0
-        }
-    };
-    let mut plot = plot_for(right, 16.0);
-    let mut x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
-    let (mut mark_at, rows) = mark_rows(data, &x, &plot);
-    plot = plot_for(right, top_for(rows));
-    let to_px = |x: &Axis, plot: &Rect, p: (f64, f64)| {
-        (
-            plot.x + x.frac(p.0) * plot.w,
-            plot.y + (1.0 - y.frac(p.1)) * plot.h,
-        )
-    };
-    let polylines = |x: &Axis, plot: &Rect| -> Vec<Vec<(f64, f64)>> {
-        let mut lines = Vec::new();
-        for c in &data.curves {
-            for run in c.runs() {
-                lines.push(run.iter().map(|&p| to_px(x, plot, p)).collect());
-            }
-        }
-        for m in data.x_marks.iter().chain(data.marks.iter().map(|m| &m.x)) {
-            lines.push(vec![to_px(x, plot, (*m, y0)), to_px(x, plot, (*m, y1))]);
-        }
-        lines
-    };
-    let column_base = if data.log_y { y0 } else { 0.0f64.clamp(y0, y1) };
-    let boxes = |x: &Axis, plot: &Rect| -> Vec<Rect> {
-        data.columns
-            .iter()
-            .map(|c| {
-                px_rect(
-                    to_px(x, plot, (c.x0, column_base)),
-                    to_px(x, plot, (c.x1, c.y.clamp(y0, y1))),
-                )
-            })
-            .collect()
-    };
-    let mut legend_at = None;
-    if show_legend {
-        match legend::place_clear(
-            legend_w,
-            legend_h,
-            &plot,
-            &polylines(&x, &plot),
-            &boxes(&x, &plot),
-        ) {
-            Placement::Inside(r) => legend_at = Some(r),
-            Placement::Outside => {
-                right = legend_w + 24.0;
-                plot = plot_for(right, 16.0);
-                x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
-                let (at, rows) = mark_rows(data, &x, &plot);
-                mark_at = at;
-                plot = plot_for(right, top_for(rows));
-                legend_at = Some(Rect {
-                    x: plot.x + plot.w + 14.0,
-                    y: plot.y,
-                    w: legend_w,
-                    h: legend_h,
-                });
-            }
-        }
-    }
-
-    let mut s = svg_head(&data.title, WIDTH, HEIGHT, &plot);
-    // Grid (majors only) and ticks.
+/// The y tick marks, grid lines and labels left of `plot`.
+pub(super) fn y_ticks(s: &mut String, y: &Axis, plot: &Rect) {
     let px0 = plot.x;
-    x_ticks(&mut s, &x, &plot);
     for (v, l) in y.ticks.values.iter().zip(&y.labels.labels) {
         let py = plot.y + (1.0 - y.frac(*v)) * plot.h;
         let _ = writeln!(
@@ -432,19 +341,25 @@ pub fn render(data: &ChartData) -> String {
         ));
         s.push('\n');
     }
-    s.push_str(&frame(&plot));
-    // Axis titles.
+}
+
+/// The x axis title, centred under `plot` with its baseline at `baseline`.
+pub(super) fn x_title(s: &mut String, x: &Axis, title: &str, plot: &Rect, baseline: f64) {
     s.push_str(&text::svg(
-        &x.title(&data.x_label),
+        &x.title(title),
         plot.x + plot.w / 2.0,
-        HEIGHT - 14.0,
+        baseline,
         TITLE_PX,
         Anchor::Middle,
         false,
     ));
     s.push('\n');
+}
+
+/// The y axis title, turned and centred on `plot`'s height.
+pub(super) fn y_title(s: &mut String, y: &Axis, title: &str, plot: &Rect) {
     s.push_str(&text::svg(
-        &y.title(&data.y_label),
+        &y.title(title),
         14.0 + TITLE_PX,
         plot.y + plot.h / 2.0,
         TITLE_PX,
@@ -452,9 +367,254 @@ pub fn render(data: &ChartData) -> String {
         true,
     ));
     s.push('\n');
-    // Bars, reference lines and curves, clipped to the plot area.
-    s.push_str("<g clip-path=\"url(#plot)\">\n");
-    for r in boxes(&x, &plot) {
+}
+
+/// Space below a line chart's plot: x tick labels and the x title, px.
+pub(super) const BOTTOM: f64 = TICK_LEN + 8.0 + TICK_PX + 12.0 + TITLE_PX + 12.0;
+
+/// The x range of a chart: declared, else the padded bounds of its curves,
+/// bars and marks.
+fn x_extent(data: &ChartData) -> (f64, f64) {
+    data.x_range.unwrap_or_else(|| {
+        bounds(
+            data.curves
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| p.0))
+                .chain(data.columns.iter().flat_map(|c| [c.x0, c.x1]))
+                .chain(data.marks.iter().map(|m| m.x)),
+            data.log_x,
+        )
+    })
+}
+
+/// The y axis of a chart: its declared range, else the padded bounds of its
+/// curves and bars (a log axis widened to end on a tick).
+pub(super) fn y_axis(data: &ChartData) -> Axis {
+    let (y0, y1) = data.y_range.unwrap_or_else(|| {
+        bounds(
+            data.curves
+                .iter()
+                .flat_map(|c| c.points.iter().map(|p| p.1))
+                .chain(data.columns.iter().flat_map(|c| [0.0, c.y])),
+            data.log_y,
+        )
+    });
+    Axis::new(y0, y1, data.log_y, 4, 8, data.y_range.is_none())
+}
+
+/// A linear axis for a short plot: 4 to 6 ticks inside [lo, hi], as any
+/// axis chooses them (at most 6: 25 px apart in a 150 px plot). Inside a
+/// range, two neighbouring 1-2-5 steps can give 3 ticks and 7 or more
+/// ([0.3, 3.7]: 1, 2, 3 or 0.5 … 3.5); the range is then widened to end on
+/// the ticks of the largest step that gives at least 4 ([0, 4]). The next
+/// larger step gave at most 3, so the range spans at most 2 of its steps, 5
+/// of this one: 4 to 7 ticks.
+pub(super) fn short_axis(lo: f64, hi: f64) -> Axis {
+    let inside = Axis::new(lo, hi, false, 4, 6, false);
+    let span = hi - lo;
+    if inside.ticks.values.len() >= 4 || !(span > 0.0 && span.is_finite()) {
+        return inside;
+    }
+    let snap = |step: f64| ((lo / step).floor() * step, (hi / step).ceil() * step);
+    let count = |step: f64| {
+        let (a, b) = snap(step);
+        ((b - a) / step).round() as usize + 1
+    };
+    // 10ᵉ (at least the span: at most 3 ticks), then 5, 2, 1 × 10ᵉ⁻¹, …
+    let top = span.log10().ceil() as i32;
+    match (top - 30..=top)
+        .rev()
+        .flat_map(|e| [10.0, 5.0, 2.0].map(|m| m * 10f64.powi(e - 1)))
+        .find(|&step| count(step) >= 4)
+    {
+        Some(step) => {
+            let (a, b) = snap(step);
+            Axis::new(a, b, false, 4, count(step), false)
+        }
+        None => inside,
+    }
+}
+
+/// The left margin of a plot whose widest y tick label is `widest` px: the
+/// y title, the labels, the tick marks.
+pub(super) fn left_margin(widest: f64) -> f64 {
+    14.0 + TITLE_PX * 1.2 + 10.0 + widest + TICK_LEN + 6.0
+}
+
+/// How the curves of a figure are styled.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct CurveStyle {
+    /// Some curve is declared dashed: dashes keep that meaning and the other
+    /// curves are solid (no style-cycle dashes).
+    declared: bool,
+    /// Several curves: markers tell them apart.
+    several: bool,
+}
+
+impl CurveStyle {
+    pub(super) fn of(data: &ChartData) -> CurveStyle {
+        CurveStyle {
+            declared: data.curves.iter().any(|c| c.dashed),
+            // One curve needs no markers to be told apart.
+            several: data.curves.len() > 1,
+        }
+    }
+}
+
+/// A point in data units → pixels of `plot`.
+fn to_px(x: &Axis, y: &Axis, plot: &Rect, p: (f64, f64)) -> (f64, f64) {
+    (
+        plot.x + x.frac(p.0) * plot.w,
+        plot.y + (1.0 - y.frac(p.1)) * plot.h,
+    )
+}
+
+/// Every curve run and reference line of `data` as pixel polylines.
+fn polylines(data: &ChartData, x: &Axis, y: &Axis, plot: &Rect) -> Vec<Vec<(f64, f64)>> {
+    let mut lines = Vec::new();
+    for c in &data.curves {
+        for run in c.runs() {
+            lines.push(run.iter().map(|&p| to_px(x, y, plot, p)).collect());
+        }
+    }
+    for m in data.x_marks.iter().chain(data.marks.iter().map(|m| &m.x)) {
+        lines.push(vec![
+            to_px(x, y, plot, (*m, y.lo)),
+            to_px(x, y, plot, (*m, y.hi)),
+        ]);
+    }
+    lines
+}
+
+/// The pixel boxes of `data`'s bars.
+fn boxes(data: &ChartData, x: &Axis, y: &Axis, plot: &Rect) -> Vec<Rect> {
+    let (y0, y1) = (y.lo, y.hi);
+    let column_base = if data.log_y { y0 } else { 0.0f64.clamp(y0, y1) };
+    data.columns
+        .iter()
+        .map(|c| {
+            px_rect(
+                to_px(x, y, plot, (c.x0, column_base)),
+                to_px(x, y, plot, (c.x1, c.y.clamp(y0, y1))),
+            )
+        })
+        .collect()
+}
+
+/// A chart's legend: its entries and size.
+pub(super) struct Legend {
+    entries: Vec<LegendEntry>,
+    w: f64,
+    h: f64,
+    row: f64,
+}
+
+impl Legend {
+    pub(super) fn of(data: &ChartData) -> Legend {
+        let entries = legend_entries(data);
+        let w = entries
+            .iter()
+            .map(|e| text::width(&e.label, LEGEND_PX))
+            .fold(0.0, f64::max)
+            + KEY_LEN
+            + 26.0;
+        let row = LEGEND_PX * 1.45;
+        let h = entries.len() as f64 * row + 12.0;
+        Legend { entries, w, h, row }
+    }
+
+    fn shown(&self) -> bool {
+        self.entries.len() > 1
+    }
+}
+
+/// Where a line chart's plot goes: its box, its x axis, its mark labels and
+/// its legend.
+pub(super) struct Layout {
+    pub(super) plot: Rect,
+    pub(super) x: Axis,
+    mark_at: Vec<(usize, f64)>,
+    legend_at: Option<Rect>,
+}
+
+/// The layout of `data`'s plot, `left` px from the left, ending `bottom` px
+/// above `height`: the plot is as wide as the chart leaves it, below the
+/// rows of its mark labels, with the legend in a free corner, else on the
+/// right (the plot narrowed for it).
+pub(super) fn layout(
+    data: &ChartData,
+    y: &Axis,
+    legend: &Legend,
+    left: f64,
+    height: f64,
+    bottom: f64,
+) -> Layout {
+    let (x0, x1) = x_extent(data);
+    let mut right = 28.0;
+    // Mark labels take rows above the plot; their layout depends on the
+    // plot's width only, not on its top.
+    let plot_for = |right: f64, top: f64| Rect {
+        x: left,
+        y: top,
+        w: WIDTH - left - right,
+        h: height - top - bottom,
+    };
+    let top_for = |rows: usize| {
+        if rows == 0 {
+            16.0
+        } else {
+            10.0 + rows as f64 * MARK_ROW + 6.0
+        }
+    };
+    let mut plot = plot_for(right, 16.0);
+    let mut x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
+    let (mut mark_at, rows) = mark_rows(data, &x, &plot);
+    plot = plot_for(right, top_for(rows));
+    let mut legend_at = None;
+    if legend.shown() {
+        match legend::place_clear(
+            legend.w,
+            legend.h,
+            &plot,
+            &polylines(data, &x, y, &plot),
+            &boxes(data, &x, y, &plot),
+        ) {
+            Placement::Inside(r) => legend_at = Some(r),
+            Placement::Outside => {
+                right = legend.w + 24.0;
+                plot = plot_for(right, 16.0);
+                x = x_axis(x0, x1, data.log_x, plot.w, data.x_range.is_none());
+                let (at, rows) = mark_rows(data, &x, &plot);
+                mark_at = at;
+                plot = plot_for(right, top_for(rows));
+                legend_at = Some(Rect {
+                    x: plot.x + plot.w + 14.0,
+                    y: plot.y,
+                    w: legend.w,
+                    h: legend.h,
+                });
+            }
+        }
+    }
+    Layout {
+        plot,
+        x,
+        mark_at,
+        legend_at,
+    }
+}
+
+/// Bars, reference lines and curves of `data` in `plot` (the caller clips).
+pub(super) fn draw_data(
+    s: &mut String,
+    data: &ChartData,
+    x: &Axis,
+    y: &Axis,
+    plot: &Rect,
+    style: CurveStyle,
+) {
+    let (y0, y1) = (y.lo, y.hi);
+    for r in boxes(data, x, y, plot) {
         let _ = writeln!(
             s,
             "<rect class=\"data\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{COLUMN_COLOUR}\" fill-opacity=\"0.8\" stroke=\"#fff\" stroke-width=\"0.75\"/>",
@@ -465,7 +625,7 @@ pub fn render(data: &ChartData) -> String {
         );
     }
     for &m in &data.x_marks {
-        let (a, b) = (to_px(&x, &plot, (m, y0)), to_px(&x, &plot, (m, y1)));
+        let (a, b) = (to_px(x, y, plot, (m, y0)), to_px(x, y, plot, (m, y1)));
         let _ = writeln!(
             s,
             "<path class=\"data\" d=\"M{} {}L{} {}\" {}/>",
@@ -477,7 +637,7 @@ pub fn render(data: &ChartData) -> String {
         );
     }
     for m in &data.marks {
-        let (a, b) = (to_px(&x, &plot, (m.x, y0)), to_px(&x, &plot, (m.x, y1)));
+        let (a, b) = (to_px(x, y, plot, (m.x, y0)), to_px(x, y, plot, (m.x, y1)));
         let (colour, width) = if m.strong {
             (STRONG_COLOUR, 2.0)
         } else {
@@ -503,11 +663,11 @@ pub fn render(data: &ChartData) -> String {
         let mut next_mark = plot.x + 10.0 + phase;
         for run in c.runs() {
             for (k, &p) in run.iter().enumerate() {
-                let q = to_px(&x, &plot, p);
+                let q = to_px(x, y, plot, p);
                 let _ = write!(d, "{}{} {}", if k == 0 { "M" } else { "L" }, n(q.0), n(q.1));
                 match c.markers {
                     Markers::Points => marks.push(q),
-                    Markers::Spaced if several && q.0 >= next_mark => {
+                    Markers::Spaced if style.several && q.0 >= next_mark => {
                         marks.push(q);
                         next_mark = q.0 + MARKER_EVERY;
                     }
@@ -518,7 +678,7 @@ pub fn render(data: &ChartData) -> String {
         let _ = writeln!(
             s,
             "<path class=\"data\" d=\"{d}\" {}/>",
-            line_attrs(colour, dash(c.dashed, c.colour, declared), 2.0)
+            line_attrs(colour, dash(c.dashed, c.colour, style.declared), 2.0)
         );
         for (mx, my) in marks {
             s.push_str(&style::marker_svg(
@@ -532,10 +692,19 @@ pub fn render(data: &ChartData) -> String {
         }
         s.push('\n');
     }
-    s.push_str("</g>\n");
-    // Mark labels, in their rows above the plot (row 0 nearest to it).
-    for (m, &(row, cx)) in data.marks.iter().zip(&mark_at) {
-        let baseline = plot.y - 6.0 - row as f64 * MARK_ROW - TICK_PX * 0.25;
+}
+
+/// The mark labels of `data`, in their rows above the plot (row 0 nearest
+/// to it), and its legend.
+pub(super) fn draw_labels_and_legend(
+    s: &mut String,
+    data: &ChartData,
+    lay: &Layout,
+    legend: &Legend,
+    style: CurveStyle,
+) {
+    for (m, &(row, cx)) in data.marks.iter().zip(&lay.mark_at) {
+        let baseline = lay.plot.y - 6.0 - row as f64 * MARK_ROW - TICK_PX * 0.25;
         let (colour, weight) = if m.strong {
             (STRONG_COLOUR, " font-weight=\"bold\"")
         } else {
@@ -547,48 +716,77 @@ pub fn render(data: &ChartData) -> String {
             text::svg(&m.label, cx, baseline, TICK_PX, Anchor::Middle, false)
         );
     }
-    // Legend.
-    if let Some(r) = legend_at {
-        s.push_str(&legend_box(&r));
-        for (i, e) in entries.iter().enumerate() {
-            let cy = r.y + 6.0 + row * (i as f64 + 0.5);
-            let colour = e.colour.map_or("#555", style::colour);
-            let dash = dash(
+    let Some(r) = lay.legend_at else {
+        return;
+    };
+    let row = legend.row;
+    s.push_str(&legend_box(&r));
+    for (i, e) in legend.entries.iter().enumerate() {
+        let cy = r.y + 6.0 + row * (i as f64 + 0.5);
+        let colour = e.colour.map_or("#555", style::colour);
+        let dash = dash(
+            e.dashed,
+            e.colour.unwrap_or(0),
+            style.declared || e.colour.is_none(),
+        );
+        let _ = write!(
+            s,
+            "<path d=\"M{} {}h{}\" {}/>",
+            n(r.x + 8.0),
+            n(cy),
+            n(KEY_LEN),
+            line_attrs(colour, dash, 2.0)
+        );
+        if e.marker
+            && let Some(k) = e.colour
+        {
+            s.push_str(&style::marker_svg(
+                style::marker(k),
+                r.x + 8.0 + KEY_LEN / 2.0,
+                cy,
+                MARKER_SIZE,
+                colour,
                 e.dashed,
-                e.colour.unwrap_or(0),
-                declared || e.colour.is_none(),
-            );
-            let _ = write!(
-                s,
-                "<path d=\"M{} {}h{}\" {}/>",
-                n(r.x + 8.0),
-                n(cy),
-                n(KEY_LEN),
-                line_attrs(colour, dash, 2.0)
-            );
-            if e.marker
-                && let Some(k) = e.colour
-            {
-                s.push_str(&style::marker_svg(
-                    style::marker(k),
-                    r.x + 8.0 + KEY_LEN / 2.0,
-                    cy,
-                    MARKER_SIZE,
-                    colour,
-                    e.dashed,
-                ));
-            }
-            s.push_str(&text::svg(
-                &e.label,
-                r.x + 16.0 + KEY_LEN,
-                cy + LEGEND_PX * 0.35,
-                LEGEND_PX,
-                Anchor::Start,
-                false,
             ));
-            s.push('\n');
         }
+        s.push_str(&text::svg(
+            &e.label,
+            r.x + 16.0 + KEY_LEN,
+            cy + LEGEND_PX * 0.35,
+            LEGEND_PX,
+            Anchor::Start,
+            false,
+        ));
+        s.push('\n');
     }
+}
+
+/// Draw `data` as a standalone SVG document.
+pub fn render(data: &ChartData) -> String {
+    let y = y_axis(data);
+    let legend = Legend::of(data);
+    let lay = layout(
+        data,
+        &y,
+        &legend,
+        left_margin(y.widest_label()),
+        HEIGHT,
+        BOTTOM,
+    );
+    let style = CurveStyle::of(data);
+    let plot = &lay.plot;
+    let mut s = svg_head(&data.title, WIDTH, HEIGHT, plot);
+    // Grid (majors only) and ticks.
+    x_ticks(&mut s, &lay.x, plot);
+    y_ticks(&mut s, &y, plot);
+    s.push_str(&frame(plot));
+    x_title(&mut s, &lay.x, &data.x_label, plot, HEIGHT - 14.0);
+    y_title(&mut s, &y, &data.y_label, plot);
+    // Bars, reference lines and curves, clipped to the plot area.
+    s.push_str("<g clip-path=\"url(#plot)\">\n");
+    draw_data(&mut s, data, &lay.x, &y, plot, style);
+    s.push_str("</g>\n");
+    draw_labels_and_legend(&mut s, data, &lay, &legend, style);
     s.push_str("</svg>\n");
     s
 }
