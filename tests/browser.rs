@@ -148,17 +148,22 @@ async function chart(src) {{
       left: r.left, right: r.right, top: r.top, bottom: r.bottom, size: size }};
   }}).filter(t => t.text.trim() !== '');
   const legend = legendHits(f.contentDocument);
+  const areas = [...f.contentDocument.querySelectorAll('.plot-area')].map(a => {{
+    const r = a.getBoundingClientRect();
+    return {{ left: r.left, right: r.right, top: r.top, bottom: r.bottom }};
+  }});
   f.remove();
-  return {{ src: src, width: w, height: h, texts: texts, legend: legend }};
+  return {{ src: src, width: w, height: h, texts: texts, legend: legend, areas: areas }};
 }}
 // The data drawn under the legend box: null when the chart has no legend.
 function legendHits(doc) {{
-  const box = doc.querySelector('.legend'), frame = doc.querySelector('.plot-area');
-  if (!box || !frame) return null;
-  const L = box.getBoundingClientRect(), P = frame.getBoundingClientRect();
+  const box = doc.querySelector('.legend'), frames = [...doc.querySelectorAll('.plot-area')];
+  if (!box || frames.length === 0) return null;
+  const L = box.getBoundingClientRect(), Ps = frames.map(f => f.getBoundingClientRect());
   // Strictly inside the legend, by half a pixel (a stroke along its edge is not over it).
   const inL = (x, y) => x > L.left + 0.5 && x < L.right - 0.5 && y > L.top + 0.5 && y < L.bottom - 0.5;
-  const inP = (x, y) => x >= P.left && x <= P.right && y >= P.top && y <= P.bottom;
+  // Inside a plot area (a stacked figure has two), where the clip path lets data show.
+  const inP = (x, y) => Ps.some(P => x >= P.left && x <= P.right && y >= P.top && y <= P.bottom);
   const hits = [];
   let tested = 0;
   for (const el of doc.querySelectorAll('.data')) {{
@@ -191,8 +196,19 @@ async function page(p) {{
   const errors = [...d.querySelectorAll('.figure-errors')].map(x => x.textContent.trim());
   const base = p.replace(/[^/]*$/, '');
   const charts = [...new Set([...d.querySelectorAll('figure img')].map(i => base + i.getAttribute('src')))];
+  // Drawn size against the image's own: an <img> height attribute that
+  // disagrees with its SVG must not stretch it.
+  // (The content box: a thumbnail's border is not part of its picture.)
+  const shapes = [...d.images].filter(i => i.naturalWidth > 0).map(i => {{
+    const r = i.getBoundingClientRect(), cs = getComputedStyle(i);
+    const px = (...k) => k.reduce((a, n) => a + parseFloat(cs[n]), 0);
+    return {{ src: i.getAttribute('src'),
+      w: r.width - px('borderLeftWidth', 'borderRightWidth', 'paddingLeft', 'paddingRight'),
+      h: r.height - px('borderTopWidth', 'borderBottomWidth', 'paddingTop', 'paddingBottom'),
+      nw: i.naturalWidth, nh: i.naturalHeight }};
+  }});
   const r = {{ page: p, scrollWidth: e.scrollWidth, clientWidth: e.clientWidth, height: e.scrollHeight,
-    broken: broken, errors: errors, charts: [] }};
+    broken: broken, errors: errors, shapes: shapes, charts: [] }};
   f.remove();
   if (WIDTH === 1400) for (const c of charts) r.charts.push(await chart(c));
   return r;
@@ -340,6 +356,53 @@ fn tick_counts(ts: &[Text]) -> (usize, usize) {
     )
 }
 
+/// A plot area's box (`plot-area`) as drawn.
+#[derive(Debug, Clone, Copy)]
+struct Area {
+    left: f64,
+    top: f64,
+    bottom: f64,
+}
+
+fn areas(chart: &serde_json::Value) -> Vec<Area> {
+    chart["areas"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|r| Area {
+                    left: r["left"].as_f64().unwrap_or(0.0),
+                    top: r["top"].as_f64().unwrap_or(0.0),
+                    bottom: r["bottom"].as_f64().unwrap_or(0.0),
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// Labelled y ticks of each plot area: numeric labels left of it whose
+/// middle lies within its height (give or take 4 px, for a tick on its
+/// edge), sharing a right edge. A stacked figure has two plot areas whose
+/// labels share one right edge: counted together, a panel of 2 ticks under
+/// a chart of 5 would pass.
+fn y_ticks_per_area(ts: &[Text], areas: &[Area]) -> Vec<usize> {
+    areas
+        .iter()
+        .map(|a| {
+            let labels: Vec<&Text> = ts
+                .iter()
+                .filter(|t| {
+                    let middle = (t.top + t.bottom) / 2.0;
+                    label_value(&t.text).is_some()
+                        && t.right <= a.left + 1.0
+                        && middle >= a.top - 4.0
+                        && middle <= a.bottom + 4.0
+                })
+                .collect();
+            aligned(&labels, |t| t.right)
+        })
+        .collect()
+}
+
 fn overlap(a: &Text, b: &Text) -> f64 {
     let w = a.right.min(b.right) - a.left.max(b.left);
     let h = a.bottom.min(b.bottom) - a.top.max(b.top);
@@ -356,10 +419,24 @@ fn chart_problems(chart: &serde_json::Value) -> Vec<String> {
     // dispersed input (as many as there are inputs), so only its numeric x
     // axis is counted.
     let categorical_y = is_categorical(src);
-    if y < MIN_Y_TICKS && !categorical_y {
-        out.push(format!(
-            "{src}: {y} labelled y ticks (want ≥ {MIN_Y_TICKS})"
-        ));
+    let plots = areas(chart);
+    let by_class = ts.iter().any(|t| t.class.contains("tick-"));
+    let per_area = if plots.is_empty() || by_class {
+        vec![y]
+    } else {
+        y_ticks_per_area(&ts, &plots)
+    };
+    for (k, y) in per_area.into_iter().enumerate() {
+        if y < MIN_Y_TICKS && !categorical_y {
+            let which = if plots.len() > 1 {
+                format!(" in plot area {}", k + 1)
+            } else {
+                String::new()
+            };
+            out.push(format!(
+                "{src}: {y} labelled y ticks{which} (want ≥ {MIN_Y_TICKS})"
+            ));
+        }
     }
     if x < MIN_X_TICKS {
         out.push(format!(
@@ -436,8 +513,9 @@ fn pdf_pages(pdf: &[u8]) -> usize {
         .count()
 }
 
-#[test]
-fn default_report_in_chromium() {
+/// Chromium, or None (said loudly) when it is absent; under CI its absence
+/// fails the test: it must never pass silently.
+fn chromium_or_skip(scratch: &Path) -> Option<Chromium> {
     let Some(exe) = find_chromium() else {
         let msg = format!(
             "\n\n*** tests/browser.rs SKIPPED: Chromium not found (install it: `{INSTALL}`, or set CHROMIUM=/path/to/chromium) ***\n"
@@ -446,34 +524,37 @@ fn default_report_in_chromium() {
             panic!("{msg}(CI is set: the browser test must run)");
         }
         eprintln!("{msg}");
-        return;
+        return None;
     };
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let tmp = tempfile::tempdir().unwrap();
-    let report = tmp.path().join("reports");
-    let out = Command::new(env!("CARGO_BIN_EXE_casebook"))
-        .args(["run", "-o"])
-        .arg(&report)
-        .arg(root.join("inputs"))
-        .env_remove("SOURCE_DATE_EPOCH")
-        .output()
-        .unwrap();
-    assert_eq!(common::code(&out), 0, "{}", common::stderr(&out));
-    let shots = root.join("target/browser-screenshots");
-    let _ = std::fs::remove_dir_all(&shots);
-    std::fs::create_dir_all(&shots).unwrap();
-    let chromium = Chromium {
+    Some(Chromium {
         exe,
-        scratch: tmp.path().to_path_buf(),
-    };
-    let pages = pages(&report);
-    let mut problems = Vec::new();
-    let mut heights: BTreeMap<(String, u32), u64> = BTreeMap::new();
-    let mut charts_checked = 0;
-    let mut legends_checked = 0;
+        scratch: scratch.to_path_buf(),
+    })
+}
+
+/// What the harness found on the pages of one folder, at every width.
+#[derive(Default)]
+struct Checked {
+    problems: Vec<String>,
+    /// Page heights by (page, width), for the screenshots.
+    heights: BTreeMap<(String, u32), u64>,
+    charts: usize,
+    legends: usize,
+    /// Plot areas of the charts measured.
+    plot_areas: usize,
+    /// Each chart measured: its path from the folder and its own size, px.
+    chart_sizes: Vec<(String, f64, f64)>,
+}
+
+/// Load `pages` of `folder` in the harness at each of [`WIDTHS`] and collect
+/// every problem: sideways scrolling on a phone, images that do not load or
+/// are drawn out of their shape, figure errors, and each chart's
+/// [`chart_problems`] and [`legend_problems`].
+fn check_pages(chromium: &Chromium, folder: &Path, pages: &[String]) -> Checked {
+    let mut c = Checked::default();
     for width in WIDTHS {
-        let h = report.join(format!("harness-{width}.html"));
-        std::fs::write(&h, harness(&pages, width)).unwrap();
+        let h = folder.join(format!("harness-{width}.html"));
+        std::fs::write(&h, harness(pages, width)).unwrap();
         let dom = chromium.run(
             &[
                 "--virtual-time-budget=120000".into(),
@@ -491,30 +572,95 @@ fn default_report_in_chromium() {
                 p["clientWidth"].as_f64().unwrap(),
             );
             if width == PHONE && sw > cw {
-                problems.push(format!(
+                c.problems.push(format!(
                     "{page} at {width} px: the page scrolls sideways ({sw} px wide in {cw} px)"
                 ));
             }
             for b in p["broken"].as_array().unwrap() {
-                problems.push(format!("{page}: image {b} does not load"));
+                c.problems.push(format!("{page}: image {b} does not load"));
+            }
+            for i in p["shapes"].as_array().unwrap() {
+                let f = |k: &str| i[k].as_f64().unwrap_or(0.0);
+                let (drawn, own) = (f("h") / f("w"), f("nh") / f("nw"));
+                if (drawn - own).abs() > 0.01 * own {
+                    c.problems.push(format!(
+                        "{page} at {width} px: image {} drawn {:.0}×{:.0} px, its own shape is {}×{}",
+                        i["src"], f("w"), f("h"), f("nw"), f("nh")
+                    ));
+                }
             }
             for e in p["errors"].as_array().unwrap() {
-                problems.push(format!(
+                c.problems.push(format!(
                     "{page}: figure error: {}",
                     e.as_str().unwrap_or("")
                 ));
             }
-            for c in p["charts"].as_array().unwrap() {
-                charts_checked += 1;
-                problems.extend(chart_problems(c));
-                problems.extend(legend_problems(c));
-                if c["legend"]["tested"].as_u64().unwrap_or(0) > 0 {
-                    legends_checked += 1;
+            for chart in p["charts"].as_array().unwrap() {
+                c.charts += 1;
+                c.plot_areas += areas(chart).len();
+                let size = |k: &str| chart[k].as_f64().unwrap_or(0.0);
+                c.chart_sizes.push((
+                    chart["src"].as_str().unwrap_or("").to_string(),
+                    size("width"),
+                    size("height"),
+                ));
+                c.problems.extend(chart_problems(chart));
+                c.problems.extend(legend_problems(chart));
+                if chart["legend"]["tested"].as_u64().unwrap_or(0) > 0 {
+                    c.legends += 1;
                 }
             }
-            heights.insert((page, width), p["height"].as_f64().unwrap_or(2000.0) as u64);
+            c.heights
+                .insert((page, width), p["height"].as_f64().unwrap_or(2000.0) as u64);
         }
     }
+    c
+}
+
+/// A screenshot of `page` at `width`, as tall as the page.
+fn screenshot(chromium: &Chromium, page: &Path, width: u32, height: u64, png: &Path) {
+    chromium.run(
+        &[
+            format!("--window-size={width},{}", height.clamp(600, 16000)),
+            format!("--screenshot={}", png.display()),
+        ],
+        &url(page),
+    );
+    assert!(png.is_file(), "no screenshot {}", png.display());
+}
+
+#[test]
+fn default_report_in_chromium() {
+    let tmp = tempfile::tempdir().unwrap();
+    let Some(chromium) = chromium_or_skip(tmp.path()) else {
+        return;
+    };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let report = tmp.path().join("reports");
+    let out = Command::new(env!("CARGO_BIN_EXE_casebook"))
+        .args(["run", "-o"])
+        .arg(&report)
+        .arg(root.join("inputs"))
+        .env_remove("SOURCE_DATE_EPOCH")
+        .output()
+        .unwrap();
+    assert_eq!(common::code(&out), 0, "{}", common::stderr(&out));
+    let shots = root.join("target/browser-screenshots");
+    // This test's own files only: the diff test writes into diff/ meanwhile.
+    std::fs::create_dir_all(&shots).unwrap();
+    for e in std::fs::read_dir(&shots).unwrap().flatten() {
+        if e.path().is_file() {
+            std::fs::remove_file(e.path()).unwrap();
+        }
+    }
+    let pages = pages(&report);
+    let Checked {
+        mut problems,
+        heights,
+        charts: charts_checked,
+        legends: legends_checked,
+        ..
+    } = check_pages(&chromium, &report, &pages);
     assert!(charts_checked > 0, "no chart was measured");
     // The legend check must have had legends and data to test.
     assert!(legends_checked > 0, "no chart legend was measured");
@@ -526,14 +672,7 @@ fn default_report_in_chromium() {
         for width in WIDTHS {
             let h = heights.get(&(page.clone(), width)).copied().unwrap_or(2000);
             let png = shots.join(format!("{stem}-{width}.png"));
-            chromium.run(
-                &[
-                    format!("--window-size={width},{}", h.clamp(600, 16000)),
-                    format!("--screenshot={}", png.display()),
-                ],
-                &url(&report.join(page)),
-            );
-            assert!(png.is_file(), "no screenshot {}", png.display());
+            screenshot(&chromium, &report.join(page), width, h, &png);
         }
         let pdf = shots.join(format!("{stem}.pdf"));
         chromium.run(
@@ -579,6 +718,81 @@ fn default_report_in_chromium() {
         "{} problems in the rendered report:\n  {}",
         problems.len(),
         problems.join("\n  ")
+    );
+}
+
+/// The `casebook diff --html` page: two runs of the bundled boom_length
+/// matrix, the second with α_s 0.5 → 0.52 for beryllium copper, so both of
+/// its charts change and are drawn as an overlay over a difference panel.
+/// The report's checks apply, per plot area: the panel too has ≥ 4 labelled
+/// y ticks.
+#[test]
+fn diff_page_in_chromium() {
+    let tmp = tempfile::tempdir().unwrap();
+    let Some(chromium) = chromium_or_skip(tmp.path()) else {
+        return;
+    };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let matrix = std::fs::read_to_string(root.join("inputs/boom_length.csv")).unwrap();
+    let changed = matrix.replacen(
+        "becu,boom.solar,0.5,0.002,lin:1:40:40,107,17.8e-6,0.5,",
+        "becu,boom.solar,0.5,0.002,lin:1:40:40,107,17.8e-6,0.52,",
+        1,
+    );
+    assert_ne!(changed, matrix, "the α_s of becu is no longer where it was");
+    for (side, body) in [("old", &matrix), ("new", &changed)] {
+        std::fs::create_dir_all(tmp.path().join(side)).unwrap();
+        std::fs::write(tmp.path().join(side).join("boom_length.csv"), body).unwrap();
+        let report = format!("{side}_report");
+        let o = common::casebook(
+            tmp.path(),
+            &["run", "-o", &report, &format!("{side}/boom_length.csv")],
+        );
+        assert_eq!(common::code(&o), 0, "{}", common::stderr(&o));
+    }
+    let o = common::casebook(
+        tmp.path(),
+        &["diff", "old_report", "new_report", "--html", "diffpage"],
+    );
+    assert_eq!(common::code(&o), 1, "{}", common::stderr(&o));
+    let page = tmp.path().join("diffpage");
+    let pages = vec!["index.html".to_string()];
+    let c = check_pages(&chromium, &page, &pages);
+    // Both charts changed, each drawn with its panel: two plot areas each.
+    assert_eq!(c.charts, 2, "charts measured on the diff page");
+    assert_eq!(
+        c.plot_areas, 4,
+        "plot areas: an overlay and a panel per chart"
+    );
+    assert!(c.legends > 0, "no chart legend was measured");
+    let shots = root.join("target/browser-screenshots/diff");
+    let _ = std::fs::remove_dir_all(&shots);
+    std::fs::create_dir_all(&shots).unwrap();
+    for width in WIDTHS {
+        let h = c
+            .heights
+            .get(&(pages[0].clone(), width))
+            .copied()
+            .unwrap_or(2000);
+        let png = shots.join(format!("index-{width}.png"));
+        screenshot(&chromium, &page.join(&pages[0]), width, h, &png);
+    }
+    // The page is long (a row per changed value): each figure on its own too.
+    for (src, w, h) in &c.chart_sizes {
+        let png = shots.join(src.replace(".svg", ".png"));
+        screenshot(&chromium, &page.join(src), *w as u32, h.ceil() as u64, &png);
+    }
+    eprintln!(
+        "browser: diff page, {} charts ({} plot areas) measured; screenshots in {}",
+        c.charts,
+        c.plot_areas,
+        shots.display()
+    );
+    assert!(
+        c.problems.is_empty(),
+        "{} problems in the rendered diff page:\n  {}",
+        c.problems.len(),
+        c.problems.join("\n  ")
     );
 }
 
@@ -643,4 +857,32 @@ fn geometry_finds_ticks_and_overlaps() {
         pdf_pages(b"<< /Type /Pages >> << /Type /Page >> << /Type /Page/"),
         2
     );
+}
+
+#[test]
+fn ticks_are_counted_per_plot_area() {
+    let t = |text: &str, top: f64| Text {
+        text: text.into(),
+        class: String::new(),
+        left: 40.0,
+        right: 60.0,
+        top,
+        bottom: top + 16.0,
+        size: 15.0,
+    };
+    let area = |top: f64, bottom: f64| Area {
+        left: 70.0,
+        top,
+        bottom,
+    };
+    // A chart of 5 labelled ticks over a panel of 2, one right edge for all.
+    let mut ts: Vec<Text> = (0..5).map(|k| t("1", 8.0 + 100.0 * k as f64)).collect();
+    ts.push(t("0", 492.0));
+    ts.push(t("1", 592.0));
+    // The rotated axis title beside them is no tick.
+    ts.push(t("new − old [m]", 520.0));
+    let areas = [area(16.0, 452.0), area(470.0, 622.0)];
+    assert_eq!(y_ticks_per_area(&ts, &areas), [5, 2]);
+    // Counted over the whole figure, the panel would pass.
+    assert_eq!(tick_counts(&ts).1, 7);
 }
