@@ -18,6 +18,7 @@
 //!   (with [`panels`]' difference panels under each overlay chart).
 
 pub mod list;
+pub mod panels;
 pub mod read;
 pub mod render;
 pub mod stats;

@@ -987,11 +987,23 @@ pub fn html(d: &Diff, dir: &Path, limit: usize) -> Result<(), String> {
     for m in d.matrices.iter().filter(|m| !m.is_empty()) {
         let mut chart_files = Vec::new();
         for (stem, old, new) in &m.charts {
-            let svg = charts::render(&overlay(old, new))?;
+            let panel = super::panels::difference(old, new);
+            let svg = match &panel {
+                Some(panel) => charts::stacked::render_stacked(&overlay(old, new), panel),
+                None => charts::render(&overlay(old, new))?,
+            };
             let file = format!("{}-{stem}.svg", crate::format::folder_name(&m.name));
             std::fs::write(dir.join(&file), svg)
                 .map_err(|e| format!("cannot write {file}: {e}"))?;
-            chart_files.push(minijinja::context! { file => file, title => new.title.clone() });
+            chart_files.push(minijinja::context! {
+                file => file,
+                title => new.title.clone(),
+                panel => match &panel {
+                    Some(p) if p.y_label.contains('%') => "relative",
+                    Some(_) => "absolute",
+                    None => "",
+                },
+            });
         }
         charts_of.push(chart_files);
     }
