@@ -28,6 +28,22 @@ use std::path::{Path, PathBuf};
 /// Rows of the old table held in memory per partition while matching.
 const ROWS_PER_PARTITION: u64 = 250_000;
 
+/// The commas in `bytes`, 32 at a time (a fixed-size inner loop the
+/// compiler turns into vector compares; a plain filter-count was two thirds
+/// of the time of comparing two identical tables).
+fn count_commas(bytes: &[u8]) -> usize {
+    let mut chunks = bytes.chunks_exact(32);
+    let mut n = 0;
+    for chunk in &mut chunks {
+        let mut k = 0u8;
+        for &b in chunk {
+            k += u8::from(b == b',');
+        }
+        n += usize::from(k);
+    }
+    n + chunks.remainder().iter().filter(|&&b| b == b',').count()
+}
+
 /// A `results.csv` being read, checked against its schema.
 ///
 /// Records are split without being parsed wherever that is exact: a record
@@ -175,22 +191,31 @@ impl<R: Read> Table<R> {
     fn next_record(&mut self) -> Result<bool, ReadError> {
         loop {
             let hay = &self.buf[self.start..self.end];
-            match memchr::memchr2(b'\n', b'"', hay) {
-                Some(i) if hay[i] == b'\n' => {
-                    let line = &hay[..i];
-                    let body = line.strip_suffix(b"\r").unwrap_or(line);
-                    if i == 0 && self.ended_at_cr {
-                        // The `\n` of a CRLF that csv-core ended a record at `\r` before.
-                        self.start += 1;
-                        self.line += 1;
-                        continue;
-                    }
-                    if body.is_empty() || memchr::memchr(b'\r', body).is_some() {
-                        return self.next_parsed();
-                    }
-                    let commas = body.iter().filter(|&&b| b == b',').count();
+            // The first quote, CR or LF decides: a line of plain fields ends
+            // at `\r\n` or `\n`; anything else is csv-core's.
+            match memchr::memchr3(b'\n', b'\r', b'"', hay) {
+                Some(0) if hay[0] == b'\n' && self.ended_at_cr => {
+                    // The `\n` of a CRLF that csv-core ended a record at `\r` before.
+                    self.start += 1;
+                    self.line += 1;
+                    self.ended_at_cr = false;
+                    continue;
+                }
+                Some(i) if hay[i] == b'\r' && i + 1 == hay.len() && !self.eof => {
+                    // Is it a CRLF? The next read says.
+                    self.fill()?;
+                    continue;
+                }
+                Some(i)
+                    if i > 0
+                        && (hay[i] == b'\n'
+                            || (hay[i] == b'\r' && hay.get(i + 1) == Some(&b'\n'))) =>
+                {
+                    let body = &hay[..i];
+                    let len = if hay[i] == b'\n' { i + 1 } else { i + 2 };
+                    let commas = count_commas(body);
                     self.rec_start = self.start;
-                    self.rec_end = self.start + i + 1;
+                    self.rec_end = self.start + len;
                     self.start = self.rec_end;
                     self.parsed = false;
                     self.ended_at_cr = false;
