@@ -441,3 +441,64 @@ pub fn compare(
     }
     Ok(d)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::format::results::Role;
+    use stream::{Event, Events, Pair};
+
+    /// A matrix diff whose `changed` cases of `compared` hold input changes
+    /// in `distinct` different old → new values.
+    fn diff(compared: u64, changed: u64, distinct: u64) -> MatrixDiff {
+        let pair = Pair {
+            old: 4,
+            new: 4,
+            role: Role::Input,
+            header: "x [-]".into(),
+            tol: (0.0, 0.0),
+        };
+        let mut b = summary::Builder::new("m", vec![pair], 3, None);
+        for k in 0..changed {
+            let (old, new) = (format!("{}", k % distinct), format!("{}.5", k % distinct));
+            let case = format!("r.{k}");
+            b.event(
+                k,
+                Event::Cell {
+                    case: case.as_bytes(),
+                    pair: 0,
+                    old: old.as_bytes(),
+                    new: new.as_bytes(),
+                },
+            )
+            .unwrap();
+        }
+        MatrixDiff {
+            counts: Counts {
+                compared,
+                inputs_changed: changed,
+            },
+            summary: b.finish(),
+            ..MatrixDiff::default()
+        }
+    }
+
+    /// Most cases, more than 10 distinct changes and at least √n of them:
+    /// each condition at its edge.
+    #[test]
+    fn a_regridded_sweep_is_told_from_a_deliberate_change() {
+        assert!(diff(100, 51, 11).regridded());
+        assert!(!diff(100, 50, 11).regridded(), "half is not most");
+        assert!(
+            !diff(100, 100, 10).regridded(),
+            "10 distinct changes are a pattern"
+        );
+        assert!(diff(121, 121, 11).regridded(), "11² = 121 cases");
+        assert!(!diff(122, 122, 11).regridded(), "11² < 122 cases");
+        assert!(!diff(100, 100, 1).regridded());
+        let mut by_inputs = diff(100, 51, 11);
+        by_inputs.align = Align::Inputs;
+        assert!(!by_inputs.regridded());
+        assert_eq!(diff(100, 51, 11).summary.input_groups(), 11);
+    }
+}
