@@ -466,3 +466,35 @@ fn results_json_is_opt_in() {
     // The JSON view carries the same columns as the schema.
     assert_eq!(v["columns"], schema["columns"]);
 }
+
+/// A derived column only the new report has is listed as added (and in the
+/// full list), the matrix named, its other cells still compared.
+#[test]
+fn columns_on_one_side_are_listed() {
+    let t = base_reports();
+    run_matrix(
+        t.path(),
+        "more",
+        &format!("# let: twice [-] = 2 * M\n{BASE}"),
+        "more_report",
+    );
+    let o = casebook(
+        t.path(),
+        &["diff", "old_report", "more_report", "--csv", "list.csv"],
+    );
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(
+        s.starts_with("casebook diff old_report → more_report"),
+        "{s}"
+    );
+    assert!(
+        s.contains("m — 1 difference, 3 cases compared by id"),
+        "{s}"
+    );
+    assert!(s.contains("column twice [-] added"), "{s}");
+    let list = std::fs::read_to_string(t.path().join("list.csv")).unwrap();
+    assert!(list.contains("\nm,,column,twice [-],,added,,,\n"), "{list}");
+    let s = stdout(&casebook(t.path(), &["diff", "more_report", "old_report"]));
+    assert!(s.contains("column twice [-] removed"), "{s}");
+}

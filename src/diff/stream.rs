@@ -1681,6 +1681,21 @@ mod tests {
         assert_eq!(counts.compared, 5);
     }
 
+    /// The inputs' tolerance is relative: 1e-13 apart is one point at any
+    /// scale, 1e-9 apart two.
+    #[test]
+    fn input_numbers_match_within_a_relative_tolerance() {
+        use std::cmp::Ordering::*;
+        for x in [1e-6, 1.0, 1e6] {
+            assert_eq!(number_order(x, x * (1.0 + 1e-13), true), Equal, "{x}");
+            assert_eq!(number_order(x * (1.0 + 1e-13), x, true), Equal, "{x}");
+            assert_eq!(number_order(x, x * (1.0 + 1e-9), true), Less, "{x}");
+            assert_eq!(number_order(x * (1.0 + 1e-9), x, true), Greater, "{x}");
+            assert_eq!(number_order(x, x * (1.0 + 1e-13), false), Less, "{x}");
+        }
+        assert_eq!(number_order(0.0, 1e-300, true), Less);
+    }
+
     #[test]
     fn rows_of_case_ids() {
         for (id, row) in [
