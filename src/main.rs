@@ -757,13 +757,18 @@ fn diff_outputs(
             )
         })?;
     }
-    let scratch = tempfile::NamedTempFile::new().map_err(|e| format!("a temporary file: {e}"))?;
     let html_list = a.html.as_ref().map(|d| d.join("differences.csv"));
+    // `--all` reads the list back: a temporary one when no other is asked for.
+    let scratch = if a.all && a.csv.is_none() && html_list.is_none() {
+        Some(tempfile::NamedTempFile::new().map_err(|e| format!("a temporary file: {e}"))?)
+    } else {
+        None
+    };
     let path = a
         .csv
         .clone()
         .or_else(|| html_list.clone())
-        .or_else(|| a.all.then(|| scratch.path().to_path_buf()));
+        .or_else(|| scratch.as_ref().map(|f| f.path().to_path_buf()));
     let mut list = path
         .as_deref()
         .map(diff::list::FullList::create)

@@ -12,7 +12,6 @@ use super::Change;
 use super::read::{ReadError, Value};
 use super::stream::{Event, Pair};
 use super::summary::magnitudes;
-use crate::format::FormatError;
 use crate::format::results::Role;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -71,13 +70,7 @@ fn number(v: Option<f64>) -> String {
 impl FullList {
     /// Create (or truncate) the list at `path`.
     pub fn create(path: &Path) -> Result<Self, ReadError> {
-        let io = |source| {
-            ReadError::Format(FormatError::Io {
-                path: path.to_path_buf(),
-                source,
-            })
-        };
-        let file = std::fs::File::create(path).map_err(io)?;
+        let file = std::fs::File::create(path).map_err(|e| ReadError::io(path, e))?;
         Self::to_writer(path, Box::new(std::io::BufWriter::new(file)))
     }
 
@@ -88,19 +81,17 @@ impl FullList {
             path: path.to_path_buf(),
             lines: 0,
         };
-        list.write(HEADER.map(str::as_bytes))?;
-        list.lines = 0;
+        list.writer
+            .write_record(HEADER)
+            .map_err(|e| ReadError::io(path, std::io::Error::other(e)))?;
         Ok(list)
     }
 
     fn write(&mut self, fields: [&[u8]; 9]) -> Result<(), ReadError> {
         self.lines += 1;
-        self.writer.write_record(fields).map_err(|e| {
-            ReadError::Format(FormatError::Io {
-                path: self.path.clone(),
-                source: std::io::Error::other(e),
-            })
-        })
+        self.writer
+            .write_record(fields)
+            .map_err(|e| ReadError::io(&self.path, std::io::Error::other(e)))
     }
 
     /// A line of text fields.
@@ -186,12 +177,9 @@ impl FullList {
 
     /// Flush, reporting a failed write.
     pub fn finish(mut self) -> Result<(), ReadError> {
-        self.writer.flush().map_err(|source| {
-            ReadError::Format(FormatError::Io {
-                path: self.path.clone(),
-                source,
-            })
-        })
+        self.writer
+            .flush()
+            .map_err(|e| ReadError::io(&self.path, e))
     }
 }
 

@@ -296,12 +296,7 @@ pub fn compare_matrix(
 ) -> Result<MatrixDiff, ReadError> {
     let open = |m: &MatrixData| {
         std::fs::File::open(&m.table)
-            .map_err(|source| {
-                ReadError::Format(crate::format::FormatError::Io {
-                    path: m.table.clone(),
-                    source,
-                })
-            })
+            .map_err(|e| ReadError::io(&m.table, e))
             .and_then(|f| stream::Table::new(&m.table, f, &m.schema))
     };
     let (ot, nt) = (open(old)?, open(new)?);

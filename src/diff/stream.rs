@@ -127,9 +127,7 @@ impl<R: Read> Table<R> {
                 Some(h)
             }
             Ok(false) => None,
-            Err(ReadError::Format(FormatError::Io { path, source })) => {
-                return Err(ReadError::Format(FormatError::Io { path, source }));
-            }
+            Err(e @ ReadError::Format(FormatError::Io { .. })) => return Err(e),
             Err(_) => None,
         };
         let ok = header.is_some_and(|h| {
@@ -143,13 +141,6 @@ impl<R: Read> Table<R> {
             ));
         }
         Ok(t)
-    }
-
-    fn io(&self, source: io::Error) -> ReadError {
-        ReadError::Format(FormatError::Io {
-            path: self.path.clone(),
-            source,
-        })
     }
 
     /// Read more bytes, moving the unread ones (`buf[start..end]`, which
@@ -181,7 +172,7 @@ impl<R: Read> Table<R> {
                     return Ok(true);
                 }
                 Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
-                Err(e) => return Err(self.io(e)),
+                Err(e) => return Err(ReadError::io(&self.path, e)),
             }
         }
     }
@@ -1020,12 +1011,7 @@ fn merge_runs(runs: Vec<Run>, sink: &mut impl Events) -> Result<(), ReadError> {
 }
 
 fn io_error(path: &Path) -> impl Fn(io::Error) -> ReadError + '_ {
-    move |source| {
-        ReadError::Format(FormatError::Io {
-            path: path.to_path_buf(),
-            source,
-        })
-    }
+    move |source| ReadError::io(path, source)
 }
 
 /// One side's rows of one partition (or one run of events), encoded as

@@ -260,22 +260,12 @@ impl OutputColumn {
 
     fn add(&mut self, seq: u64, case: &[u8], old: Value, new: Value, limit: usize) {
         self.cases += 1;
-        let (abs, rel) = match (&old, &new) {
-            (Value::Number(a), Value::Number(b)) => {
-                if b > a {
-                    self.up += 1;
-                } else {
-                    self.down += 1;
-                }
-                let d = (b - a).abs();
-                let scale = a.abs().max(b.abs());
-                (Some(d), (scale > 0.0).then(|| d / scale))
-            }
-            _ => {
-                self.other += 1;
-                (None, None)
-            }
-        };
+        match (&old, &new) {
+            (Value::Number(a), Value::Number(b)) if b > a => self.up += 1,
+            (Value::Number(_), Value::Number(_)) => self.down += 1,
+            _ => self.other += 1,
+        }
+        let (abs, rel) = magnitudes(&old, &new);
         let text = || String::from_utf8_lossy(case).into_owned();
         for (value, slot) in [(abs, &mut self.max_abs), (rel, &mut self.max_rel)] {
             if let Some(v) = value
@@ -498,10 +488,7 @@ impl Events for Builder<'_> {
                 new,
                 message,
             } => {
-                self.key.clear();
-                self.key.extend_from_slice(old);
-                self.key.push(0);
-                self.key.extend_from_slice(new);
+                group_key(&mut self.key, old, new);
                 let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
                 if let Some(g) = s.status.entry(&self.key, || StatusGroup {
                     old: text(old),
@@ -533,10 +520,7 @@ impl Events for Builder<'_> {
                     });
                     let column = &mut s.inputs[at];
                     column.cases += 1;
-                    self.key.clear();
-                    self.key.extend_from_slice(old);
-                    self.key.push(0);
-                    self.key.extend_from_slice(new);
+                    group_key(&mut self.key, old, new);
                     if let Some(g) = column.groups.entry(&self.key, || InputGroup {
                         old: va,
                         new: vb,
@@ -556,6 +540,14 @@ impl Events for Builder<'_> {
         }
         Ok(())
     }
+}
+
+/// The key of an old → new group, in a reused buffer.
+fn group_key(key: &mut Vec<u8>, old: &[u8], new: &[u8]) {
+    key.clear();
+    key.extend_from_slice(old);
+    key.push(0);
+    key.extend_from_slice(new);
 }
 
 /// |new − old| and the relative change of two cells, when both are numbers.

@@ -21,6 +21,14 @@ impl ReadError {
     pub fn corrupt(path: &Path, what: &'static str, message: impl Into<String>) -> Self {
         ReadError::Format(FormatError::corrupt(path, what, message))
     }
+
+    /// An I/O error reading or writing `path`.
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        ReadError::Format(FormatError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
 }
 
 /// One cell of a results table as read back.
