@@ -16,20 +16,23 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let p = Path::new("results.csv");
-    let (Ok(a), Ok(b)) = (
-        stream::Table::new(p, table, &schema),
-        stream::Table::new(p, table, &schema),
-    ) else {
-        return;
-    };
-    let pairs = stream::pairs(&schema, &schema, &diff::Tolerances::default());
-    let mut counts = stream::Counts::default();
-    let mut builder = diff::summary::Builder::new("m", pairs.clone(), 10, None);
-    if stream::compare_tables(a, b, pairs, stream::Align::Id, &mut counts, &mut builder).is_ok() {
-        let summary = builder.finish();
-        // Duplicate ids may pair up differently, so only the structure is checked.
-        assert!(summary.cases_added() == 0 && summary.cases_removed() == 0);
-        let d = diff::MatrixDiff { summary, counts, ..Default::default() };
-        let _ = diff::render::markdown(&diff::Diff { matrices: vec![d], ..Default::default() }, 10, None);
+    for align in [stream::Align::Id, stream::Align::Inputs] {
+        let (Ok(a), Ok(b)) = (
+            stream::Table::new(p, table, &schema),
+            stream::Table::new(p, table, &schema),
+        ) else {
+            return;
+        };
+        let pairs = stream::pairs(&schema, &schema, &diff::Tolerances::default());
+        let mut counts = stream::Counts::default();
+        let mut builder = diff::summary::Builder::new("m", pairs.clone(), 10, None);
+        if stream::compare_tables(a, b, pairs, align, &mut counts, &mut builder).is_ok() {
+            let summary = builder.finish();
+            // Duplicate ids (or inputs) may pair up differently, so only the
+            // structure is checked.
+            assert!(summary.cases_added() == summary.cases_removed());
+            let d = diff::MatrixDiff { summary, counts, align, ..Default::default() };
+            let _ = diff::render::markdown(&diff::Diff { matrices: vec![d], ..Default::default() }, 10, None);
+        }
     }
 });
