@@ -116,6 +116,71 @@ impl ParamColumn {
         }
     }
 
+    /// Append `later`, the same parameter over the `m` cases that follow
+    /// this column's `n`: every value of either reads back at its case, as
+    /// if the cases had been pushed one by one.
+    fn append(&mut self, n: usize, later: ParamColumn, m: usize) {
+        let ours = std::mem::take(self);
+        *self = match (ours, later) {
+            (ours, ParamColumn::Unset) => ours,
+            (ParamColumn::Unset, ParamColumn::Constant(c)) => ParamColumn::Constant(c),
+            (ParamColumn::Unset, ParamColumn::Numbers(later)) => {
+                let mut numbers = vec![f64::from_bits(ABSENT); n];
+                numbers.extend_from_slice(&later);
+                ParamColumn::Numbers(numbers)
+            }
+            (ParamColumn::Unset, ParamColumn::Dense(later)) => {
+                let mut dense = vec![None; n];
+                dense.extend_from_slice(&later);
+                ParamColumn::Dense(dense)
+            }
+            (ParamColumn::Constant(a), ParamColumn::Constant(b)) if same(a, b) => {
+                ParamColumn::Constant(a)
+            }
+            (ours, later) if ours.is_numeric() && later.is_numeric() => {
+                let mut numbers = ours.into_numbers(n);
+                numbers.resize(n, f64::from_bits(ABSENT));
+                numbers.extend_from_slice(&later.into_numbers(m));
+                ParamColumn::Numbers(numbers)
+            }
+            (ours, later) => {
+                let mut dense = ours.into_dense(n);
+                dense.resize(n, None);
+                dense.extend_from_slice(&later.into_dense(m));
+                ParamColumn::Dense(dense)
+            }
+        };
+    }
+
+    /// Whether every value fits in [`ParamColumn::Numbers`].
+    fn is_numeric(&self) -> bool {
+        match self {
+            ParamColumn::Unset | ParamColumn::Numbers(_) => true,
+            ParamColumn::Constant(c) => as_number(*c).is_some(),
+            ParamColumn::Dense(_) => false,
+        }
+    }
+
+    /// The column over `n` cases as real numbers (a constant repeated); only
+    /// for an [`Self::is_numeric`] column.
+    fn into_numbers(self, n: usize) -> Vec<f64> {
+        match self {
+            ParamColumn::Constant(c) => vec![as_number(c).unwrap_or(f64::from_bits(ABSENT)); n],
+            ParamColumn::Numbers(numbers) => numbers,
+            ParamColumn::Unset | ParamColumn::Dense(_) => Vec::new(),
+        }
+    }
+
+    /// The column over `n` cases as any values.
+    fn into_dense(self, n: usize) -> Vec<Option<Value>> {
+        match self {
+            ParamColumn::Unset => Vec::new(),
+            ParamColumn::Constant(c) => vec![c; n],
+            ParamColumn::Numbers(numbers) => numbers.into_iter().map(from_number).collect(),
+            ParamColumn::Dense(d) => d,
+        }
+    }
+
     /// The value of case `i`, a case of this column's solver.
     fn get(&self, i: usize) -> Option<Value> {
         match self {
@@ -200,6 +265,34 @@ impl Cases {
         if let Some(e) = error {
             self.errors.push((i, e));
         }
+    }
+
+    /// Append `later`, the cases that follow these; `to_ours[s]` is the
+    /// index here of `later`'s solver `s`.
+    pub fn append(&mut self, later: Cases, to_ours: &[usize]) {
+        let (n, m) = (self.len(), later.len());
+        let text = self.id_text.len();
+        self.id_text.push_str(&later.id_text);
+        self.id_ends.extend(later.id_ends.iter().map(|&e| e + text));
+        self.lines.extend_from_slice(&later.lines);
+        self.solvers.extend(later.solvers.iter().map(|&s| {
+            u16::try_from(to_ours[usize::from(s)]).expect("at most 65,535 solvers per matrix")
+        }));
+        for (s, columns) in later.params.into_iter().enumerate() {
+            let ours = to_ours[s];
+            if self.params.len() <= ours {
+                self.params.resize_with(ours + 1, Vec::new);
+            }
+            let mine = &mut self.params[ours];
+            if mine.len() < columns.len() {
+                mine.resize_with(columns.len(), ParamColumn::default);
+            }
+            for (column, later) in mine.iter_mut().zip(columns) {
+                column.append(n, later, m);
+            }
+        }
+        self.errors
+            .extend(later.errors.into_iter().map(|(i, e)| (i + n, e)));
     }
 
     /// The id of case `i`, e.g. `fig2.1.017`.

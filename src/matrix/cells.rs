@@ -59,19 +59,13 @@ impl<'a> Parser<'a> {
     ) -> Result<(Option<Value>, Option<String>), FileError> {
         match (field, &spec.kind) {
             (Field::Number(v), ParamKind::Number(_) | ParamKind::Integer) => {
-                self.typed(&sweep::Item::Number(*v), spec, conversion, line, col)
+                self.typed(Raw::Number(*v), spec, conversion, line, col)
             }
             (Field::Number(v), _) => {
-                self.typed(&sweep::Item::Text(fmt_num(*v)), spec, conversion, line, col)
+                self.typed(Raw::Text(&fmt_num(*v)), spec, conversion, line, col)
             }
             (Field::Bool(b), ParamKind::Bool) => Ok((Some(Value::Bool(*b)), None)),
-            (Field::Text(t), _) => self.typed(
-                &sweep::Item::Text(t.to_string()),
-                spec,
-                conversion,
-                line,
-                col,
-            ),
+            (Field::Text(t), _) => self.typed(Raw::Text(t), spec, conversion, line, col),
             (other, kind) => {
                 let accepted = match kind {
                     ParamKind::Number(dim) => format!(
@@ -106,7 +100,7 @@ impl<'a> Parser<'a> {
     /// parse; `(None, Some(msg))` for a value that parses but is not allowed.
     pub(super) fn typed(
         &self,
-        item: &sweep::Item,
+        item: Raw<'_>,
         spec: &ParamSpec,
         conversion: Conversion,
         line: u64,
@@ -148,14 +142,14 @@ impl<'a> Parser<'a> {
             .help(accepted)
         };
         match (&spec.kind, item) {
-            (ParamKind::Number(_), sweep::Item::Number(raw)) => {
-                let si = conversion.to_si(*raw);
-                match not_allowed(si, &|| fmt_num(*raw)) {
+            (ParamKind::Number(_), Raw::Number(raw)) => {
+                let si = conversion.to_si(raw);
+                match not_allowed(si, &|| fmt_num(raw)) {
                     Some(e) => Ok((None, Some(e))),
                     None => Ok((Some(Value::Number(si)), None)),
                 }
             }
-            (ParamKind::Number(dim), sweep::Item::Text(t)) => {
+            (ParamKind::Number(dim), Raw::Text(t)) => {
                 let Some(raw) = parse_number(t) else {
                     return Err(bad_text(
                         t,
@@ -173,8 +167,8 @@ impl<'a> Parser<'a> {
             }
             (ParamKind::Integer, item) => {
                 let v = match item {
-                    sweep::Item::Number(v) => Some(*v),
-                    sweep::Item::Text(t) => parse_number(t),
+                    Raw::Number(v) => Some(v),
+                    Raw::Text(t) => parse_number(t),
                 };
                 match v {
                     Some(v) if v.is_finite() && v.fract() == 0.0 && v.abs() < 9.0e15 => {
@@ -183,24 +177,21 @@ impl<'a> Parser<'a> {
                             None => Ok((Some(Value::Integer(v as i64)), None)),
                         }
                     }
-                    _ => Err(bad_text(
-                        &item_text(item),
-                        "a whole number such as `3`".into(),
-                    )),
+                    _ => Err(bad_text(&item.text(), "a whole number such as `3`".into())),
                 }
             }
-            (ParamKind::Bool, sweep::Item::Text(t)) => match t.to_ascii_lowercase().as_str() {
+            (ParamKind::Bool, Raw::Text(t)) => match t.to_ascii_lowercase().as_str() {
                 "true" | "yes" | "1" => Ok((Some(Value::Bool(true)), None)),
                 "false" | "no" | "0" => Ok((Some(Value::Bool(false)), None)),
                 _ => Err(bad_text(t, "one of true, false, yes, no, 1, 0".into())),
             },
-            (ParamKind::Choice(names), sweep::Item::Text(t)) => {
+            (ParamKind::Choice(names), Raw::Text(t)) => {
                 match names.iter().position(|n| n.eq_ignore_ascii_case(t)) {
                     Some(i) => Ok((Some(Value::Choice(i)), None)),
                     None => Err(bad_text(t, format!("one of: {}", names.join(", ")))),
                 }
             }
-            (ParamKind::Bool | ParamKind::Choice(_), sweep::Item::Number(_)) => Err(self
+            (ParamKind::Bool | ParamKind::Choice(_), Raw::Number(_)) => Err(self
                 .cell_error(
                     line,
                     col,
@@ -211,10 +202,31 @@ impl<'a> Parser<'a> {
     }
 }
 
-pub(super) fn item_text(item: &sweep::Item) -> String {
-    match item {
-        sweep::Item::Text(t) => t.clone(),
-        sweep::Item::Number(v) => fmt_num(*v),
+/// A cell's value before it is typed: text as written (trimmed), or a
+/// number a range or a distribution produced, in the column's unit.
+/// Borrowed, so typing a cell allocates nothing.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Raw<'t> {
+    Text(&'t str),
+    Number(f64),
+}
+
+impl Raw<'_> {
+    /// The value as written, for messages.
+    fn text(self) -> String {
+        match self {
+            Raw::Text(t) => t.to_string(),
+            Raw::Number(v) => fmt_num(v),
+        }
+    }
+}
+
+impl sweep::Item {
+    pub(super) fn raw(&self) -> Raw<'_> {
+        match self {
+            sweep::Item::Text(t) => Raw::Text(t),
+            sweep::Item::Number(v) => Raw::Number(*v),
+        }
     }
 }
 

@@ -47,39 +47,97 @@ pub(super) fn source_line_of(text: &str, line: u64) -> &str {
 
 /// Number of line feeds in `bytes` (LF and CRLF files alike).
 pub(super) fn count_newlines(bytes: &[u8]) -> u64 {
-    bytes.iter().filter(|&&b| b == b'\n').count() as u64
+    memchr::memchr_iter(b'\n', bytes).count() as u64
 }
 
 /// The line and character column of the first quote left open at the end of
 /// the file (RFC 4180 quoting; `#` comment lines are skipped), if any.
 pub(super) fn unclosed_quote(text: &str) -> Option<(u64, usize)> {
-    let (mut line, mut col) = (1u64, 0usize);
-    let mut open: Option<(u64, usize)> = None;
-    let mut at_line_start = true;
-    let mut in_comment = false;
-    for c in text.chars() {
-        col += 1;
-        if c == '\n' {
-            line += 1;
-            col = 0;
-            at_line_start = open.is_none();
-            in_comment = false;
+    // Bytes, not chars: the quote, the line feed and `#` are ASCII, so only
+    // the open quote's column needs the text decoded.
+    let bytes = text.as_bytes();
+    let mut open: Option<usize> = None;
+    let mut at = 0;
+    while at < bytes.len() {
+        if open.is_none() && bytes[at] == b'#' {
+            // A comment line: quotes in it open nothing.
+            at = memchr::memchr(b'\n', &bytes[at..]).map_or(bytes.len(), |i| at + i + 1);
             continue;
         }
-        if in_comment {
-            continue;
-        }
-        if at_line_start && c == '#' {
-            in_comment = true;
-            continue;
-        }
-        at_line_start = false;
-        if c == '"' {
-            open = match open {
-                Some(_) => None,
-                None => Some((line, col)),
+        // Up to the end of the line, a quote toggling at a time; a line
+        // feed inside quotes is part of the field.
+        loop {
+            let Some(i) = memchr::memchr2(b'"', b'\n', &bytes[at..]) else {
+                at = bytes.len();
+                break;
             };
+            let p = at + i;
+            at = p + 1;
+            if bytes[p] == b'"' {
+                open = if open.is_some() { None } else { Some(p) };
+            } else if open.is_none() {
+                break;
+            }
         }
     }
-    open
+    open.map(|p| {
+        let line_start = memchr::memrchr(b'\n', &bytes[..p]).map_or(0, |i| i + 1);
+        (
+            count_newlines(&bytes[..p]) + 1,
+            text[line_start..=p].chars().count(),
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The quote scan as first written, a char at a time: the oracle.
+    fn unclosed_quote_by_chars(text: &str) -> Option<(u64, usize)> {
+        let (mut line, mut col) = (1u64, 0usize);
+        let mut open: Option<(u64, usize)> = None;
+        let mut at_line_start = true;
+        let mut in_comment = false;
+        for c in text.chars() {
+            col += 1;
+            if c == '\n' {
+                line += 1;
+                col = 0;
+                at_line_start = open.is_none();
+                in_comment = false;
+                continue;
+            }
+            if in_comment {
+                continue;
+            }
+            if at_line_start && c == '#' {
+                in_comment = true;
+                continue;
+            }
+            at_line_start = false;
+            if c == '"' {
+                open = match open {
+                    Some(_) => None,
+                    None => Some((line, col)),
+                };
+            }
+        }
+        open
+    }
+
+    #[test]
+    fn an_open_quote_is_found_where_it_opens() {
+        assert_eq!(unclosed_quote("a,b\n\"x\ny"), Some((2, 1)));
+        assert_eq!(unclosed_quote("a,b\n\"x\"\ny"), None);
+        assert_eq!(unclosed_quote("# it's \"\na,é\"b"), Some((2, 4)));
+        assert_eq!(unclosed_quote("\"a\n# in quotes\"\n\"b"), Some((3, 1)));
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn the_byte_scan_agrees_with_the_char_scan(text in "[a#\"\n\r é,]{0,40}") {
+            proptest::prop_assert_eq!(unclosed_quote(&text), unclosed_quote_by_chars(&text));
+        }
+    }
 }

@@ -110,10 +110,10 @@ const NAMES: [(&str, usize); 5] = [
 
 fn kind(cell: &str) -> Option<(&'static str, usize, &str)> {
     let (name, rest) = cell.trim().split_once(':')?;
-    let name = name.trim().to_ascii_lowercase();
+    let name = name.trim();
     NAMES
         .iter()
-        .find(|(n, _)| *n == name)
+        .find(|(n, _)| n.eq_ignore_ascii_case(name))
         .map(|&(n, k)| (n, k, rest))
 }
 

@@ -35,6 +35,7 @@
 
 mod cases;
 mod cells;
+mod chunks;
 mod decode;
 mod header;
 mod rows;
@@ -55,7 +56,9 @@ use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, SolverRef, Tex
 use crate::solvers::Catalogue;
 use crate::units::{self, Conversion};
 pub use cases::{Case, Cases};
+use cells::Raw;
 pub use cells::{describe_range, describe_range_in};
+use chunks::{Stopped, Until, record_start};
 use decode::*;
 use dialect::Dialect;
 use directives::{Directives, SensitivityKind};
@@ -393,6 +396,19 @@ pub fn parse_with(
     limits: &Limits,
     registry: &Catalogue,
 ) -> Result<Matrix, FileError> {
+    parse_text(path, bytes, limits, registry, chunks::PIECE_BYTES).map(|(m, _)| m)
+}
+
+/// [`parse_with`], reading a body of more than two pieces of `piece_bytes`
+/// on every core ([`chunks`]); also says how many pieces were joined (0
+/// when the body was read sequentially).
+fn parse_text(
+    path: &Path,
+    bytes: &[u8],
+    limits: &Limits,
+    registry: &Catalogue,
+    piece_bytes: usize,
+) -> Result<(Matrix, usize), FileError> {
     let text = decode(path, bytes)?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let dialect = dialect::of(text).map_err(|e| {
@@ -415,6 +431,7 @@ pub fn parse_with(
         limits,
         registry,
     );
+    parser.piece_bytes = piece_bytes;
     // Hash the file on another core while parsing (SHA-256 of a large file
     // costs as much as reading it).
     let (sha256, parsed) = rayon::join(
@@ -431,7 +448,9 @@ pub fn parse_with(
         read_as: dialect.describe(),
         ..Origin::default()
     };
-    parser.into_matrix(file_stem(path), sha256, columns, origin)
+    let pieces = parser.pieces;
+    let matrix = parser.into_matrix(file_stem(path), sha256, columns, origin)?;
+    Ok((matrix, pieces))
 }
 
 /// The file name without its extension: a matrix's name.
@@ -487,6 +506,7 @@ enum Binding {
     },
 }
 
+#[derive(Clone)]
 struct HeaderColumn {
     name: String,
     unit: Option<String>,
@@ -494,6 +514,7 @@ struct HeaderColumn {
 }
 
 /// What the parser reads records from, for error positions and snippets.
+#[derive(Clone, Copy)]
 enum Source<'a> {
     /// CSV text: errors point at `file:line:column` and quote the line.
     Text { text: &'a str, delimiter: u8 },
@@ -523,13 +544,25 @@ struct Parser<'a> {
     id_collisions: Vec<u32>,
     /// Per-row scratch: which parameters the row gave (reused, no allocation).
     given: Vec<bool>,
+    /// Per-row scratch: the row's parameter values (reused).
+    values: Vec<Option<Value>>,
     /// 1-based line of the header row.
     header_line_no: u64,
     /// The `# correlation:` target, once the first dispersed row needs it.
     correlation: Option<Option<correlation::Target>>,
+    /// Body bytes per piece when a big file is read on every core
+    /// ([`chunks`]).
+    piece_bytes: usize,
+    /// Pieces joined ([`chunks`]): 0 when the body was read sequentially.
+    pieces: usize,
+    /// For the parser of one piece of a file read on every core: the cases
+    /// every piece's sweeps have expanded to so far (the `--max-cases`
+    /// budget they share). Such a parser does not check ids for duplicates.
+    in_piece: Option<std::sync::Arc<std::sync::atomic::AtomicUsize>>,
 }
 
 /// Column positions of `case` and `solver`.
+#[derive(Clone, Copy)]
 struct Reserved {
     case: usize,
     solver: usize,
@@ -559,8 +592,12 @@ impl<'a> Parser<'a> {
             ids: HashMap::new(),
             id_collisions: Vec::new(),
             given: Vec::new(),
+            values: Vec::new(),
             header_line_no: 1,
             correlation: None,
+            piece_bytes: chunks::PIECE_BYTES,
+            pieces: 0,
+            in_piece: None,
         }
     }
 

@@ -58,56 +58,86 @@ impl<'a> Parser<'a> {
                 })
                 .help("close the field with a double quote; a quote inside a field is written twice (\"\"), and a field holding a quote must be quoted"));
         }
+        let bytes: &'a [u8] = self.text().as_bytes();
+        let mut reserved = None;
+        let body = self.read_records(bytes, 0, 1, Until::Header, &mut reserved)?;
+        if let Some(r) = reserved {
+            if !self.rows_in_parallel(bytes, body, &r) {
+                self.read_records(bytes, body.next, body.line, Until::End, &mut reserved)?;
+            }
+        }
+        self.finish(reserved.is_some())
+    }
+
+    /// Read the records of `bytes` from byte `from` (where a record may
+    /// start, on line `line`) until `until`, each through [`Self::record`].
+    /// Returns where the first record not read starts.
+    pub(super) fn read_records(
+        &mut self,
+        bytes: &'a [u8],
+        from: usize,
+        line: u64,
+        until: Until,
+        reserved: &mut Option<Reserved>,
+    ) -> Result<Stopped, FileError> {
         // Line numbers come from byte offsets (the csv crate's own line count
-        // is off for CRLF files), counted incrementally: O(file size) in all.
-        let text: &'a str = self.text();
-        let bytes = text.as_bytes();
-        let (mut counted_byte, mut counted_line) = (0usize, 1u64);
+        // is off for CRLF files), counted incrementally: O(bytes read) in all.
+        let (mut counted_byte, mut counted_line) = (from, line);
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)
             .flexible(true)
             .comment(Some(b'#'))
             .delimiter(self.dialect.delimiter)
-            .from_reader(bytes);
+            .from_reader(&bytes[from..]);
         let mut record = csv::StringRecord::new();
-        let mut reserved = None;
         loop {
             let more = reader.read_record(&mut record).map_err(|e| {
-                let byte = e.position().map_or(0, |p| p.byte() as usize).min(bytes.len());
+                let byte = e
+                    .position()
+                    .map_or(0, |p| from + p.byte() as usize)
+                    .min(bytes.len());
                 let line = count_newlines(&bytes[..byte]) + 1;
                 self.line_error(line, format!("cannot read CSV: {e}"))
                     .help("fields with commas, quotes or line breaks must be enclosed in double quotes; a quote inside is written twice (\"\")")
             })?;
             if !more {
-                break;
+                return Ok(Stopped {
+                    next: bytes.len(),
+                    line: counted_line + count_newlines(&bytes[counted_byte..]),
+                });
             }
             // A big file takes seconds to read: let Ctrl-C stop it promptly.
             if self.cases.len().is_multiple_of(65_536) && crate::interrupt::requested() {
                 return Err(FileError::new(self.path, "interrupted"));
             }
-            let mut byte = record
-                .position()
-                .map_or(counted_byte, |p| p.byte() as usize)
-                .clamp(counted_byte, bytes.len());
             // The reader's position is where it started looking: skip the line
             // ends, blank lines and `#` comment lines it passed over.
-            loop {
-                match bytes.get(byte) {
-                    Some(b'\r' | b'\n') => byte += 1,
-                    Some(b'#') => {
-                        byte = bytes[byte..]
-                            .iter()
-                            .position(|&b| b == b'\n')
-                            .map_or(bytes.len(), |i| byte + i + 1);
-                    }
-                    _ => break,
-                }
-            }
+            let byte = record_start(
+                bytes,
+                record
+                    .position()
+                    .map_or(counted_byte, |p| from + p.byte() as usize)
+                    .clamp(counted_byte, bytes.len()),
+            );
             counted_line += count_newlines(&bytes[counted_byte..byte]);
             counted_byte = byte;
-            self.record(&record, counted_line, &mut reserved)?;
+            if let Until::Before(stop) = until
+                && byte >= stop
+            {
+                return Ok(Stopped {
+                    next: byte,
+                    line: counted_line,
+                });
+            }
+            self.record(&record, counted_line, reserved)?;
+            if matches!(until, Until::Header) && reserved.is_some() {
+                let next = (from + reader.position().byte() as usize).min(bytes.len());
+                return Ok(Stopped {
+                    next,
+                    line: counted_line + count_newlines(&bytes[counted_byte..next]),
+                });
+            }
         }
-        self.finish(reserved.is_some())
     }
 
     /// One record (a CSV record or a worksheet row) on line or row `line`:
@@ -200,9 +230,32 @@ impl<'a> Parser<'a> {
                 .help("name the solver for this row, e.g. `parachute.linear`"));
         }
         let s = self.solver_index(solver_name, line, r.solver)?;
-        let solver = self.solvers[s].clone();
+        // Borrow the solver without cloning its `Arc`: parallel readers
+        // would otherwise contend for one reference count on every row.
+        let solvers = std::mem::take(&mut self.solvers);
+        let mut values = std::mem::take(&mut self.values);
+        let done = self.row_cases(record, line, r, id, s, &*solvers[s], &mut values);
+        self.solvers = solvers;
+        self.values = values;
+        done
+    }
+
+    /// The cases of a row of solver `s` (`solver`), whose id is `id`;
+    /// `values` is scratch.
+    #[allow(clippy::too_many_arguments)]
+    fn row_cases<R: Record>(
+        &mut self,
+        record: &R,
+        line: u64,
+        r: &Reserved,
+        id: &str,
+        s: usize,
+        solver: &dyn crate::solver::Solver,
+        values: &mut Vec<Option<Value>>,
+    ) -> Result<(), FileError> {
         let specs = solver.params();
-        let mut values: Vec<Option<Value>> = vec![None; specs.len()];
+        values.clear();
+        values.resize(specs.len(), None);
         let mut given = std::mem::take(&mut self.given);
         given.clear();
         given.resize(specs.len(), false);
@@ -264,19 +317,13 @@ impl<'a> Parser<'a> {
                         let mut vals = Vec::with_capacity(items.len());
                         let mut errs = Vec::with_capacity(items.len());
                         for item in &items {
-                            let (v, e) = self.typed(item, spec, conversion, line, col)?;
+                            let (v, e) = self.typed(item.raw(), spec, conversion, line, col)?;
                             vals.push(v);
                             errs.push(e);
                         }
                         sweeps.push((index, vals, errs));
                     } else {
-                        let (v, e) = self.typed(
-                            &sweep::Item::Text(cell.to_string()),
-                            spec,
-                            conversion,
-                            line,
-                            col,
-                        )?;
+                        let (v, e) = self.typed(Raw::Text(cell), spec, conversion, line, col)?;
                         values[index] = v;
                         if error.is_none() {
                             error = e;
@@ -306,7 +353,7 @@ impl<'a> Parser<'a> {
         let dispersed = self.draw(dispersed, id, specs, line)?;
         let sobol = !dispersed.is_empty() && self.directives.sensitivity == SensitivityKind::Sobol;
         if sweeps.is_empty() && dispersed.is_empty() {
-            self.push_case(id, line, s, &values, error, r)?;
+            self.push_case(id, line, s, values, error, r)?;
             return Ok(());
         }
         let samples = if dispersed.is_empty() {
@@ -321,7 +368,7 @@ impl<'a> Parser<'a> {
             .iter()
             .try_fold(samples, |acc, (_, v, _)| acc.checked_mul(v.len()))
             .and_then(|t| t.checked_mul(blocks))
-            .filter(|&t| self.cases.len().saturating_add(t) <= self.limits.max_cases);
+            .filter(|&t| self.within_max_cases(t));
         let Some(total) = total else {
             return Err(self
                 .line_error(
@@ -550,7 +597,7 @@ impl<'a> Parser<'a> {
             errors: Vec::with_capacity(draws.len()),
         };
         for &x in draws {
-            let (v, e) = self.typed(&sweep::Item::Number(x), spec, conversion, line, col)?;
+            let (v, e) = self.typed(Raw::Number(x), spec, conversion, line, col)?;
             t.values.push(v);
             t.errors.push(e);
         }
@@ -663,6 +710,16 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
+    /// Whether `t` more cases stay within `--max-cases`. The parser of a
+    /// piece counts its own cases and every piece's sweeps (its own twice:
+    /// an overestimate only sends the file to the sequential reader).
+    fn within_max_cases(&self, t: usize) -> bool {
+        let others = self.in_piece.as_ref().map_or(0, |shared| {
+            shared.fetch_add(t, std::sync::atomic::Ordering::Relaxed)
+        });
+        self.cases.len().saturating_add(others).saturating_add(t) <= self.limits.max_cases
+    }
+
     pub(super) fn push_case(
         &mut self,
         id: &str,
@@ -672,7 +729,9 @@ impl<'a> Parser<'a> {
         error: Option<String>,
         r: &Reserved,
     ) -> Result<(), FileError> {
-        if let Some(first) = self.duplicate_of(id) {
+        if self.in_piece.is_none()
+            && let Some(first) = self.duplicate_of(id)
+        {
             let first = self.cases.line(first as usize);
             return Err(self
                 .cell_error(

@@ -38,11 +38,13 @@ pub fn is_sweep(cell: &str) -> bool {
 }
 
 fn range_kind(t: &str) -> Option<bool> {
-    let lower = t.get(..4)?.to_ascii_lowercase();
-    match lower.as_str() {
-        "lin:" => Some(false),
-        "log:" => Some(true),
-        _ => None,
+    let head = t.get(..4)?;
+    if head.eq_ignore_ascii_case("lin:") {
+        Some(false)
+    } else if head.eq_ignore_ascii_case("log:") {
+        Some(true)
+    } else {
+        None
     }
 }
 
