@@ -2,7 +2,7 @@
 //! the infinite-mass solution (Eq. 2, Table 1, Fig. 2).
 
 use super::table;
-use super::view::cases_of;
+use super::view::cases_with;
 use super::{Claim, Status};
 use crate::batch::MatrixResults;
 use crate::format::number::fmt_num;
@@ -22,20 +22,17 @@ struct Point<'a> {
 /// Read afresh by each claim rather than collected: at 10⁷ cases a table of
 /// points would be most of a run's memory.
 fn points(results: &[MatrixResults]) -> impl Iterator<Item = Point<'_>> + '_ {
-    cases_of(results, "parachute.linear").filter_map(|c| {
-        let n = c.number("n")?;
-        let (m, dt, ma, err) = (
-            c.output("M")?,
-            c.output("dt_T")?,
-            c.output("M_approx_raw")?,
-            c.output("approx_err_raw")?,
-        );
+    let outputs = ["M", "dt_T", "M_approx_raw", "approx_err_raw"];
+    cases_with(results, "parachute.linear", ["n"], outputs).filter_map(|row| {
+        let [n] = row.inputs;
+        let [m, dt, ma, err] = row.outputs;
+        let (n, m, dt, ma, err) = (n?, m?, dt?, ma?, err?);
         // tf_T may be an input or follow from t_f, k, m1, m2; recover it
         // from M_approx_raw = 1 + n/(2π tf_T), which the solver always reports.
         let tf_t = n / (2.0 * std::f64::consts::PI * (ma - 1.0));
         Some(Point {
-            matrix: c.matrix,
-            case: c.id,
+            matrix: row.case.matrix,
+            case: row.case.id,
             tf_t,
             n,
             m,
@@ -80,10 +77,9 @@ fn kendall_tau(xy: &[(f64, f64)]) -> f64 {
 }
 
 pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
-    let mut claims = Vec::new();
-
     // 1. "M varies between 1 and 2".
-    {
+    let one = || {
+        let mut claims = Vec::new();
         let (id, st, ck) = table::text("parachute.M_between_1_and_2");
         let (count, hi) = count_and_max_by(points(results), |a, b| a.m.total_cmp(&b.m));
         if let Some(hi) = hi {
@@ -111,10 +107,12 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         } else {
             claims.push(not_evaluated(id, st, ck));
         }
-    }
+        claims
+    };
 
     // 2. "M ... is generally decreasing with increasing t_f/T".
-    {
+    let two = || {
+        let mut claims = Vec::new();
         let (id, st, ck) = table::text("parachute.M_decreases_with_tf_T");
         // (key, cases, every `step`-th (tf_T, M) of them, at most 2000 or so):
         // counted in a first pass, sampled in a second.
@@ -166,10 +164,12 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 detail: parts.join("; "),
             });
         }
-    }
+        claims
+    };
 
     // 3. "M occurs shortly after full inflation (at approximately t_f + T/4)".
-    {
+    let three = || {
+        let mut claims = Vec::new();
         let (id, st, ck) = table::text("parachute.t_max_near_tf_plus_T_over_4");
         let (count, w) = count_and_max_by(
             points(results).filter(|p| p.tf_t > 2.0 && p.n > 1.0),
@@ -228,10 +228,12 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
                 ),
             });
         }
-    }
+        claims
+    };
 
     // 4. "For t_f/T > 2 and n > 1, M varies approximately as 1 + nT/(2π t_f)".
-    {
+    let four = || {
+        let mut claims = Vec::new();
         let (id, st, ck) = table::text("parachute.M_approx_large_tf_T");
         let (count, w) = count_and_max_by(
             points(results).filter(|p| p.tf_t > 2.0 && p.n > 1.0),
@@ -259,8 +261,12 @@ pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
         } else {
             claims.push(not_evaluated(id, st, ck));
         }
-    }
-    claims
+        claims
+    };
+    // The four claims read every point on their own: read them side by side.
+    let ((one, two), (three, four)) =
+        rayon::join(|| rayon::join(one, two), || rayon::join(three, four));
+    [one, two, three, four].concat()
 }
 
 #[cfg(test)]

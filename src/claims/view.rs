@@ -44,6 +44,77 @@ pub fn cases_of<'a>(
     })
 }
 
+/// An ok case of one solver with the inputs and outputs a claim named,
+/// read by position (SI; `None` when empty or not applicable).
+pub struct Row<'a, const P: usize, const O: usize> {
+    pub case: CaseView<'a>,
+    pub inputs: [Option<f64>; P],
+    pub outputs: [Option<f64>; O],
+}
+
+/// The ok cases of the solver named `solver`, in run order, each with the
+/// numeric `inputs` and `outputs` named here. The names are resolved to
+/// positions once per matrix, not per case; a name the solver does not
+/// declare panics, as [`CaseView::number`] and [`CaseView::output`] do.
+pub fn cases_with<'a, const P: usize, const O: usize>(
+    results: &'a [MatrixResults],
+    solver: &'a str,
+    inputs: [&'a str; P],
+    outputs: [&'a str; O],
+) -> impl Iterator<Item = Row<'a, P, O>> + 'a {
+    results.iter().flat_map(move |r| {
+        let cases = &r.matrix.cases;
+        let found = r.matrix.solvers.iter().position(|s| s.name() == solver);
+        let resolved = found.map(|s| {
+            let solver: &'a dyn Solver = &*r.matrix.solvers[s];
+            let param = |name: &str| {
+                solver
+                    .params()
+                    .iter()
+                    .position(|p| p.name == name)
+                    .unwrap_or_else(|| panic!("{} declares no parameter `{name}`", solver.name()))
+            };
+            let output = |name: &str| {
+                solver
+                    .outputs()
+                    .iter()
+                    .position(|o| o.name == name)
+                    .unwrap_or_else(|| panic!("{} declares no output `{name}`", solver.name()))
+            };
+            (s, solver, inputs.map(param), outputs.map(output))
+        });
+        let n = if resolved.is_some() { cases.len() } else { 0 };
+        (0..n).filter_map(move |i| {
+            let (s, solver, params, outs) = resolved.as_ref()?;
+            if cases.solver(i) != *s || !r.is_ok(i) {
+                return None;
+            }
+            let values = r.outcomes.outputs(i);
+            Some(Row {
+                case: CaseView {
+                    matrix: &r.matrix.name,
+                    id: cases.id(i),
+                    solver: *solver,
+                    cases,
+                    i,
+                    outputs: values,
+                },
+                inputs: params.map(|k| number_of(cases.value(i, k))),
+                outputs: outs.map(|k| values.get(k).copied().filter(|v| !v.is_nan())),
+            })
+        })
+    })
+}
+
+/// A parameter's value as a real number.
+fn number_of(v: Option<Value>) -> Option<f64> {
+    match v {
+        Some(Value::Number(v)) => Some(v),
+        Some(Value::Integer(v)) => Some(v as f64),
+        _ => None,
+    }
+}
+
 impl<'a> CaseView<'a> {
     fn param(&self, name: &str) -> (Option<Value>, &'a ParamKind) {
         let k = self
@@ -58,11 +129,7 @@ impl<'a> CaseView<'a> {
 
     /// A numeric input (SI), `None` when empty.
     pub fn number(&self, name: &str) -> Option<f64> {
-        match self.param(name).0 {
-            Some(Value::Number(v)) => Some(v),
-            Some(Value::Integer(v)) => Some(v as f64),
-            _ => None,
-        }
+        number_of(self.param(name).0)
     }
 
     /// The chosen name of a choice input, `None` when empty.

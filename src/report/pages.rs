@@ -496,29 +496,56 @@ struct ColumnStats {
     changes: Vec<usize>,
 }
 
+/// Rows per parallel piece of [`column_stats`].
+const STATS_CHUNK_ROWS: usize = 8_192;
+
 fn column_stats(r: &MatrixResults, displays: &[Display], maker: &RowMaker<'_>) -> ColumnStats {
+    use rayon::prelude::*;
     let ncols = displays.len();
-    let mut st = ColumnStats {
+    let n = r.matrix.cases.len();
+    let empty = || ColumnStats {
         used: vec![false; ncols],
         scale: vec![0.0; ncols],
         changes: vec![0; ncols],
     };
-    let (mut cells, mut prev) = (Vec::with_capacity(ncols), Vec::with_capacity(ncols));
-    for i in 0..r.matrix.cases.len() {
-        maker.row(i, &mut cells);
-        to_display(&mut cells, displays);
-        for (k, c) in cells.iter().enumerate() {
-            st.used[k] |= !matches!(c, Cell::Empty);
-            match *c {
-                Cell::Number(v) if v.is_finite() => st.scale[k] = st.scale[k].max(v.abs()),
-                Cell::Integer(v) => st.scale[k] = st.scale[k].max(v.unsigned_abs() as f64),
-                _ => {}
+    // Pieces of rows on every core; a piece starts from the row before it,
+    // so every row is compared with its predecessor as in one pass.
+    let pieces: Vec<ColumnStats> = (0..n.div_ceil(STATS_CHUNK_ROWS))
+        .into_par_iter()
+        .map(|c| {
+            let rows = c * STATS_CHUNK_ROWS..((c + 1) * STATS_CHUNK_ROWS).min(n);
+            let mut st = empty();
+            let (mut cells, mut prev) = (Vec::with_capacity(ncols), Vec::with_capacity(ncols));
+            if rows.start > 0 {
+                maker.row(rows.start - 1, &mut prev);
+                to_display(&mut prev, displays);
             }
-            if i > 0 && prev.get(k) != Some(c) {
-                st.changes[k] += 1;
+            for i in rows {
+                maker.row(i, &mut cells);
+                to_display(&mut cells, displays);
+                for (k, c) in cells.iter().enumerate() {
+                    st.used[k] |= !matches!(c, Cell::Empty);
+                    match *c {
+                        Cell::Number(v) if v.is_finite() => st.scale[k] = st.scale[k].max(v.abs()),
+                        Cell::Integer(v) => st.scale[k] = st.scale[k].max(v.unsigned_abs() as f64),
+                        _ => {}
+                    }
+                    if i > 0 && prev.get(k) != Some(c) {
+                        st.changes[k] += 1;
+                    }
+                }
+                std::mem::swap(&mut cells, &mut prev);
             }
+            st
+        })
+        .collect();
+    let mut st = empty();
+    for p in pieces {
+        for k in 0..ncols {
+            st.used[k] |= p.used[k];
+            st.scale[k] = st.scale[k].max(p.scale[k]);
+            st.changes[k] += p.changes[k];
         }
-        std::mem::swap(&mut cells, &mut prev);
     }
     st
 }

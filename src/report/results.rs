@@ -27,29 +27,55 @@ fn csv_writer<W: Write>(w: W) -> csv::Writer<W> {
         .from_writer(w)
 }
 
-/// Format rows `range` of the table as CSV records (no header).
+/// Format rows `range` of the table as CSV records (no header), straight
+/// into bytes: numbers need no quoting, and text is quoted exactly as the
+/// csv crate's writer quotes it ([`push_field`]).
 fn csv_rows(maker: &RowMaker<'_>, range: std::ops::Range<usize>) -> Vec<u8> {
-    let mut csv = csv_writer(Vec::with_capacity(range.len() * 160));
+    use std::io::Write as _;
+    let mut out = Vec::with_capacity(range.len() * 160);
     let mut cells = Vec::new();
-    let mut nums: Vec<String> = Vec::new();
     let mut buf = ryu::Buffer::new();
     for i in range {
         maker.row(i, &mut cells);
-        nums.resize(cells.len(), String::new());
-        for (slot, cell) in nums.iter_mut().zip(&cells) {
-            slot.clear();
+        for (k, cell) in cells.iter().enumerate() {
+            if k > 0 {
+                out.push(b',');
+            }
             match *cell {
                 Cell::Empty => {}
-                Cell::Text(t) => slot.push_str(t),
-                Cell::Number(v) => slot.push_str(number(&mut buf, v)),
-                Cell::Integer(v) => slot.push_str(&v.to_string()),
-                Cell::Bool(b) => slot.push_str(if b { "true" } else { "false" }),
+                Cell::Text(t) => push_field(&mut out, t.as_bytes()),
+                Cell::Number(v) => out.extend_from_slice(number(&mut buf, v).as_bytes()),
+                // Writing into a Vec cannot fail.
+                Cell::Integer(v) => {
+                    let _ = write!(out, "{v}");
+                }
+                Cell::Bool(b) => out.extend_from_slice(if b { b"true" } else { b"false" }),
             }
         }
-        // Writing into a Vec cannot fail.
-        let _ = csv.write_record(&nums);
+        out.extend_from_slice(b"\r\n");
     }
-    csv.into_inner().unwrap_or_default()
+    out
+}
+
+/// Append one text field, quoted when it holds a comma, a quote or a line
+/// break (a quote doubled inside): the csv crate's `QuoteStyle::Necessary`
+/// for a record of more than one field.
+fn push_field(out: &mut Vec<u8>, text: &[u8]) {
+    if !text
+        .iter()
+        .any(|&b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
+    {
+        out.extend_from_slice(text);
+        return;
+    }
+    out.push(b'"');
+    for &b in text {
+        if b == b'"' {
+            out.push(b'"');
+        }
+        out.push(b);
+    }
+    out.push(b'"');
 }
 
 /// Write `results.csv`. Formatting the floats dominates, so chunks of rows
@@ -137,4 +163,29 @@ pub fn write_json(r: &MatrixResults, mut w: impl Write) -> io::Result<()> {
     }
     w.write_all(b"\n]}\n")?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_field;
+
+    proptest::proptest! {
+        /// A record of text fields reads as the csv crate writes it.
+        #[test]
+        fn fields_are_quoted_as_the_csv_crate_quotes_them(
+            fields in proptest::collection::vec("[a,\"\r\n é#;]{0,6}", 2..5)
+        ) {
+            let mut ours = Vec::new();
+            for (k, f) in fields.iter().enumerate() {
+                if k > 0 {
+                    ours.push(b',');
+                }
+                push_field(&mut ours, f.as_bytes());
+            }
+            ours.extend_from_slice(b"\r\n");
+            let mut csv = super::csv_writer(Vec::new());
+            csv.write_record(&fields).unwrap();
+            proptest::prop_assert_eq!(ours, csv.into_inner().unwrap());
+        }
+    }
 }
