@@ -8,6 +8,12 @@
 //! 8 bytes per output and nothing else unless it failed or returned series.
 //! NaN can stand for "absent" because [`solve_case`](super::solve_case)
 //! refuses non-finite outputs, and JSON (the shard files) cannot carry one.
+//!
+//! The table is stored in blocks of consecutive cases (the chunks the cases
+//! were solved in), and a block keeps only the outputs some case of it has:
+//! a solver's optional outputs (parachute.linear reports 13, of which a
+//! matrix without masses fills 7) cost nothing where no case reports them,
+//! so a 10⁷-case run holds 56 B of outputs a case, not 104.
 
 use crate::solver::{Outcome, Series};
 
@@ -15,17 +21,80 @@ use crate::solver::{Outcome, Series};
 #[derive(Debug, Clone, Default)]
 pub struct OutcomeTable {
     len: usize,
-    /// Slots per case: the most outputs any of the matrix's solvers declares
-    /// (at least 1, so that a table of output-less solvers still chunks).
-    stride: usize,
-    /// The outputs per case (`stride`, or 0).
-    width: usize,
-    /// `len × stride` outputs in SI, case-major; NaN = absent or failed.
-    values: Box<[f64]>,
+    /// Cases per block (every block but the last holds this many).
+    block_len: usize,
+    blocks: Vec<Block>,
     /// The failed cases and their error text, by ascending case index.
     errors: Vec<(usize, String)>,
     /// The ok cases that returned series, by ascending case index.
     series: Vec<(usize, Vec<Series>)>,
+}
+
+/// The outputs of consecutive cases, keeping only the outputs that one of
+/// them has.
+#[derive(Debug, Clone, Default)]
+struct Block {
+    /// Per output (`width` of them): its column in `values`, or [`NOT_KEPT`].
+    column: Box<[u32]>,
+    /// Columns kept.
+    kept: usize,
+    /// `cases × kept` outputs in SI, case-major; NaN = absent or failed.
+    values: Box<[f64]>,
+}
+
+/// [`Block::column`] of an output no case of the block has.
+const NOT_KEPT: u32 = u32::MAX;
+
+impl Block {
+    /// The block of `dense`, `cases × stride` outputs (the first `width` of
+    /// each case's `stride` slots are outputs).
+    fn compact(dense: &[f64], stride: usize, width: usize) -> Block {
+        let has = |k: usize| dense.chunks(stride).any(|row| !row[k].is_nan());
+        let mut column = vec![NOT_KEPT; width].into_boxed_slice();
+        let mut kept = 0;
+        for (k, c) in column.iter_mut().enumerate() {
+            if has(k) {
+                *c = kept as u32;
+                kept += 1;
+            }
+        }
+        let mut values = Vec::with_capacity(dense.len() / stride.max(1) * kept);
+        for row in dense.chunks(stride) {
+            values.extend(
+                column
+                    .iter()
+                    .zip(row)
+                    .filter(|(c, _)| **c != NOT_KEPT)
+                    .map(|(_, v)| *v),
+            );
+        }
+        Block {
+            column,
+            kept,
+            values: values.into_boxed_slice(),
+        }
+    }
+}
+
+/// One case's outputs, read by position in its solver's outputs.
+#[derive(Debug, Clone, Copy)]
+pub struct Outputs<'a> {
+    block: Option<&'a Block>,
+    /// The case's row in the block.
+    row: usize,
+}
+
+impl Outputs<'_> {
+    /// Output `k` in SI; `None` when absent, failed, or beyond the width.
+    pub fn get(&self, k: usize) -> Option<f64> {
+        let b = self.block?;
+        let c = *b.column.get(k)?;
+        if c == NOT_KEPT {
+            return None;
+        }
+        let v = b.values[self.row * b.kept + c as usize];
+        (!v.is_nan()).then_some(v)
+    }
 }
 
 /// The part of an [`OutcomeTable`] that one chunk of cases fills.
@@ -131,16 +200,24 @@ impl TableBuilder {
     pub fn finish(mut self) -> OutcomeTable {
         self.errors.sort_by_key(|(i, _)| *i);
         self.series.sort_by_key(|(i, _)| *i);
+        let block_len = BUILDER_BLOCK;
+        let blocks = self
+            .values
+            .chunks(block_len * self.stride)
+            .map(|dense| Block::compact(dense, self.stride, self.width))
+            .collect();
         OutcomeTable {
             len: self.seen.len(),
-            stride: self.stride,
-            width: self.width,
-            values: self.values,
+            block_len,
+            blocks,
             errors: self.errors,
             series: self.series,
         }
     }
 }
+
+/// Cases per block of a table a [`TableBuilder`] finishes.
+const BUILDER_BLOCK: usize = 256;
 
 impl OutcomeTable {
     /// A table of `len` cases with room for `width` outputs each, filled in
@@ -154,16 +231,20 @@ impl OutcomeTable {
     ) -> Self {
         use rayon::prelude::*;
         let stride = width.max(1);
-        let mut values = vec![f64::NAN; len * stride].into_boxed_slice();
-        let parts: Vec<_> = values
-            .par_chunks_mut(chunk * stride)
-            .enumerate()
-            .map(|(c, values)| {
+        let chunk = chunk.max(1);
+        let parts: Vec<_> = (0..len.div_ceil(chunk))
+            .into_par_iter()
+            .map(|c| {
+                let first = c * chunk;
+                let cases = chunk.min(len - first);
+                // Filled densely, then kept compact: one chunk of dense
+                // outputs per thread at a time.
+                let mut dense = vec![f64::NAN; cases * stride];
                 let mut part = ChunkFill {
-                    first: c * chunk,
+                    first,
                     stride,
                     width,
-                    values,
+                    values: &mut dense,
                     errors: Vec::new(),
                     series: Vec::new(),
                 };
@@ -171,19 +252,20 @@ impl OutcomeTable {
                 // Within a chunk cases may be set in any order.
                 part.errors.sort_unstable_by_key(|(i, _)| *i);
                 part.series.sort_unstable_by_key(|(i, _)| *i);
-                (part.errors, part.series)
+                let (errors, series) = (part.errors, part.series);
+                (Block::compact(&dense, stride, width), errors, series)
             })
             .collect();
-        let (mut errors, mut series) = (Vec::new(), Vec::new());
-        for (e, s) in parts {
+        let (mut blocks, mut errors, mut series) = (Vec::new(), Vec::new(), Vec::new());
+        for (b, e, s) in parts {
+            blocks.push(b);
             errors.extend(e);
             series.extend(s);
         }
         OutcomeTable {
             len,
-            stride,
-            width,
-            values,
+            block_len: chunk,
+            blocks,
             errors,
             series,
         }
@@ -230,17 +312,29 @@ impl OutcomeTable {
     }
 
     /// Case `i`'s outputs in SI, aligned with its solver's outputs (and
-    /// padded to the widest solver of the matrix); NaN = absent or failed.
-    pub fn outputs(&self, i: usize) -> &[f64] {
-        self.values
-            .get(i * self.stride..i * self.stride + self.width)
-            .unwrap_or(&[])
+    /// padded to the widest solver of the matrix); absent when failed.
+    pub fn outputs(&self, i: usize) -> Outputs<'_> {
+        let block = (i < self.len)
+            .then(|| self.blocks.get(i / self.block_len.max(1)))
+            .flatten();
+        Outputs {
+            block,
+            row: i % self.block_len.max(1),
+        }
     }
 
     /// Output `k` (in its solver's outputs) of case `i` in SI; `None` when
     /// absent or when the case failed.
     pub fn output(&self, i: usize, k: usize) -> Option<f64> {
-        self.outputs(i).get(k).copied().filter(|v| !v.is_nan())
+        self.outputs(i).get(k)
+    }
+
+    /// Heap bytes of the outputs, for the scale notes and tests.
+    pub fn heap_bytes(&self) -> usize {
+        self.blocks
+            .iter()
+            .map(|b| b.values.len() * 8 + b.column.len() * 4)
+            .sum()
     }
 
     /// The series case `i` returned (none when it failed).
@@ -303,7 +397,7 @@ mod tests {
         assert_eq!(t.errors().collect::<Vec<_>>(), vec![(1, "bad")]);
         assert_eq!(t.error_count(), 1);
         assert!(!t.is_ok(4), "out of range is not ok");
-        assert!(t.outputs(4).is_empty());
+        assert_eq!(t.outputs(4).get(0), None);
     }
 
     #[test]
@@ -324,7 +418,6 @@ mod tests {
             });
             for i in 0..n {
                 assert_eq!(par.error(i), seq.error(i), "chunk {chunk}, case {i}");
-                assert_eq!(par.outputs(i).len(), 2);
                 for k in 0..2 {
                     assert_eq!(par.output(i, k), seq.output(i, k));
                 }
@@ -362,5 +455,41 @@ mod tests {
             t.errors().collect::<Vec<_>>(),
             vec![(1, "early"), (2, "late")]
         );
+    }
+
+    #[test]
+    fn a_block_keeps_only_the_outputs_its_cases_have() {
+        // 13 outputs declared; every case fills 0..7, one case in 300 also 9.
+        let outcome = |i: usize| {
+            let mut v = vec![None; 13];
+            for (k, slot) in v.iter_mut().enumerate().take(7) {
+                *slot = Some((i * 13 + k) as f64);
+            }
+            if i % 300 == 0 {
+                v[9] = Some(-(i as f64));
+            }
+            ok(&v)
+        };
+        let n = 10_240;
+        let t = OutcomeTable::fill_parallel(n, 13, 256, |part| {
+            for k in 0..part.len() {
+                part.set(k, outcome(part.case(k)));
+            }
+        });
+        for i in 0..n {
+            for k in 0..13 {
+                let want = match k {
+                    0..7 => Some((i * 13 + k) as f64),
+                    9 if i % 300 == 0 => Some(-(i as f64)),
+                    _ => None,
+                };
+                assert_eq!(t.output(i, k), want, "case {i}, output {k}");
+            }
+        }
+        // 7 outputs a case, and 8 where a block holds a case with output 9
+        // (35 of the 40 blocks): not the 13 declared.
+        let per_case = t.heap_bytes() as f64 / n as f64;
+        assert!(per_case < 8.0 * 8.0 + 1.0, "{per_case} B a case");
+        assert!(per_case > 7.0 * 8.0, "{per_case} B a case");
     }
 }

@@ -4,7 +4,7 @@
 //! run every evaluator), so renaming an output cannot silently turn a claim
 //! into "not evaluated".
 
-use crate::batch::MatrixResults;
+use crate::batch::{MatrixResults, Outputs};
 use crate::matrix::Cases;
 use crate::solver::{ParamKind, Solver, Value};
 
@@ -19,8 +19,8 @@ pub struct CaseView<'a> {
     /// The matrix's cases and this one's index in them.
     cases: &'a Cases,
     i: usize,
-    /// SI, NaN where absent (see [`crate::batch::OutcomeTable`]).
-    outputs: &'a [f64],
+    /// SI (see [`crate::batch::OutcomeTable`]).
+    outputs: Outputs<'a>,
 }
 
 /// The ok cases of the solver named `solver`, in run order (matrices, then rows).
@@ -100,7 +100,7 @@ pub fn cases_with<'a, const P: usize, const O: usize>(
                     outputs: values,
                 },
                 inputs: params.map(|k| number_of(cases.value(i, k))),
-                outputs: outs.map(|k| values.get(k).copied().filter(|v| !v.is_nan())),
+                outputs: outs.map(|k| values.get(k)),
             })
         })
     })
@@ -159,7 +159,7 @@ impl<'a> CaseView<'a> {
             .iter()
             .position(|o| o.name == name)
             .unwrap_or_else(|| panic!("{} declares no output `{name}`", self.solver.name()));
-        self.outputs.get(k).copied().filter(|v| !v.is_nan())
+        self.outputs.get(k)
     }
 }
 

@@ -100,9 +100,7 @@ impl<'r> RowMaker<'r> {
             });
         }
         for o in &r.outputs {
-            let v = o.per_solver[s]
-                .and_then(|k| outputs.get(k).copied())
-                .filter(|v| !v.is_nan());
+            let v = o.per_solver[s].and_then(|k| outputs.get(k));
             out.push(v.map_or(Cell::Empty, |x| Cell::Number(o.conversion.from_si(x))));
         }
     }
