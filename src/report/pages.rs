@@ -745,82 +745,118 @@ fn results_table<'r>(r: &'r MatrixResults, units: &DisplayUnits) -> Value {
     // as the page prints them); the title is formatted once per distinct raw
     // key (the key cells and the row's solver), remembered for the last
     // RAW_KEYS_KEPT keys, not once per row.
+    //
+    // Rows are grouped in pieces on every core, a piece's groups in the
+    // order they first appear in it, and the pieces joined in file order, a
+    // window of pieces at a time: the groups, their order and their numbers
+    // are those of one pass over the rows.
     const RAW_KEYS_KEPT: usize = 4_096;
+    const GROUP_PIECE_ROWS: usize = 8_192;
+    let title_of = |i: usize, cells: &[Cell<'r>]| -> String {
+        keys.iter()
+            .map(|&k| {
+                format!(
+                    "{} = {}",
+                    cols[k].name,
+                    names.cell(k, &cells[k], st.scale[k], choice_of(i, k)).0
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let piece = |rows: std::ops::Range<usize>| -> Vec<Group> {
+        let mut local: Vec<Group> = Vec::new();
+        let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+        let mut raw_keys: std::collections::HashMap<Vec<RawCell<'_>>, usize> =
+            std::collections::HashMap::new();
+        // The row's raw key, rebuilt in place for every row (no allocation).
+        let mut raw: Vec<RawCell<'_>> = Vec::with_capacity(keys.len() + 1);
+        let mut cells = Vec::with_capacity(cols.len());
+        for i in rows {
+            maker.row(i, &mut cells);
+            to_display(&mut cells, &displays);
+            raw_key(
+                &mut raw,
+                r.matrix.cases.solver(i),
+                keys.iter().map(|&k| cells[k]),
+            );
+            let g = match raw_keys.get(raw.as_slice()) {
+                Some(&g) => g,
+                None => {
+                    let title = title_of(i, &cells);
+                    let g = match index.get(&title) {
+                        Some(&g) => g,
+                        None => {
+                            index.insert(title.clone(), local.len());
+                            local.push(Group {
+                                title,
+                                first: i,
+                                last: i,
+                                count: 0,
+                                failed: 0,
+                                min: vec![f64::INFINITY; shown.len()],
+                                max: vec![f64::NEG_INFINITY; shown.len()],
+                            });
+                            local.len() - 1
+                        }
+                    };
+                    if raw_keys.len() == RAW_KEYS_KEPT {
+                        raw_keys.clear();
+                    }
+                    raw_keys.insert(raw.clone(), g);
+                    g
+                }
+            };
+            let g = &mut local[g];
+            g.last = i;
+            g.count += 1;
+            if !r.is_ok(i) {
+                g.failed += 1;
+                continue;
+            }
+            for (j, &k) in shown.iter().enumerate() {
+                let v = match cells[k] {
+                    Cell::Number(v) if v.is_finite() => v,
+                    Cell::Integer(v) => v as f64,
+                    _ => continue,
+                };
+                g.min[j] = g.min[j].min(v);
+                g.max[j] = g.max[j].max(v);
+            }
+        }
+        local
+    };
     let mut groups: Vec<Group> = Vec::new();
     let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     let mut others: std::collections::HashSet<u128> = std::collections::HashSet::new();
-    let mut raw_keys: std::collections::HashMap<Vec<RawCell<'_>>, Option<usize>> =
-        std::collections::HashMap::new();
-    // The row's raw key, rebuilt in place for every row (no allocation).
-    let mut raw: Vec<RawCell<'_>> = Vec::with_capacity(keys.len() + 1);
-    for i in 0..n {
-        maker.row(i, &mut cells);
-        to_display(&mut cells, &displays);
-        raw_key(
-            &mut raw,
-            r.matrix.cases.solver(i),
-            keys.iter().map(|&k| cells[k]),
-        );
-        let known = raw_keys.get(raw.as_slice()).copied();
-        let g = match known {
-            Some(g) => g,
-            None => {
-                let title = keys
-                    .iter()
-                    .map(|&k| {
-                        format!(
-                            "{} = {}",
-                            cols[k].name,
-                            names.cell(k, &cells[k], st.scale[k], choice_of(i, k)).0
-                        )
-                    })
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                let g = match index.get(&title) {
-                    Some(&g) => Some(g),
-                    None if groups.len() < MAX_SUMMARY_GROUPS => {
-                        index.insert(title.clone(), groups.len());
-                        groups.push(Group {
-                            title,
-                            first: i,
-                            last: i,
-                            count: 0,
-                            failed: 0,
-                            min: vec![f64::INFINITY; shown.len()],
-                            max: vec![f64::NEG_INFINITY; shown.len()],
-                        });
-                        Some(groups.len() - 1)
+    let pieces = n.div_ceil(GROUP_PIECE_ROWS);
+    let window = 4 * rayon::current_num_threads().max(1);
+    for start in (0..pieces).step_by(window) {
+        use rayon::prelude::*;
+        let locals: Vec<Vec<Group>> = (start..(start + window).min(pieces))
+            .into_par_iter()
+            .map(|p| piece(p * GROUP_PIECE_ROWS..((p + 1) * GROUP_PIECE_ROWS).min(n)))
+            .collect();
+        for g in locals.into_iter().flatten() {
+            match index.get(&g.title) {
+                Some(&k) => {
+                    let ours = &mut groups[k];
+                    ours.last = g.last;
+                    ours.count += g.count;
+                    ours.failed += g.failed;
+                    for j in 0..shown.len() {
+                        ours.min[j] = ours.min[j].min(g.min[j]);
+                        ours.max[j] = ours.max[j].max(g.max[j]);
                     }
-                    None => {
-                        others.insert(hash128(&title));
-                        None
-                    }
-                };
-                if raw_keys.len() == RAW_KEYS_KEPT {
-                    raw_keys.clear();
                 }
-                raw_keys.insert(raw.clone(), g);
-                g
+                None if groups.len() < MAX_SUMMARY_GROUPS => {
+                    index.insert(g.title.clone(), groups.len());
+                    groups.push(g);
+                }
+                None => {
+                    others.insert(hash128(&g.title));
+                }
             }
-        };
-        let Some(g) = g else {
-            continue;
-        };
-        let g = &mut groups[g];
-        g.last = i;
-        g.count += 1;
-        if !r.is_ok(i) {
-            g.failed += 1;
-            continue;
-        }
-        for (j, &k) in shown.iter().enumerate() {
-            let v = match cells[k] {
-                Cell::Number(v) if v.is_finite() => v,
-                Cell::Integer(v) => v as f64,
-                _ => continue,
-            };
-            g.min[j] = g.min[j].min(v);
-            g.max[j] = g.max[j].max(v);
         }
     }
     let group_count = groups.len() + others.len();
