@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The scale jobs end to end, casebook beside pandas + numpy in the same run so
-# the ratios are fair on a shared machine: `run` of a ROWS-case
-# parachute.linear matrix, and `diff` of two such reports with 1 % of the
-# cases changed. Prints each job's median wall time and peak RSS over REPS
+# the ratios are fair on a shared machine: `check` of a ROWS-case
+# parachute.linear matrix (against a Python process that runs
+# `pandas.read_csv` on it, pandas_read.py), `run` of it, and `diff` of two
+# such reports with 1 % of the cases changed. Prints each job's median wall time and peak RSS over REPS
 # repetitions (casebook and pandas alternate) and the ratios.
 #
 #   benches/scale.sh [ROWS=1000000] [REPS=3]       (env: SCALE_DIR, NICE=10)
@@ -43,6 +44,8 @@ measure() {
 rm -f ./*.times
 "$BIN" run new/m.csv -o B -q
 for r in $(seq "$REPS"); do
+  measure casebook_check "$BIN" check -q old/m.csv
+  [ $PANDAS = 1 ] && measure pandas_check python3 "$HERE/pandas_read.py" old/m.csv
   measure casebook_run "$BIN" run old/m.csv -o A -q
   [ $PANDAS = 1 ] && measure pandas_run python3 "$HERE/pandas_run.py" old/m.csv pandas_results.csv
   measure casebook_diff "$BIN" diff A B
@@ -59,7 +62,7 @@ size() { du -sm "$1" | cut -f1; }
 echo "rows=$ROWS reps=$REPS nproc=$(nproc) load=$(cut -d' ' -f1-3 /proc/loadavg)"
 echo "report A: $(size A) MiB, of which results.csv $(( $(stat -c %s A/m/results.csv) / 1048576 )) MiB"
 printf '%-14s %10s %10s\n' job median_s rss_MiB
-for j in casebook_run pandas_run casebook_diff pandas_diff; do
+for j in casebook_check pandas_check casebook_run pandas_run casebook_diff pandas_diff; do
   [ -f $j.times ] && printf '%-14s %10s %10s\n' $j $(summary $j)
 done
 echo "casebook diff: $("$BIN" diff A B | tail -n 1 || true)"
@@ -77,7 +80,7 @@ if [ "$SHARDS" -gt 0 ]; then
 fi
 if [ $PANDAS = 1 ]; then
   echo "pandas diff (added removed status cells): $(python3 "$HERE/pandas_diff.py" A/m/results.csv B/m/results.csv)"
-  for job in run diff; do
+  for job in check run diff; do
     c=$(summary casebook_$job | cut -d' ' -f1); p=$(summary pandas_$job | cut -d' ' -f1)
     echo "$job: pandas/casebook = $(awk -v p="$p" -v c="$c" 'BEGIN {printf "%.2f", p/c}')x"
   done

@@ -326,6 +326,8 @@ mod tests {
             "\"3\"",
             "\"1;\n2\"",
             "\"2,5\"",
+            "normal:2:0.1",
+            "uniform:1:3",
         ]);
         let id = prop::sample::select(vec![
             "c",
@@ -357,10 +359,19 @@ mod tests {
             prop::bool::ANY,
             1usize..48,
             prop::sample::select(vec![30usize, 1000]),
+            prop::bool::weighted(0.7),
         )
-            .prop_map(|(lines, crlf, piece, max_cases)| {
+            .prop_map(|(lines, crlf, piece, max_cases, sampled)| {
                 let nl = if crlf { "\r\n" } else { "\n" };
-                let mut text = format!("# title: t{nl}case,solver,n [-],tf_T [-],altitude [m]{nl}");
+                // Distribution cells need `# samples:`; without it they are
+                // an error, which both readers must report alike.
+                let samples = if sampled {
+                    format!("# samples: 3{nl}")
+                } else {
+                    String::new()
+                };
+                let mut text =
+                    format!("# title: t{nl}{samples}case,solver,n [-],tf_T [-],altitude [m]{nl}");
                 for (i, l) in lines.iter().enumerate() {
                     // Unique ids but for `dup`, which every `dup` row shares.
                     let l = l.replace("dup@", "dup").replace('@', &i.to_string());
