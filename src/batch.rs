@@ -7,7 +7,7 @@ use crate::units::{self, Conversion};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 mod outcomes;
-pub use outcomes::{ChunkFill, OutcomeTable, TableBuilder};
+pub use outcomes::{ChunkFill, OutcomeTable, Outputs, TableBuilder};
 
 /// One output column of a matrix's results (union over its solvers; named
 /// by [`crate::matrix::output_names`]).
