@@ -465,7 +465,7 @@ mod tests {
             for (k, slot) in v.iter_mut().enumerate().take(7) {
                 *slot = Some((i * 13 + k) as f64);
             }
-            if i % 300 == 0 {
+            if i.is_multiple_of(300) {
                 v[9] = Some(-(i as f64));
             }
             ok(&v)
@@ -480,7 +480,7 @@ mod tests {
             for k in 0..13 {
                 let want = match k {
                     0..7 => Some((i * 13 + k) as f64),
-                    9 if i % 300 == 0 => Some(-(i as f64)),
+                    9 if i.is_multiple_of(300) => Some(-(i as f64)),
                     _ => None,
                 };
                 assert_eq!(t.output(i, k), want, "case {i}, output {k}");

@@ -61,10 +61,10 @@ impl<'a> Parser<'a> {
         let bytes: &'a [u8] = self.text().as_bytes();
         let mut reserved = None;
         let body = self.read_records(bytes, 0, 1, Until::Header, &mut reserved)?;
-        if let Some(r) = reserved {
-            if !self.rows_in_parallel(bytes, body, &r) {
-                self.read_records(bytes, body.next, body.line, Until::End, &mut reserved)?;
-            }
+        if let Some(r) = reserved
+            && !self.rows_in_parallel(bytes, body, &r)
+        {
+            self.read_records(bytes, body.next, body.line, Until::End, &mut reserved)?;
         }
         self.finish(reserved.is_some())
     }
