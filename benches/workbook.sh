@@ -8,7 +8,7 @@
 #   benches/workbook.sh [REPS=5]       (env: WORKBOOK_DIR, NICE=10)
 #
 # The two files are written by the workbook tests' fixture generator
-# (`CASEBOOK_FIXTURE_SOURCES=DIR cargo test --test workbook fixture_sources`).
+# (`CASEBOOK_FIXTURE_SOURCES=DIR cargo test --test it workbook::fixture_sources`).
 # Needs /usr/bin/time (GNU).
 set -euo pipefail
 REPS=${1:-5}
@@ -20,7 +20,7 @@ cd "$ROOT"
 cargo build --release --quiet
 BIN=$ROOT/target/release/casebook
 if [ ! -f "$DIR/big.xlsx" ] || [ ! -f "$DIR/big.csv" ]; then
-  CASEBOOK_FIXTURE_SOURCES=$DIR nice -n "$NICE" cargo test --quiet --test workbook fixture_sources >/dev/null
+  CASEBOOK_FIXTURE_SOURCES=$DIR nice -n "$NICE" cargo test --quiet --test it workbook::fixture_sources >/dev/null
 fi
 cd "$DIR"
 

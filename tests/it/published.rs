@@ -17,9 +17,7 @@
 //!   R_E = 6356.766 km, needs exactly that density, the solver's
 //!   `altitude_at_V_ref` must be the table's altitude.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::collections::HashMap;
 use std::path::Path;
 

@@ -4,8 +4,7 @@
 //! match the children. `--junit-style gitlab` adds `file` and `line`. Also the
 //! GitHub Actions integration.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 /// The rules of one element of `junit-10.xsd`.
 struct Rule {

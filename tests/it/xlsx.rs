@@ -1,8 +1,7 @@
 //! `--xlsx`: a sheet per matrix, numbers as numbers, frozen header, and the
 //! same bytes on every run.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::io::Read;
 
 fn entry(bytes: &[u8], name: &str) -> String {

@@ -1,7 +1,6 @@
 //! `run --shard K/N` + `merge` give the report of an unsharded run, byte for byte.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 #[test]
 fn three_shards_merge_into_the_unsharded_report() {

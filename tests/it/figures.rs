@@ -1,8 +1,7 @@
 //! No silent gaps: directives naming what does not exist are file errors,
 //! and a figure a run cannot draw fails the matrix everywhere it is counted.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 const ROWS: &str = "case,solver,n,tf_T\nc,parachute.linear,2,lin:0.5:5:4\n";
 

@@ -20,7 +20,7 @@
 //! Without Chromium the test says so loudly and is skipped, except under CI
 //! (`CI` set), where it fails: it must never pass silently.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -518,7 +518,7 @@ fn pdf_pages(pdf: &[u8]) -> usize {
 fn chromium_or_skip(scratch: &Path) -> Option<Chromium> {
     let Some(exe) = find_chromium() else {
         let msg = format!(
-            "\n\n*** tests/browser.rs SKIPPED: Chromium not found (install it: `{INSTALL}`, or set CHROMIUM=/path/to/chromium) ***\n"
+            "\n\n*** tests/it/browser.rs SKIPPED: Chromium not found (install it: `{INSTALL}`, or set CHROMIUM=/path/to/chromium) ***\n"
         );
         if std::env::var_os("CI").is_some() {
             panic!("{msg}(CI is set: the browser test must run)");

@@ -1,7 +1,6 @@
 //! `casebook diff` end to end: report folders made by real runs, then edited.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::path::Path;
 
 fn run_matrix(dir: &Path, name: &str, body: &str, out: &str) {

@@ -1,7 +1,6 @@
 //! End-to-end tests of the command line, each in its own temp folder.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 #[test]
 fn default_job_runs_bundled_inputs_and_writes_the_report() {

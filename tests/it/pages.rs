@@ -2,9 +2,7 @@
 //! from chart labels, the summary table of a big matrix, figures that cannot
 //! be drawn shown as failures.
 
-mod common;
-
-use common::{casebook, code, stderr, write};
+use crate::common::{casebook, code, stderr, write};
 
 fn page(dir: &std::path::Path, rel: &str) -> String {
     // minijinja escapes `/` in attributes as `&#x2f;` (the same URL).

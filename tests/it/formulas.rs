@@ -2,10 +2,9 @@
 //! independent arithmetic, every rule with a case that breaks it, and the
 //! check's verdict on the page, in summary.md, junit.xml and the exit code.
 
-mod common;
+use crate::common::*;
 use casebook::batch::{self, MatrixResults};
 use casebook::matrix::{self, Limits};
-use common::*;
 use std::path::Path;
 
 fn parse(body: &str) -> Result<matrix::Matrix, matrix::FileError> {

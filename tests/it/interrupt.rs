@@ -1,7 +1,6 @@
 //! A run killed at any moment leaves the previous report exactly as it was.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 

@@ -1,9 +1,9 @@
 //! Sampled matrices end to end: file errors with positions, determinism
 //! across processes, `--jobs` and sharding, and `diff` over stats.csv.
 
-mod common;
+use crate::common;
 
-use common::{casebook, code, stderr, stdout, write};
+use crate::common::{casebook, code, stderr, stdout, write};
 
 const MATRIX: &str = "# samples: 300\n# seed: 9\n# sampling: lhs\n# design: M:p99\n\
 case,solver,n,t_f [s],k [N/m],m1 [kg],m2 [kg]\n\

@@ -1,7 +1,6 @@
 //! Path safety, input limits and hostile strings in every output sink.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::time::Instant;
 
 #[test]

@@ -2,8 +2,7 @@
 //! is byte-deterministic across processes and `--jobs`, and merges like the
 //! rest of the report.
 
-mod common;
-use common::*;
+use crate::common::*;
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
 use std::path::Path;

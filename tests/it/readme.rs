@@ -1,5 +1,5 @@
 //! The README's solver reference must match the solvers' declarations.
-//! Regenerate it with `CASEBOOK_UPDATE_README=1 cargo test --test readme`.
+//! Regenerate it with `CASEBOOK_UPDATE_README=1 cargo test --test it readme::`.
 
 const BEGIN: &str = "<!-- solvers:begin -->\n";
 const END: &str = "<!-- solvers:end -->";
@@ -27,7 +27,7 @@ fn readme_solver_reference_is_current() {
     }
     panic!(
         "README solver reference is stale; regenerate it with\n  \
-         CASEBOOK_UPDATE_README=1 cargo test --test readme\n\nExpected:\n{expected}"
+         CASEBOOK_UPDATE_README=1 cargo test --test it readme::\n\nExpected:\n{expected}"
     );
 }
 
@@ -54,7 +54,7 @@ fn readme_claims_table_is_current() {
     }
     panic!(
         "README claims table is stale; regenerate it with\n  \
-         CASEBOOK_UPDATE_README=1 cargo test --test readme\n\nExpected:\n{expected}"
+         CASEBOOK_UPDATE_README=1 cargo test --test it readme::\n\nExpected:\n{expected}"
     );
 }
 

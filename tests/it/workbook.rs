@@ -4,13 +4,12 @@
 //! and the bundled example workbook, which must give exactly the results of
 //! the CSV matrices it was generated from.
 //!
-//! `CASEBOOK_BLESS=1 cargo test --test workbook` rewrites the bundled
+//! `CASEBOOK_BLESS=1 cargo test --test it workbook::` rewrites the bundled
 //! workbook (`inputs/notes_workbook.xlsx`) from its CSV sources.
 
-mod common;
+use crate::common::*;
 use casebook::matrix::{self, FileError, Limits, Matrix, workbook};
 use casebook::solver::Value;
-use common::*;
 use rust_xlsxwriter::{DocProperties, ExcelDateTime, Formula, Workbook, Worksheet};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
@@ -865,7 +864,7 @@ fn check_and_run_report_workbook_errors_with_sheet_and_cell() {
     assert!(!t.path().join("reports").exists());
 }
 
-/// `CASEBOOK_FIXTURE_SOURCES=DIR cargo test --test workbook fixture_sources`
+/// `CASEBOOK_FIXTURE_SOURCES=DIR cargo test --test it workbook::fixture_sources`
 /// writes the workbooks the LibreOffice fixtures are converted from.
 #[test]
 fn fixture_sources() {

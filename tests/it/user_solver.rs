@@ -5,8 +5,7 @@
 //! on every machine; the Knacke example needs `python3` and is skipped
 //! loudly without it, except under CI, where it fails.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};

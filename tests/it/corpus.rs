@@ -10,7 +10,7 @@
 //!
 //! Files that show a known product bug are listed in [`KNOWN_BUGS`]: the walk
 //! skips them and an `#[ignore = "BUG: …"]` test per bug runs them with the
-//! same checks, so `cargo test --test corpus -- --ignored` shows the bugs.
+//! same checks, so `cargo test --test it corpus:: -- --ignored` shows the bugs.
 //!
 //! Hand-computed values in the sidecars use these closed forms of the
 //! infinite-mass model ξ'' + ω²ξ = ω² f(t/t_f), f = (t/t_f)^n, in τ = ωt and
@@ -22,8 +22,7 @@
 //!   B = E'(a) = 2(a − sin a)/a², M = 1 + √(A² + B²); at integer t_f/T = x,
 //!   A = 0 and M = 1 + 1/(πx), with the peak a quarter period after t_f.
 
-mod common;
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 

@@ -3,9 +3,10 @@
 //! maximum resident set, measured by `wait4`) and that no report is
 //! written. Decompression bombs are deflate streams assembled by hand (a
 //! gigabyte of one byte in a few megabytes), so making them costs nothing.
+//! Each test runs in a process of its own (`alone!`): the peak `wait4`
+//! gives starts from the peak of the process that spawned the child.
 
-mod common;
-
+use crate::common::alone;
 use std::io::{Read, Write};
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -297,6 +298,7 @@ fn bytes(s: &str) -> Content {
 
 #[test]
 fn a_cell_text_bomb_is_refused_at_its_cell_in_bounded_memory() {
+    alone!();
     // C3 inflates to 200 MiB, within the part limit (256 MiB): the read
     // buffer's limit (64 MiB) stops it at its cell.
     let bomb = Content::Bomb {
@@ -317,6 +319,7 @@ fn a_cell_text_bomb_is_refused_at_its_cell_in_bounded_memory() {
 
 #[test]
 fn a_part_that_declares_or_reaches_more_than_the_limit_is_refused() {
+    alone!();
     // 1.1 GiB in one cell: over --max-part-bytes from its declared size.
     let bomb = Content::Bomb {
         prefix: SHEET_HEAD.as_bytes().to_vec(),
@@ -334,6 +337,7 @@ fn a_part_that_declares_or_reaches_more_than_the_limit_is_refused() {
 
 #[test]
 fn a_shared_strings_bomb_is_refused_at_the_cell_that_uses_it() {
+    alone!();
     let sst = Content::Bomb {
         prefix: br#"<?xml version="1.0" encoding="UTF-8"?><sst xmlns="x"><si><t>case</t></si><si><t>solver</t></si><si><t>n</t></si><si><t>"#.to_vec(),
         byte: b'x',
@@ -357,6 +361,7 @@ fn a_shared_strings_bomb_is_refused_at_the_cell_that_uses_it() {
 
 #[test]
 fn shared_string_indices_that_do_not_resolve_are_errors_at_their_cell() {
+    alone!();
     for v in ["-1", "99999999999999999999", "3", " x"] {
         let s = sheet(&format!(
             r#"<row r="3">{CASE3}<c r="C3" t="s"><v>{v}</v></c></row>"#
@@ -398,6 +403,7 @@ fn shared_string_indices_that_do_not_resolve_are_errors_at_their_cell() {
 
 #[test]
 fn references_are_audited_even_where_the_fast_reader_cannot_read_the_table() {
+    alone!();
     // CDATA in the shared strings: the fast reader declines the workbook,
     // calamine would read `-1` as string 0; the audit counts the table.
     let sst = bytes(
@@ -440,6 +446,7 @@ fn references_are_audited_even_where_the_fast_reader_cannot_read_the_table() {
 
 #[test]
 fn a_style_past_the_cell_formats_is_an_error_at_its_cell() {
+    alone!();
     let s = sheet(&format!(
         r#"<row r="3">{CASE3}<c r="C3" s="7"><v>2</v></c></row>"#
     ));
@@ -461,6 +468,7 @@ fn a_style_past_the_cell_formats_is_an_error_at_its_cell() {
 
 #[test]
 fn duplicate_case_variant_and_overlapping_entries_are_refused() {
+    alone!();
     let s = || sheet("");
     let book = xlsx(
         s(),
@@ -540,6 +548,7 @@ const ODS_TAIL: &str =
 
 #[test]
 fn ods_bombs_are_refused_and_far_cells_cost_what_they_hold() {
+    alone!();
     let bomb = Content::Bomb {
         prefix: format!(r#"{ODS_HEAD}<table:table-row><table:table-cell office:value-type="string"><text:p>b</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>parachute.linear</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>"#).into_bytes(),
         byte: b'7',
@@ -585,6 +594,7 @@ fn ods_bombs_are_refused_and_far_cells_cost_what_they_hold() {
 
 #[test]
 fn far_cells_of_a_streamed_xlsx_cost_what_they_hold() {
+    alone!();
     // A comment cell at A1000000: read, in the memory of the cells (the
     // sheet is streamed; no grid is built).
     let s = sheet(
@@ -718,6 +728,7 @@ fn label_sst(row: u16, col: u16, isst: u32) -> (u16, Vec<u8>) {
 
 #[test]
 fn xls_far_cells_cost_what_they_hold_and_unresolved_references_are_refused() {
+    alone!();
     // A matrix, and a comment at A65536 with a note at IV65535: the grid of
     // 65,536 × 256 cells that calamine built is not built.
     let matrix = [
@@ -788,6 +799,7 @@ fn xls_far_cells_cost_what_they_hold_and_unresolved_references_are_refused() {
 
 #[test]
 fn an_xls_record_that_made_calamine_panic_is_a_file_error() {
+    alone!();
     // Found by `workbook_xls` after 268k runs: a MERGECELLS record shorter
     // than its count of ranges, on which calamine 0.40 indexes past the
     // record and panics.
@@ -802,6 +814,7 @@ fn an_xls_record_that_made_calamine_panic_is_a_file_error() {
 
 #[test]
 fn an_sst_cut_short_found_by_the_fuzzer_is_a_file_error() {
+    alone!();
     // Found by `workbook_xls`: an SST record cut short, on which calamine
     // 0.40 indexes past the record and panics. Read by casebook's own
     // reader, it ends in a file error at a cell of the workbook (here the
@@ -827,6 +840,7 @@ fn an_sst_cut_short_found_by_the_fuzzer_is_a_file_error() {
 
 #[test]
 fn cells_out_of_order_are_refused_not_read_into_the_wrong_field() {
+    alone!();
     // Found by `workbook_xlsx` at 479k runs: a header cell after its right
     // neighbour (document order C1, B1) indexed past the field table.
     let head = r#"<row r="1"><c r="A1" t="s"><v>0</v></c><c r="C1" t="s"><v>2</v></c><c r="B1" t="s"><v>1</v></c></row>"#;
@@ -853,6 +867,7 @@ fn cells_out_of_order_are_refused_not_read_into_the_wrong_field() {
 
 #[test]
 fn an_obfuscated_xls_is_refused_not_read_as_plain_records() {
+    alone!();
     // Found by `workbook_xls`: a FILEPASS record of XOR obfuscation
     // (wEncryptionType 0, [MS-XLS] §2.4.117), which calamine 0.40 reads
     // past as if the records after it were plain (here into a panic).
@@ -867,6 +882,7 @@ fn an_obfuscated_xls_is_refused_not_read_as_plain_records() {
 
 #[test]
 fn an_old_xls_that_calamine_reads_is_bounded_by_its_grids() {
+    alone!();
     // Found by `workbook_xls` (an out-of-memory at 810k runs): a workbook
     // whose globals are not BIFF8, so calamine reads it, with a sheet whose
     // BOUNDSHEET offset the scan did not follow. calamine built a grid of

@@ -71,3 +71,45 @@ pub fn with_bundled_inputs() -> tempfile::TempDir {
     }
     t
 }
+
+/// Runs the rest of the calling `#[test]` in a process of its own: this test
+/// binary again, filtered to that one test. For tests that measure what the
+/// process around them shares, such as a child's peak memory: `wait4`'s
+/// `ru_maxrss` starts from the spawning process's own peak, which in this
+/// binary is the peak of every test that ran before.
+macro_rules! alone {
+    () => {{
+        fn here() {}
+        if $crate::common::rerun_alone(std::any::type_name_of_val(&here)) {
+            return;
+        }
+    }};
+}
+pub(crate) use alone;
+
+/// What `alone!` does: in the test binary, runs the test named by `here`
+/// (`it::module::test::here`) again in a child and says true once it passed;
+/// in that child, says false so that the test goes on.
+pub fn rerun_alone(here: &str) -> bool {
+    const VAR: &str = "CASEBOOK_TEST_ALONE";
+    let test = here
+        .strip_prefix("it::")
+        .and_then(|t| t.strip_suffix("::here"))
+        .unwrap_or_else(|| panic!("not a test of this crate: {here}"));
+    if std::env::var_os(VAR).is_some_and(|v| v == test) {
+        return false;
+    }
+    let out = Command::new(std::env::current_exe().unwrap())
+        .args([test, "--exact", "--nocapture", "--test-threads=1"])
+        .env(VAR, test)
+        .output()
+        .expect("the test binary runs");
+    let (stdout, stderr) = (stdout(&out), self::stderr(&out));
+    eprint!("{stderr}");
+    assert!(
+        out.status.success() && stdout.contains("test result: ok. 1 passed"),
+        "{test}, run alone: {}\n{stdout}{stderr}",
+        out.status
+    );
+    true
+}
