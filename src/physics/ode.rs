@@ -1,7 +1,11 @@
-//! Explicit Runge–Kutta integration: Dormand–Prince 5(4) with PI step-size
-//! control, FSAL, dense output and event location, on `nalgebra::SVector`.
+//! Explicit Runge–Kutta integration with step-size control, dense output and
+//! event location, on `nalgebra::SVector`: Dormand–Prince 5(4) ([`Dopri5`],
+//! PI controller, FSAL) and Dormand–Prince 8(5,3) ([`Dop853`], Hairer's DOP853,
+//! in `ode/dop853.rs`). At tight tolerances the 8th-order pair needs far fewer
+//! steps: on `parachute.two_body` at rtol 1e-9, 120 steps and ~1,950
+//! evaluations against DOPRI5's 810 and ~4,900.
 //!
-//! Sources:
+//! Sources (DOPRI5; DOP853's are in its module):
 //! * J. R. Dormand, P. J. Prince, "A family of embedded Runge–Kutta formulae",
 //!   J. Comp. Appl. Math. 6 (1980) 19–26 — the tableau (the 5th-order solution
 //!   is propagated, local extrapolation; the last stage is the first of the next
@@ -16,16 +20,16 @@
 //!   (Tableau and dense-output coefficients were checked against a public
 //!   C transcription of DOPRI5, `dopri5_constants.h` of mrc-ide/dde.)
 //!
-//! Error norm: `err = √(mean_i (e_i/sk_i)²)` with
+//! Error norm (DOPRI5): `err = √(mean_i (e_i/sk_i)²)` with
 //! `sk_i = atol + rtol · max(|y_i|, |y_new,i|)`; a step is accepted when
 //! `err ≤ 1`.
 //!
-//! Event location: after each accepted step, [`Dopri5::locate`] samples an
+//! Event location (both): after each accepted step, `locate` samples an
 //! event function on the dense output at the step ends and a few interior
 //! points, and finds the first sign change with Brent's method
 //! ([`crate::physics::roots::brent`]) on the dense output — no extra
-//! right-hand-side evaluations, accuracy that of the interpolant (4th order,
-//! error comparable to the tolerance).
+//! right-hand-side evaluations, accuracy that of the interpolant (order 4 for
+//! DOPRI5, 7 for DOP853; error comparable to the tolerance).
 //!
 //! Nothing allocates: the state, stages and interpolation coefficients are
 //! fixed-size stack arrays. Integration runs forward in time only. Every loop
@@ -35,6 +39,9 @@
 
 use crate::physics::roots::{self, RootError};
 use nalgebra::SVector;
+
+mod dop853;
+pub use dop853::Dop853;
 
 /// A state vector of `N` reals.
 pub type Vector<const N: usize> = SVector<f64, N>;
@@ -202,6 +209,137 @@ fn check_options(o: &Options) -> Result<(), OdeError> {
     Ok(())
 }
 
+/// The error scale `sk_i = atol + rtol · max(|a_i|, |b_i|)`.
+fn scale<const N: usize>(o: &Options, a: &Vector<N>, b: &Vector<N>, i: usize) -> f64 {
+    o.atol + o.rtol * a[i].abs().max(b[i].abs())
+}
+
+/// Hairer et al. §II.4, "starting step size" (their code's `HINIT`), for a
+/// method of order `order`: `h₀ = 0.01 ‖y₀‖/‖f₀‖`, one Euler step to estimate
+/// the second derivative, `h₁ = (0.01/max(‖f₀‖, ‖y''‖))^(1/order)`, and
+/// `h = min(100 h₀, h₁, h_max)` (norms as in the error test, RMS over the
+/// components). One evaluation of `f`, which the caller counts.
+fn initial_step<const N: usize>(
+    f: &mut impl FnMut(f64, &Vector<N>) -> Vector<N>,
+    t: f64,
+    y: &Vector<N>,
+    dy: &Vector<N>,
+    t_end: f64,
+    opts: &Options,
+    order: i32,
+) -> f64 {
+    let n = N.max(1) as f64;
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..N {
+        let sk = scale(opts, y, y, i);
+        dnf += (dy[i] / sk).powi(2);
+        dny += (y[i] / sk).powi(2);
+    }
+    dnf /= n;
+    dny /= n;
+    let span = (t_end - t).max(f64::MIN_POSITIVE);
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6 * span.min(1.0)
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(opts.h_max).min(span);
+    let y1 = y + dy * h;
+    let f1 = f(t + h, &y1);
+    let mut der2 = 0.0;
+    for i in 0..N {
+        let sk = scale(opts, y, y, i);
+        der2 += ((f1[i] - dy[i]) / sk).powi(2);
+    }
+    let der2 = (der2 / n).sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if !der12.is_finite() {
+        h
+    } else if der12 <= 1e-15 {
+        (1e-6f64).max(h * 1e-3)
+    } else {
+        (0.01 / der12).powf(1.0 / order as f64)
+    };
+    (100.0 * h).min(h1).min(opts.h_max).min(span)
+}
+
+/// The last accepted step of a stepper with dense output, for event location.
+trait LastStep<const N: usize> {
+    /// Start of the step and its length (0 before the first step).
+    fn t_old(&self) -> f64;
+    fn h_old(&self) -> f64;
+    /// End of the step and the state there.
+    fn t_new(&self) -> f64;
+    fn y_new(&self) -> &Vector<N>;
+    /// The state at the start of the step.
+    fn y_old(&self) -> &Vector<N>;
+    /// The continuous extension within the step.
+    fn interpolate(&self, t: f64) -> Vector<N>;
+}
+
+/// The first root in `(t_a, t_b]` (within the last step) of `g(t, y)` on the
+/// dense output: `g` is sampled at `interior` evenly spaced interior points
+/// of a whole step (fewer in a shorter interval) and at the ends, and the
+/// first sign change is refined by Brent's method to `t_tol`.
+fn locate_sampled<const N: usize>(
+    s: &impl LastStep<N>,
+    mut g: impl FnMut(f64, &Vector<N>) -> f64,
+    t_a: f64,
+    t_b: f64,
+    t_tol: f64,
+    interior: usize,
+) -> Result<Option<Event<N>>, OdeError> {
+    let (t_a, t_b) = (t_a.max(s.t_old()), t_b.min(s.t_new()));
+    if s.h_old() == 0.0 || t_b <= t_a {
+        return Ok(None);
+    }
+    let at = |x: f64| {
+        if x == s.t_new() {
+            *s.y_new()
+        } else if x == s.t_old() {
+            *s.y_old()
+        } else {
+            s.interpolate(x)
+        }
+    };
+    // Samples spaced like `interior` interior points of a whole step.
+    let pieces =
+        (((t_b - t_a) / s.h_old() * (interior + 1) as f64).ceil() as usize).clamp(1, interior + 1);
+    let mut ta = t_a;
+    let mut ga = g(ta, &at(ta));
+    for j in 1..=pieces {
+        let tb = if j == pieces {
+            t_b
+        } else {
+            t_a + (t_b - t_a) * j as f64 / pieces as f64
+        };
+        let yb = at(tb);
+        let gb = g(tb, &yb);
+        if gb == 0.0 && ga != 0.0 {
+            return Ok(Some(Event { t: tb, y: yb }));
+        }
+        if ga * gb < 0.0 {
+            let root = roots::brent(
+                |x| g(x, &s.interpolate(x)),
+                ta,
+                tb,
+                roots::Tolerance {
+                    abs: t_tol,
+                    rel: 4.0 * f64::EPSILON,
+                    max_iterations: 200,
+                },
+            )
+            .map_err(OdeError::Event)?;
+            return Ok(Some(Event {
+                t: root,
+                y: s.interpolate(root),
+            }));
+        }
+        (ta, ga) = (tb, gb);
+    }
+    Ok(None)
+}
+
 impl<F, const N: usize> Dopri5<F, N>
 where
     F: FnMut(f64, &Vector<N>) -> Vector<N>,
@@ -259,45 +397,21 @@ where
     }
 
     fn scale(&self, a: &Vector<N>, b: &Vector<N>, i: usize) -> f64 {
-        self.opts.atol + self.opts.rtol * a[i].abs().max(b[i].abs())
+        scale(&self.opts, a, b, i)
     }
 
-    /// Hairer et al. §II.4, "starting step size", for order 5.
     fn initial_step(&mut self) -> f64 {
-        let n = N.max(1) as f64;
-        let (mut dnf, mut dny) = (0.0, 0.0);
-        for i in 0..N {
-            let sk = self.scale(&self.y, &self.y, i);
-            dnf += (self.dy[i] / sk).powi(2);
-            dny += (self.y[i] / sk).powi(2);
-        }
-        dnf /= n;
-        dny /= n;
-        let span = (self.t_end - self.t).max(f64::MIN_POSITIVE);
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6 * span.min(1.0)
-        } else {
-            (dny / dnf).sqrt() * 0.01
-        };
-        h = h.min(self.opts.h_max).min(span);
-        let y1 = self.y + self.dy * h;
-        let f1 = (self.f)(self.t + h, &y1);
+        let h = initial_step(
+            &mut self.f,
+            self.t,
+            &self.y,
+            &self.dy,
+            self.t_end,
+            &self.opts,
+            5,
+        );
         self.stats.evaluations += 1;
-        let mut der2 = 0.0;
-        for i in 0..N {
-            let sk = self.scale(&self.y, &self.y, i);
-            der2 += ((f1[i] - self.dy[i]) / sk).powi(2);
-        }
-        let der2 = (der2 / n).sqrt() / h;
-        let der12 = der2.abs().max(dnf.sqrt());
-        let h1 = if !der12.is_finite() {
-            h
-        } else if der12 <= 1e-15 {
-            (1e-6f64).max(h * 1e-3)
-        } else {
-            (0.01 / der12).powf(0.2)
-        };
-        (100.0 * h).min(h1).min(self.opts.h_max).min(span)
+        h
     }
 
     /// Advance by one accepted step (rejected attempts are retried inside,
@@ -491,61 +605,37 @@ where
     /// roots are further apart than a step (e.g. by bounding `h_max`).
     pub fn locate_sampled(
         &self,
-        mut g: impl FnMut(f64, &Vector<N>) -> f64,
+        g: impl FnMut(f64, &Vector<N>) -> f64,
         t_a: f64,
         t_b: f64,
         t_tol: f64,
         interior: usize,
     ) -> Result<Option<Event<N>>, OdeError> {
-        let (t_a, t_b) = (t_a.max(self.t_old), t_b.min(self.t));
-        if self.h_old == 0.0 || t_b <= t_a {
-            return Ok(None);
-        }
-        let at = |s: f64| {
-            if s == self.t {
-                self.y
-            } else if s == self.t_old {
-                self.rcont[0]
-            } else {
-                self.dense(s)
-            }
-        };
-        // Samples spaced like EVENT_SAMPLES interior points of a whole step.
-        let pieces = (((t_b - t_a) / self.h_old * (interior + 1) as f64).ceil() as usize)
-            .clamp(1, interior + 1);
-        let mut ta = t_a;
-        let mut ga = g(ta, &at(ta));
-        for j in 1..=pieces {
-            let tb = if j == pieces {
-                t_b
-            } else {
-                t_a + (t_b - t_a) * j as f64 / pieces as f64
-            };
-            let yb = at(tb);
-            let gb = g(tb, &yb);
-            if gb == 0.0 && ga != 0.0 {
-                return Ok(Some(Event { t: tb, y: yb }));
-            }
-            if ga * gb < 0.0 {
-                let root = roots::brent(
-                    |s| g(s, &self.dense(s)),
-                    ta,
-                    tb,
-                    roots::Tolerance {
-                        abs: t_tol,
-                        rel: 4.0 * f64::EPSILON,
-                        max_iterations: 200,
-                    },
-                )
-                .map_err(OdeError::Event)?;
-                return Ok(Some(Event {
-                    t: root,
-                    y: self.dense(root),
-                }));
-            }
-            (ta, ga) = (tb, gb);
-        }
-        Ok(None)
+        locate_sampled(self, g, t_a, t_b, t_tol, interior)
+    }
+}
+
+impl<F, const N: usize> LastStep<N> for Dopri5<F, N>
+where
+    F: FnMut(f64, &Vector<N>) -> Vector<N>,
+{
+    fn t_old(&self) -> f64 {
+        self.t_old
+    }
+    fn h_old(&self) -> f64 {
+        self.h_old
+    }
+    fn t_new(&self) -> f64 {
+        self.t
+    }
+    fn y_new(&self) -> &Vector<N> {
+        &self.y
+    }
+    fn y_old(&self) -> &Vector<N> {
+        &self.rcont[0]
+    }
+    fn interpolate(&self, t: f64) -> Vector<N> {
+        self.dense(t)
     }
 }
 

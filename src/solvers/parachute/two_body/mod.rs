@@ -36,6 +36,12 @@ const SAMPLES_PER_PERIOD: f64 = 40.0;
 const SAMPLES_MIN: usize = 200;
 const SAMPLES_MAX: usize = 4000;
 
+/// Force-history points for an integration over `[0, t_end]` of a system of
+/// natural period `period`: 40 per period, at least 200, at most 4000.
+pub fn default_samples(t_end: f64, period: f64) -> usize {
+    ((SAMPLES_PER_PERIOD * t_end / period).ceil() as usize).clamp(SAMPLES_MIN, SAMPLES_MAX)
+}
+
 static PARAMS: &[ParamSpec] = &[
     ParamSpec {
         name: Text::Borrowed("altitude"),
@@ -284,7 +290,7 @@ impl Solver for TwoBodySolver {
         "parachute.two_body"
     }
     fn title(&self) -> &'static str {
-        "Two-body parachute-payload dynamics, Eq. (1) integrated (Dormand-Prince 5(4)) with the 1976 standard atmosphere: opening load, Fig. 3 force histories, damping of the load oscillation"
+        "Two-body parachute-payload dynamics, Eq. (1) integrated (Dormand-Prince 8(5,3)) with the 1976 standard atmosphere: opening load, Fig. 3 force histories, damping of the load oscillation"
     }
     fn params(&self) -> &'static [ParamSpec] {
         PARAMS
@@ -356,8 +362,7 @@ impl Solver for TwoBodySolver {
             Some(x) => x * t_f,
             None => t_f + DEFAULT_CYCLES_AFTER_INFLATION * period,
         };
-        p.samples = ((SAMPLES_PER_PERIOD * p.t_end / period).ceil() as usize)
-            .clamp(SAMPLES_MIN, SAMPLES_MAX);
+        p.samples = default_samples(p.t_end, period);
         let sol = model::solve(&p).map_err(CaseError::of)?;
         let tf_t = t_f / period;
         let m_linear = if (linear_model::TF_T_MIN..=linear_model::TF_T_MAX).contains(&tf_t) {

@@ -30,10 +30,13 @@
 //! Nomenclature, `E = m₂ẍ₂/(q_s C_DS_o)` with gravity left out). Its steady
 //! value is `(m₂/(m₁+m₂)) q/q_s`, → 1 in the infinite-mass limit.
 //!
-//! Integration: [`crate::physics::ode::Dopri5`], in two segments split at
-//! `t_f` (where `C_DS` has a kink), with the step limited to `T/8`; the extrema
-//! of `E` are the roots of `ξ̇` located on the dense output; with `slack`, the
-//! integration restarts at every root of `ξ` (where `F` has a kink).
+//! Integration: [`crate::physics::ode::Dop853`] (Dormand–Prince 8(5,3), its
+//! 7th-order dense output), in two segments split at `t_f` (where `C_DS` has a
+//! kink), with the step limited to `T/4`; the extrema of `E` are the roots of
+//! `ξ̇` located on the dense output (its sign checked at each step's ends and
+//! at interior points at most `T/16` apart, the midpoint at least); with
+//! `slack`, the integration restarts at every root of `ξ` (where `F` has a
+//! kink).
 //!
 //! # The damping of the load oscillation (the Note's Eq. (4), re-derived)
 //!
@@ -73,7 +76,7 @@
 //! decrement is reported.
 
 use crate::physics::constants::STANDARD_GRAVITY;
-use crate::physics::ode::{Dopri5, OdeError, Options, Vector};
+use crate::physics::ode::{Dop853, OdeError, Options, Stats, Vector};
 use crate::physics::roots::{self, Tolerance};
 use std::f64::consts::{PI, TAU};
 
@@ -182,8 +185,9 @@ pub struct Solution {
     pub extrema_after_tf: usize,
     /// (t/t_f, E) on a uniform grid of `samples` points over [0, t_end].
     pub history: Vec<(f64, f64)>,
-    /// Accepted steps, all segments.
-    pub steps: usize,
+    /// Step counters summed over all segments (accepted and rejected steps,
+    /// right-hand-side evaluations).
+    pub stats: Stats,
 }
 
 /// Linearised damping of the load oscillation about a state of parachute
@@ -355,6 +359,38 @@ impl Tracker {
     }
 }
 
+/// The absolute tolerance of the integration: rtol times the steady
+/// elongation q_s CdS/k (the smallest natural scale: ξ̇ ~ ωξ, v ~ V_s and
+/// J ~ q_s CdS t are larger), so components passing through zero (ξ̇ at every
+/// extremum) are controlled relative to the load, not to their momentary
+/// value.
+pub fn atol(p: &Params) -> f64 {
+    p.rtol * (p.q_s() * p.cds / p.k).min(p.v_s)
+}
+
+/// The largest step, a quarter of the natural period (extrema of E are
+/// about half a period apart). It bounds the sign checks per step for the
+/// extrema (see [`SIGN_CHECKS_PER_PERIOD`]) and lets the tolerance set the
+/// step: at an eighth of the period, Dormand–Prince 8(5,3) would run at the
+/// cap for every rtol ≥ 1e-7 (the same answers at 1e-5 and 1e-7).
+pub fn h_max(p: &Params) -> f64 {
+    p.period() / 4.0
+}
+
+/// The sign of ξ̇ is checked on the dense output at points at most T/16
+/// apart (at each step's ends and midpoint at least), so two extrema of E
+/// closer than that within one step — a near-grazing pair where the
+/// oscillation has merged into the drift — are the only ones that can be
+/// missed. (The oscillation's own extrema are ~T/2 apart.)
+pub const SIGN_CHECKS_PER_PERIOD: f64 = 16.0;
+
+/// Interior sign checks in a step of length `h`: the fewest that leave no
+/// gap wider than `T/SIGN_CHECKS_PER_PERIOD`, and at least the midpoint
+/// (1 for h ≤ T/8, 3 at the largest step T/4).
+fn interior_sign_checks(h: f64, period: f64) -> usize {
+    ((h * SIGN_CHECKS_PER_PERIOD / period).ceil() as usize).max(2) - 1
+}
+
 /// Integrate Eq. (1) for one case.
 pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
     check(p)?;
@@ -362,15 +398,19 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
     let norm = 1.0 / (q_s * p.cds);
     let g_par = p.gamma.map_or(0.0, |g| -STANDARD_GRAVITY * g.sin());
     let (inv_m1, inv_m2) = (1.0 / p.m1, 1.0 / p.m2);
-    let period = p.period();
     let half_rho_cds = 0.5 * p.rho * p.cds;
+    let period = p.period();
+    // The drag-area growth (t/t_f)ⁿ, evaluated at every stage during
+    // inflation: for a whole n (the Note's n = 1, 2, 3) by repeated
+    // multiplication (`powi`, within a few ulps of `powf` and far cheaper).
+    let whole_n = (p.n.fract() == 0.0 && p.n <= 16.0).then_some(p.n as i32);
+    let growth = move |x: f64| match whole_n {
+        Some(k) => x.powi(k),
+        None => x.powf(p.n),
+    };
     let force = move |xi: f64| if p.slack { p.k * xi.max(0.0) } else { p.k * xi };
     let rhs = move |t: f64, y: &Vector<4>| {
-        let f = if t < p.t_f {
-            (t / p.t_f).powf(p.n)
-        } else {
-            1.0
-        };
+        let f = if t < p.t_f { growth(t / p.t_f) } else { 1.0 };
         let v1 = y[2] - y[1];
         let drag = half_rho_cds * f * v1 * v1.abs();
         let fl = force(y[0]);
@@ -383,13 +423,9 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
     };
     let opts = Options {
         rtol: p.rtol,
-        // Absolute floor: rtol times the steady elongation q_s CdS/k (the
-        // smallest natural scale: ξ̇ ~ ωξ, v ~ V_s and J ~ q_s CdS t are
-        // larger), so components passing through zero (ξ̇ at every extremum)
-        // are controlled relative to the load, not to their momentary value.
-        atol: p.rtol * (q_s * p.cds / p.k).min(p.v_s),
+        atol: atol(p),
         h_init: None,
-        h_max: period / 8.0,
+        h_max: h_max(p),
         max_steps: MAX_STEPS,
     };
     let samples = p.samples.max(2);
@@ -408,12 +444,12 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
     };
     let e_of = |y: &Vector<4>| force(y[0]) * norm;
     let mut y = Vector::<4>::new(0.0, 0.0, p.v_s, 0.0);
-    let mut steps = 0;
+    let mut stats = Stats::default();
     let mut damping = None;
     let t_tol = 1e-12 * p.t_end;
     let mut last_restart = f64::NEG_INFINITY;
     for (t0, t1) in [(0.0, p.t_f), (p.t_f, p.t_end)] {
-        let mut s = Dopri5::new(rhs, t0, y, t1, opts)?;
+        let mut s = Dop853::new(rhs, t0, y, t1, opts)?;
         if t0 == 0.0 {
             tr.sample_until(0.0, |_| 0.0);
         }
@@ -443,11 +479,11 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
             // Extrema of E: roots of ξ̇ in (t_prev, t_hi].
             // Resume just past each root found (Brent brackets it to t_tol, so
             // the sign there is not reliable); at most 8 per step, never a hang
-            // (h ≤ T/8 while extrema of an oscillation are ~T/2 apart, so one
-            // midpoint sign check per step suffices).
+            // (h ≤ T/4 while extrema of an oscillation are ~T/2 apart).
+            let interior = interior_sign_checks(s.t() - s.t_prev(), period);
             let mut ta = s.t_prev();
             for _ in 0..8 {
-                let Some(ev) = s.locate_sampled(|_, y| y[1], ta, t_hi, t_tol, 1)? else {
+                let Some(ev) = s.locate_sampled(|_, y| y[1], ta, t_hi, t_tol, interior)? else {
                     break;
                 };
                 tr.extremum(ev.t, e_of(&ev.y));
@@ -459,7 +495,10 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
                 last_restart = ev.t;
             }
         }
-        steps += s.stats().accepted;
+        let st = s.stats();
+        stats.accepted += st.accepted;
+        stats.rejected += st.rejected;
+        stats.evaluations += st.evaluations;
         y = *s.y();
         if damping.is_none() {
             let v = equilibrium_velocity(p.m1, p.m2, y[2] - y[1], y[2]);
@@ -490,7 +529,7 @@ pub fn solve(p: &Params) -> Result<Solution, TwoBodyError> {
         went_slack: tr.went_slack,
         extrema_after_tf: tr.n_after,
         history,
-        steps,
+        stats,
     })
 }
 
@@ -817,6 +856,43 @@ mod tests {
             assert!(d < prev, "{} ft: {d} after {prev}", i * 10_000);
             prev = d;
         }
+    }
+
+    /// The sign of ξ̇ is checked at most T/16 apart whatever the step: one
+    /// interior check (the midpoint) up to T/8, three at the T/4 cap — not
+    /// the single midpoint, which leaves gaps of T/8.
+    #[test]
+    fn sign_checks_keep_gaps_within_a_sixteenth_period() {
+        let t = 0.1;
+        assert_eq!(interior_sign_checks(t / 100.0, t), 1);
+        assert_eq!(interior_sign_checks(t / 8.0, t), 1);
+        assert_eq!(interior_sign_checks(0.15 * t, t), 2);
+        assert_eq!(interior_sign_checks(h_max(&fig3(0.0)), fig3(0.0).period()), 3);
+        for h in [0.01, 0.07, 0.13, 0.19, 0.25] {
+            let gap = h / (interior_sign_checks(h * t, t) + 1) as f64;
+            assert!(gap <= 1.0 / 16.0 + 1e-15, "step {h} T: gap {gap} T");
+        }
+    }
+
+    /// Near-grazing extrema survive a loose tolerance: a heavily damped Fig. 3
+    /// variant (15,789 ft, m₂ = 3,153 lb; the oscillation merges into the
+    /// drift, leaving pairs of extrema closer than T/8) has the same 11
+    /// extrema after full inflation at rtol 1e-5, where steps reach the T/4
+    /// cap, as at rtol 1e-11. (With only a midpoint check per step it counted
+    /// 9 at rtol 1e-5.)
+    #[test]
+    fn near_grazing_extrema_found_at_loose_tolerance() {
+        let mut p = fig3(150_000.0 * 2.0 / 19.0);
+        p.m2 = 10f64.powf(1.0 + 3.0 * 18.0 / 19.0) * 0.453_592_37;
+        p.t_end = p.t_f + 8.0 * p.period();
+        let counts: Vec<usize> = [1e-5, 1e-11]
+            .iter()
+            .map(|&tol| {
+                p.rtol = tol;
+                solve(&p).unwrap().extrema_after_tf
+            })
+            .collect();
+        assert_eq!(counts, [11, 11]);
     }
 
     #[test]
