@@ -1,8 +1,9 @@
 //! Cost of one `parachute.two_body` case: the bundled Fig. 3 system at
 //! 100,000 ft, integrated over full inflation plus 5 natural periods at
 //! rtol 1e-9 (with the decrement measurement and a 240-point force history,
-//! as the solver does). Target: ≤ 100 µs (a scipy `solve_ivp` DOP853 run of the
-//! same case takes about 6 ms).
+//! as the solver does), with Dormand–Prince 8(5,3). About 70 µs on a shared
+//! 2-core VM at load 5; `benches/two_body_scipy.sh` compares 400 cases with
+//! SciPy's `solve_ivp` case for case.
 //!
 //! Also the whole pipeline on a 10,000-case altitude × mass-ratio sweep:
 //! parse + solve (rayon, all cores) + write results.csv (to a sink).
