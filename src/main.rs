@@ -603,12 +603,9 @@ fn shard_command(
         eprintln!("error: {}", shown(e));
         return exit::USAGE;
     }
-    let (n, failed) = parts.iter().fold((0, 0), |(n, f), p| {
-        (
-            n + p.outcomes.len(),
-            f + p.outcomes.iter().filter(|(_, o)| o.is_err()).count(),
-        )
-    });
+    let (n, failed) = parts
+        .iter()
+        .fold((0, 0), |(n, f), p| (n + p.len(), f + p.failed()));
     if !g.quiet || failed > 0 {
         eprintln!(
             "wrote shard {shard} to {}: {n} cases, {failed} failed (merge the shards with `casebook merge`)",

@@ -13,9 +13,7 @@
 use crate::batch::{self, MatrixResults};
 use crate::format::folder_name;
 use crate::format::manifest::InputFile;
-use crate::format::shard::{
-    CaseOutcome, MatrixOutcomes, OUTCOMES_FORMAT, SHARD_FORMAT, SeriesData, ShardManifest,
-};
+use crate::format::shard::{CaseOutcome, OUTCOMES_FORMAT, SHARD_FORMAT, SeriesData, ShardManifest};
 use crate::format::{self, FormatError};
 use crate::matrix::{FileError, Limits, Matrix};
 use crate::report::{self, ReportError, io_err, write_file};
@@ -172,7 +170,62 @@ impl Shard {
 /// The cases of one matrix that a shard computed.
 pub struct PartialMatrix {
     pub matrix: Matrix,
-    pub outcomes: Vec<(usize, Result<Outcome, String>)>,
+    /// The shard's cases, ascending case indices.
+    pub picked: Vec<usize>,
+    /// Their outcomes, by position in `picked`: compact, as a run keeps its
+    /// outcomes ([`batch::OutcomeTable`]), not a `Vec` per case.
+    pub outcomes: batch::OutcomeTable,
+}
+
+impl PartialMatrix {
+    /// The number of cases the shard solved.
+    pub fn len(&self) -> usize {
+        self.picked.len()
+    }
+
+    /// Whether the shard holds none of the matrix's cases.
+    pub fn is_empty(&self) -> bool {
+        self.picked.is_empty()
+    }
+
+    /// The number of them that failed.
+    pub fn failed(&self) -> usize {
+        self.outcomes.error_count()
+    }
+
+    /// The `k`-th case as `outcomes.json` records it: its values padded to
+    /// its solver's outputs (and the matrix's `# let:` columns), absent ones
+    /// as `null`.
+    fn case_outcome(&self, k: usize) -> CaseOutcome {
+        let i = self.picked[k];
+        if let Some(e) = self.outcomes.error(k) {
+            return CaseOutcome {
+                i,
+                values: None,
+                series: Vec::new(),
+                error: Some(e.to_string()),
+            };
+        }
+        let solver = &self.matrix.solvers[self.matrix.cases.solver(i)];
+        let width = solver.outputs().len() + self.matrix.formulas.lets.len();
+        let outputs = self.outcomes.outputs(k);
+        CaseOutcome {
+            i,
+            values: Some((0..width).map(|j| outputs.get(j)).collect()),
+            series: self
+                .outcomes
+                .series(k)
+                .iter()
+                .map(|s| SeriesData {
+                    name: s.name.to_string(),
+                    x_label: s.x_label.to_string(),
+                    y_label: s.y_label.to_string(),
+                    points: s.points.clone(),
+                })
+                .collect(),
+            error: None,
+        }
+    }
 }
 
 /// Solve the cases of `shard` only.
@@ -181,27 +234,76 @@ pub fn solve_shard(
     shard: Shard,
     tick: &(dyn Fn(u64) + Sync),
 ) -> Vec<PartialMatrix> {
+    const CHUNK: usize = 256;
     matrices
         .into_iter()
         .map(|matrix| {
             let picked: Vec<usize> = (0..matrix.cases.len())
                 .filter(|&i| shard.selects(matrix.cases.id(i)))
                 .collect();
-            let outcomes = picked
-                .par_chunks(256)
-                .flat_map_iter(|chunk| {
+            let outcomes = batch::OutcomeTable::fill_parallel(
+                picked.len(),
+                matrix.output_width(),
+                CHUNK,
+                |part| {
                     let mut scratch = batch::Scratch::default();
-                    let v: Vec<_> = chunk
-                        .iter()
-                        .map(|&i| (i, batch::solve_case(&matrix, i, &mut scratch)))
-                        .collect();
-                    tick(chunk.len() as u64);
-                    v
-                })
-                .collect();
-            PartialMatrix { matrix, outcomes }
+                    for k in 0..part.len() {
+                        let i = picked[part.case(k)];
+                        part.set(k, batch::solve_case(&matrix, i, &mut scratch));
+                    }
+                    tick(part.len() as u64);
+                },
+            );
+            PartialMatrix {
+                matrix,
+                picked,
+                outcomes,
+            }
         })
         .collect()
+}
+
+/// Cases per parallel piece of `outcomes.json`.
+const OUTCOMES_PIECE: usize = 4_096;
+
+/// Write one matrix's `outcomes.json`: the JSON of a [`MatrixOutcomes`](crate::format::shard::MatrixOutcomes),
+/// byte for byte as `serde_json::to_writer` writes one, streamed — pieces of
+/// cases serialized on every core and written in order, a window at a time —
+/// so the shard never holds its table as JSON values or text.
+fn write_outcomes(p: &PartialMatrix, w: &mut impl std::io::Write) -> std::io::Result<()> {
+    // Strings, integers and these derived structs always serialize.
+    fn json<T: serde::Serialize + ?Sized>(v: &T) -> Vec<u8> {
+        serde_json::to_vec(v).unwrap_or_default()
+    }
+    w.write_all(b"{\"format\":")?;
+    w.write_all(&json(OUTCOMES_FORMAT))?;
+    w.write_all(b",\"matrix\":")?;
+    w.write_all(&json(&p.matrix.name))?;
+    write!(w, ",\"cases\":{},\"outcomes\":[", p.matrix.cases.len())?;
+    let n = p.len();
+    let window = OUTCOMES_PIECE * 4 * rayon::current_num_threads().max(1);
+    for start in (0..n).step_by(window) {
+        let end = (start + window).min(n);
+        let pieces: Vec<Vec<u8>> = (start..end)
+            .step_by(OUTCOMES_PIECE)
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|from| {
+                let mut out = Vec::new();
+                for k in from..(from + OUTCOMES_PIECE).min(end) {
+                    if k > 0 {
+                        out.push(b',');
+                    }
+                    out.extend(json(&p.case_outcome(k)));
+                }
+                out
+            })
+            .collect();
+        for piece in &pieces {
+            w.write_all(piece)?;
+        }
+    }
+    w.write_all(b"]}")
 }
 
 /// Write a shard folder.
@@ -236,40 +338,7 @@ pub fn write_shard(
         for p in parts {
             let sub = dir.join(folder_name(&p.matrix.name));
             std::fs::create_dir(&sub).map_err(io_err(&sub))?;
-            let data = MatrixOutcomes {
-                format: OUTCOMES_FORMAT.into(),
-                matrix: p.matrix.name.clone(),
-                cases: p.matrix.cases.len(),
-                outcomes: p
-                    .outcomes
-                    .iter()
-                    .map(|(i, o)| match o {
-                        Ok(o) => CaseOutcome {
-                            i: *i,
-                            values: Some(o.values.clone()),
-                            series: o
-                                .series
-                                .iter()
-                                .map(|s| SeriesData {
-                                    name: s.name.to_string(),
-                                    x_label: s.x_label.to_string(),
-                                    y_label: s.y_label.to_string(),
-                                    points: s.points.clone(),
-                                })
-                                .collect(),
-                            error: None,
-                        },
-                        Err(e) => CaseOutcome {
-                            i: *i,
-                            values: None,
-                            series: Vec::new(),
-                            error: Some(e.clone()),
-                        },
-                    })
-                    .collect(),
-            };
-            let text = serde_json::to_string(&data).unwrap_or_default();
-            write_file(&sub.join(format::SHARD_OUTCOMES), text.as_bytes())?;
+            report::write_with(&sub.join(format::SHARD_OUTCOMES), |w| write_outcomes(p, w))?;
         }
         Ok(())
     })
@@ -289,7 +358,7 @@ pub enum MergeError {
 /// Read one shard's `outcomes.json` case by case, handing each to `each`: the
 /// file is streamed, so merging holds neither its bytes nor its parsed table
 /// (together larger than the outcomes they become). `cases` must come before
-/// `outcomes`, as [`MatrixOutcomes`] writes them, and equal `total`.
+/// `outcomes`, as [`MatrixOutcomes`](crate::format::shard::MatrixOutcomes) writes them, and equal `total`.
 fn read_outcomes(
     path: &Path,
     total: usize,
@@ -582,6 +651,7 @@ pub fn merge(dirs: &[PathBuf], limits: &Limits) -> Result<Run, MergeError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::format::shard::MatrixOutcomes;
 
     #[test]
     fn shard_syntax_and_stability() {
@@ -640,6 +710,63 @@ mod tests {
                 .unwrap_err()
                 .contains("not a casebook shard file")
         );
+    }
+
+    #[test]
+    fn outcomes_json_is_what_serde_writes_for_the_whole_table() {
+        // Over two pieces of cases, failures (an out-of-range row) and a
+        // solver with fewer outputs than the matrix's widest.
+        let mut text = String::from("case,solver,n,tf_T,altitude\n");
+        for i in 0..(OUTCOMES_PIECE + 700) {
+            let n = if i % 97 == 3 {
+                -1.0
+            } else {
+                1.0 + (i % 5) as f64
+            };
+            text.push_str(&format!(
+                "a{i},parachute.linear,{n},{},\n",
+                0.1 + (i % 11) as f64
+            ));
+            if i % 13 == 0 {
+                text.push_str(&format!("b{i},atmosphere.us1976,,,{}\n", i % 80));
+            }
+        }
+        let matrix = crate::matrix::parse(Path::new("m.csv"), text.as_bytes(), &Limits::default())
+            .expect("the matrix reads");
+        let shard = Shard { k: 2, n: 3 };
+        let p = solve_shard(vec![matrix], shard, &|_| {}).remove(0);
+        assert!(p.failed() > 0 && p.failed() < p.len());
+        let mut streamed = Vec::new();
+        write_outcomes(&p, &mut streamed).unwrap();
+        let whole = MatrixOutcomes {
+            format: OUTCOMES_FORMAT.into(),
+            matrix: p.matrix.name.clone(),
+            cases: p.matrix.cases.len(),
+            outcomes: (0..p.len()).map(|k| p.case_outcome(k)).collect(),
+        };
+        assert_eq!(
+            String::from_utf8(streamed.clone()).unwrap(),
+            serde_json::to_string(&whole).unwrap()
+        );
+        // Every case of the shard, each once, with the solver's own outputs.
+        let read: MatrixOutcomes = serde_json::from_slice(&streamed).unwrap();
+        let ids: Vec<usize> = read.outcomes.iter().map(|c| c.i).collect();
+        let want: Vec<usize> = (0..p.matrix.cases.len())
+            .filter(|&i| shard.selects(p.matrix.cases.id(i)))
+            .collect();
+        assert_eq!(ids, want);
+        for c in &read.outcomes {
+            let solver = &p.matrix.solvers[p.matrix.cases.solver(c.i)];
+            let direct = batch::solve_case(&p.matrix, c.i, &mut Default::default());
+            match direct {
+                Ok(o) => {
+                    let got = c.values.as_ref().expect("values");
+                    assert_eq!(got.len(), solver.outputs().len());
+                    assert_eq!(got[..o.values.len()], o.values[..], "case {}", c.i);
+                }
+                Err(e) => assert_eq!(c.error.as_deref(), Some(e.as_str())),
+            }
+        }
     }
 
     fn env<'a>(pairs: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {

@@ -143,10 +143,17 @@ impl ChunkFill<'_> {
 
 /// An [`OutcomeTable`] filled case by case in any order (as `merge` reads
 /// the shards), remembering which cases it has.
+///
+/// It is built compact from the start: each block of [`BUILDER_BLOCK`]
+/// cases keeps only the outputs some case of it has set so far, and makes
+/// room for another output when a case brings one (once per block for a
+/// solver whose cases all fill the same outputs). A merge of 10⁷ cases then
+/// holds what the finished table holds, never a dense `cases × width` copy
+/// beside it — the shards hand the cases out by id hash, so no block is
+/// complete before the last shard is read.
 pub struct TableBuilder {
-    stride: usize,
     width: usize,
-    values: Box<[f64]>,
+    blocks: Vec<Block>,
     seen: Vec<bool>,
     errors: Vec<(usize, String)>,
     series: Vec<(usize, Vec<Series>)>,
@@ -155,11 +162,14 @@ pub struct TableBuilder {
 impl TableBuilder {
     /// Room for `len` cases of up to `width` outputs, none set yet.
     pub fn new(len: usize, width: usize) -> Self {
-        let stride = width.max(1);
+        let empty = || Block {
+            column: vec![NOT_KEPT; width].into_boxed_slice(),
+            kept: 0,
+            values: Box::default(),
+        };
         TableBuilder {
-            stride,
             width,
-            values: vec![f64::NAN; len * stride].into_boxed_slice(),
+            blocks: (0..len.div_ceil(BUILDER_BLOCK)).map(|_| empty()).collect(),
             seen: vec![false; len],
             errors: Vec::new(),
             series: Vec::new(),
@@ -178,16 +188,25 @@ impl TableBuilder {
             Some(seen) if !*seen => *seen = true,
             _ => return false,
         }
-        let mut part = ChunkFill {
-            first: i,
-            stride: self.stride,
-            width: self.width,
-            values: &mut self.values[i * self.stride..(i + 1) * self.stride],
-            errors: std::mem::take(&mut self.errors),
-            series: std::mem::take(&mut self.series),
-        };
-        part.set(0, outcome);
-        (self.errors, self.series) = (part.errors, part.series);
+        match outcome {
+            Ok(o) => {
+                let values = &o.values[..o.values.len().min(self.width)];
+                let first = i - i % BUILDER_BLOCK;
+                let rows = BUILDER_BLOCK.min(self.seen.len() - first);
+                let block = &mut self.blocks[i / BUILDER_BLOCK];
+                block.keep(values, rows);
+                let row = &mut block.values[(i - first) * block.kept..][..block.kept];
+                for (k, v) in values.iter().enumerate() {
+                    if let Some(v) = v {
+                        row[block.column[k] as usize] = *v;
+                    }
+                }
+                if !o.series.is_empty() {
+                    self.series.push((i, o.series));
+                }
+            }
+            Err(e) => self.errors.push((i, e)),
+        }
         true
     }
 
@@ -200,19 +219,41 @@ impl TableBuilder {
     pub fn finish(mut self) -> OutcomeTable {
         self.errors.sort_by_key(|(i, _)| *i);
         self.series.sort_by_key(|(i, _)| *i);
-        let block_len = BUILDER_BLOCK;
-        let blocks = self
-            .values
-            .chunks(block_len * self.stride)
-            .map(|dense| Block::compact(dense, self.stride, self.width))
-            .collect();
         OutcomeTable {
             len: self.seen.len(),
-            block_len,
-            blocks,
+            block_len: BUILDER_BLOCK,
+            blocks: self.blocks,
             errors: self.errors,
             series: self.series,
         }
+    }
+}
+
+impl Block {
+    /// Make room (NaN) in all `rows` cases for each output `values` has that
+    /// the block does not keep yet.
+    fn keep(&mut self, values: &[Option<f64>], rows: usize) {
+        let new = |(k, v): (usize, &Option<f64>)| v.is_some() && self.column[k] == NOT_KEPT;
+        let added = values.iter().enumerate().filter(|&kv| new(kv)).count();
+        if added == 0 {
+            return;
+        }
+        let kept = self.kept + added;
+        let mut grown = vec![f64::NAN; rows * kept];
+        if self.kept > 0 {
+            for (to, from) in grown.chunks_mut(kept).zip(self.values.chunks(self.kept)) {
+                to[..self.kept].copy_from_slice(from);
+            }
+        }
+        let mut next = self.kept as u32;
+        for (k, v) in values.iter().enumerate() {
+            if v.is_some() && self.column[k] == NOT_KEPT {
+                self.column[k] = next;
+                next += 1;
+            }
+        }
+        self.kept = kept;
+        self.values = grown.into_boxed_slice();
     }
 }
 
@@ -491,5 +532,47 @@ mod tests {
         let per_case = t.heap_bytes() as f64 / n as f64;
         assert!(per_case < 8.0 * 8.0 + 1.0, "{per_case} B a case");
         assert!(per_case > 7.0 * 8.0, "{per_case} B a case");
+    }
+    #[test]
+    fn builder_is_compact_in_any_order_and_reads_as_the_parallel_fill() {
+        // 13 outputs declared; every case fills 0..7, one case in 300 also 9
+        // (its block grows a column after others were set), every 7th fails.
+        let outcome = |i: usize| {
+            if i % 7 == 5 {
+                return Err(format!("e{i}"));
+            }
+            let mut v = vec![None; 13];
+            for (k, slot) in v.iter_mut().enumerate().take(7) {
+                *slot = Some((i * 13 + k) as f64);
+            }
+            if i.is_multiple_of(300) {
+                v[9] = Some(-(i as f64));
+            }
+            ok(&v)
+        };
+        let n = 10_000;
+        let par = OutcomeTable::fill_parallel(n, 13, 256, |part| {
+            for k in 0..part.len() {
+                part.set(k, outcome(part.case(k)));
+            }
+        });
+        // Cases in the order of a hash, as the shards hand them out.
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&i| (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let mut b = TableBuilder::new(n, 13);
+        for &i in &order {
+            assert!(b.set(i, outcome(i)));
+        }
+        let t = b.finish();
+        for i in 0..n {
+            assert_eq!(t.error(i), par.error(i), "case {i}");
+            for k in 0..14 {
+                assert_eq!(t.output(i, k), par.output(i, k), "case {i}, output {k}");
+            }
+        }
+        let per_case = t.heap_bytes() as f64 / n as f64;
+        assert!(per_case < 8.0 * 8.0 + 1.0, "{per_case} B a case");
+        assert!(per_case > 7.0 * 8.0, "{per_case} B a case");
+        assert_eq!(t.heap_bytes(), par.heap_bytes(), "the same blocks");
     }
 }

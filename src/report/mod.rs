@@ -99,7 +99,7 @@ pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
     fs::write(path, bytes).map_err(io_err(path))
 }
 
-fn write_with(
+pub(crate) fn write_with(
     path: &Path,
     f: impl FnOnce(&mut BufWriter<fs::File>) -> io::Result<()>,
 ) -> Result<(), ReportError> {

@@ -867,7 +867,10 @@ mod tests {
         assert_eq!(interior_sign_checks(t / 100.0, t), 1);
         assert_eq!(interior_sign_checks(t / 8.0, t), 1);
         assert_eq!(interior_sign_checks(0.15 * t, t), 2);
-        assert_eq!(interior_sign_checks(h_max(&fig3(0.0)), fig3(0.0).period()), 3);
+        assert_eq!(
+            interior_sign_checks(h_max(&fig3(0.0)), fig3(0.0).period()),
+            3
+        );
         for h in [0.01, 0.07, 0.13, 0.19, 0.25] {
             let gap = h / (interior_sign_checks(h * t, t) + 1) as f64;
             assert!(gap <= 1.0 / 16.0 + 1e-15, "step {h} T: gap {gap} T");
