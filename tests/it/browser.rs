@@ -636,15 +636,14 @@ fn default_report_in_chromium() {
         return;
     };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let report = tmp.path().join("reports");
-    let out = Command::new(env!("CARGO_BIN_EXE_casebook"))
-        .args(["run", "-o"])
-        .arg(&report)
-        .arg(root.join("inputs"))
-        .env_remove("SOURCE_DATE_EPOCH")
-        .output()
-        .unwrap();
-    assert_eq!(common::code(&out), 0, "{}", common::stderr(&out));
+    let job = common::default_job();
+    assert_eq!(
+        common::code(&job.output),
+        0,
+        "{}",
+        common::stderr(&job.output)
+    );
+    let report = job.reports();
     let shots = root.join("target/browser-screenshots");
     // This test's own files only: the diff test writes into diff/ meanwhile.
     std::fs::create_dir_all(&shots).unwrap();

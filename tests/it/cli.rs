@@ -4,10 +4,10 @@ use crate::common::*;
 
 #[test]
 fn default_job_runs_bundled_inputs_and_writes_the_report() {
-    let t = with_bundled_inputs();
-    let o = casebook(t.path(), &[]);
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
-    let r = t.path().join("reports");
+    let job = default_job();
+    let o = &job.output;
+    assert_eq!(code(o), 0, "{}", stderr(o));
+    let r = job.reports();
     for f in [
         "index.html",
         "style.css",
@@ -44,9 +44,10 @@ fn default_job_runs_bundled_inputs_and_writes_the_report() {
         }
     }
     assert!(matrices >= 15, "{matrices} bundled matrices");
-    assert!(stderr(&o).contains("wrote reports"), "{}", stderr(&o));
+    assert!(stderr(o).contains("wrote reports"), "{}", stderr(o));
     // No claim fails on the bundled matrices; one differs from the Note
     // (shown, counted, but not a failure even with --strict).
+    let t = with_bundled_inputs();
     let o = casebook(t.path(), &["run", "--strict", "-o", "strict"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert!(stderr(&o).contains(" 0 fail, 1 differ"), "{}", stderr(&o));
@@ -54,16 +55,16 @@ fn default_job_runs_bundled_inputs_and_writes_the_report() {
 
 #[test]
 fn two_runs_give_byte_identical_reports() {
+    // The shared default job (all cores; two threads at least) against a
+    // run of its own process on one thread.
+    let job = default_job();
+    assert_eq!(code(&job.output), 0, "{}", stderr(&job.output));
     let t = with_bundled_inputs();
     assert_eq!(
         code(&casebook(t.path(), &["run", "-o", "a", "--jobs", "1"])),
         0
     );
-    assert_eq!(
-        code(&casebook(t.path(), &["run", "-o", "b", "--jobs", "2"])),
-        0
-    );
-    let (a, b) = (snapshot(&t.path().join("a")), snapshot(&t.path().join("b")));
+    let (a, b) = (snapshot(&t.path().join("a")), snapshot(&job.reports()));
     assert_eq!(a.len(), b.len());
     for ((pa, ba), (pb, bb)) in a.iter().zip(&b) {
         assert_eq!(pa, pb);

@@ -113,3 +113,52 @@ pub fn rerun_alone(here: &str) -> bool {
     );
     true
 }
+
+/// The default job (`casebook` with no arguments) on a copy of the bundled
+/// `inputs/`, run once per test process and shared by the tests that only
+/// read its report (the CLI's, the JUnit schema's, the browser's): each run
+/// is the costliest thing a debug build does here. Its folder is under
+/// cargo's target tmp dir; folders a previous test process left are removed.
+pub struct DefaultJob {
+    /// The folder holding `inputs/` and the report, `reports/`.
+    pub dir: PathBuf,
+    pub output: Output,
+}
+
+impl DefaultJob {
+    pub fn reports(&self) -> PathBuf {
+        self.dir.join("reports")
+    }
+}
+
+pub fn default_job() -> &'static DefaultJob {
+    static JOB: std::sync::OnceLock<DefaultJob> = std::sync::OnceLock::new();
+    JOB.get_or_init(|| {
+        let tmp = Path::new(env!("CARGO_TARGET_TMPDIR"));
+        let stale = std::time::Duration::from_secs(3600);
+        for e in std::fs::read_dir(tmp).into_iter().flatten().flatten() {
+            let old = e
+                .metadata()
+                .and_then(|m| m.modified())
+                .ok()
+                .and_then(|t| t.elapsed().ok())
+                .is_some_and(|age| age > stale);
+            if old && e.file_name().to_string_lossy().starts_with("default-job") {
+                let _ = std::fs::remove_dir_all(e.path());
+            }
+        }
+        let dir = tempfile::Builder::new()
+            .prefix("default-job")
+            .tempdir_in(tmp)
+            .unwrap()
+            .keep();
+        let inputs = dir.join("inputs");
+        std::fs::create_dir(&inputs).unwrap();
+        for e in std::fs::read_dir(bundled_inputs()).unwrap() {
+            let p = e.unwrap().path();
+            std::fs::copy(&p, inputs.join(p.file_name().unwrap())).unwrap();
+        }
+        let output = casebook(&dir, &[]);
+        DefaultJob { dir, output }
+    })
+}

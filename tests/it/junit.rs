@@ -262,9 +262,9 @@ fn the_restated_schema_rejects_what_junit_10_rejects() {
 
 #[test]
 fn junit_of_the_default_job_follows_the_schema() {
-    let t = with_bundled_inputs();
-    assert_eq!(code(&casebook(t.path(), &[])), 0);
-    let text = std::fs::read_to_string(t.path().join("reports/junit.xml")).unwrap();
+    let job = default_job();
+    assert_eq!(code(&job.output), 0, "{}", stderr(&job.output));
+    let text = std::fs::read_to_string(job.reports().join("junit.xml")).unwrap();
     let (tests, failures, errors) = check_junit(&text);
     // One testcase per claim plus one per case: every matrix suite holds
     // exactly the cases manifest.json counts for it, up to the listing limit
@@ -273,7 +273,7 @@ fn junit_of_the_default_job_follows_the_schema() {
     // the claims suite every claim, those that differ from the Note as
     // skipped (never failures).
     let manifest: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(t.path().join("reports/manifest.json")).unwrap(),
+        &std::fs::read_to_string(job.reports().join("manifest.json")).unwrap(),
     )
     .unwrap();
     let doc = roxmltree::Document::parse(&text).unwrap();
