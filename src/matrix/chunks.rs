@@ -14,6 +14,8 @@
 //! construction; a property test checks it against that reader with pieces
 //! of a few bytes.
 //!
+//! Every CSV body is read this way, a small one as a single piece, so that
+//! ids are checked by one sort of their hashes at the end (no table per id).
 //! Problems are left to the sequential reader: when a trusted piece reports
 //! an error, two cases share an id, or the pieces' sweeps together expand to
 //! more than `--max-cases`, the pieces are dropped and the file is read
@@ -128,22 +130,25 @@ impl<'a> Parser<'a> {
         }
     }
 
-    /// Read the body (from `body`) in pieces on every core, if it is big
-    /// enough to gain from it. `false` when the body is still to be read
-    /// (too small, one core, or a problem the sequential reader reports);
-    /// the parser's cases are then as they were.
+    /// Read the body (from `body`) in pieces on every core; a body under two
+    /// pieces, or a run on one core, as one piece. `false` when the body is
+    /// still to be read (not CSV text, `piece_bytes` 0 — the sequential
+    /// reader, which tests compare with — or a problem the sequential reader
+    /// reports); the parser's cases are then as they were.
     pub(super) fn rows_in_parallel(
         &mut self,
         bytes: &'a [u8],
         body: Stopped,
         r: &Reserved,
     ) -> bool {
-        let threads = rayon::current_num_threads();
-        let piece = self.piece_bytes.max(1);
-        if !matches!(self.source, Source::Text { .. })
-            || threads < 2
-            || bytes.len() - body.next < 2 * piece
-        {
+        // A small body, or one core, is one piece all the same: a piece checks
+        // ids once at the end (a sort of their hashes), where the sequential
+        // reader keeps a table entry per id as it goes — 16 B a case and more
+        // while the table grows, which for a sweep row of 10⁷ cases was more
+        // than the cases themselves.
+        let threads = rayon::current_num_threads().max(1);
+        let piece = self.piece_bytes;
+        if piece == 0 || !matches!(self.source, Source::Text { .. }) {
             return false;
         }
         // The cuts: the line start at or after every `piece` bytes, each
@@ -301,7 +306,7 @@ mod tests {
         };
         let path = Path::new("m.csv");
         let registry = Catalogue::builtin();
-        let one = parse_text(path, text.as_bytes(), &limits, &registry, usize::MAX / 4);
+        let one = parse_text(path, text.as_bytes(), &limits, &registry, 0);
         // Four threads whatever the machine, so the pieces are read apart.
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(4)
@@ -398,12 +403,31 @@ mod tests {
         fn pieces_read_as_the_sequential_reader((text, piece, max_cases) in matrix()) {
             let (one, many, cases, pieces) = parse_both(&text, piece, max_cases);
             prop_assert_eq!(&one, &many, "piece {} bytes\n{}", piece, text);
-            // A file that reads without a problem is read in pieces, unless
-            // its sweeps come close to the case limit (then the shared
-            // count may send it to the sequential reader).
-            if !one.starts_with("error") && 2 * cases <= max_cases && text.len() > 2 * piece + 80 {
+            // A file that reads without a problem is read in pieces (a small
+            // one as one piece), unless its sweeps come close to the case
+            // limit (then the shared count may send it to the sequential
+            // reader).
+            if !one.starts_with("error") && 2 * cases <= max_cases {
                 prop_assert!(pieces > 0, "read sequentially\n{}", text);
             }
         }
+    }
+    #[test]
+    fn a_sweep_row_is_one_piece_and_a_duplicate_it_makes_is_found_in_file_order() {
+        let registry = Catalogue::builtin();
+        let limits = Limits::default();
+        let path = Path::new("m.csv");
+        let read = |text: &str| parse_text(path, text.as_bytes(), &limits, &registry, PIECE_BYTES);
+        let sweep = "case,solver,n,tf_T\nrow,parachute.linear,2,lin:0.1:3:5000\n";
+        let (m, pieces) = read(sweep).unwrap();
+        assert_eq!((m.cases.len(), pieces), (5000, 1), "read as one piece");
+        // `row.0007` comes from the sweep on line 2 and again on line 3: the
+        // error is the sequential reader's, at line 3, naming line 2.
+        let dup = format!("{sweep}row.0007,parachute.linear,1,1\nbad,parachute.linear,x,1\n");
+        let e = read(&dup).unwrap_err().to_string();
+        assert!(e.contains("duplicate case id") && e.contains("first used on line 2"), "{e}");
+        assert!(e.contains(":3:"), "{e}");
+        let seq = parse_text(path, dup.as_bytes(), &limits, &registry, 0).unwrap_err();
+        assert_eq!(e, seq.to_string());
     }
 }
