@@ -425,7 +425,10 @@ mod tests {
         // error is the sequential reader's, at line 3, naming line 2.
         let dup = format!("{sweep}row.0007,parachute.linear,1,1\nbad,parachute.linear,x,1\n");
         let e = read(&dup).unwrap_err().to_string();
-        assert!(e.contains("duplicate case id") && e.contains("first used on line 2"), "{e}");
+        assert!(
+            e.contains("duplicate case id") && e.contains("first used on line 2"),
+            "{e}"
+        );
         assert!(e.contains(":3:"), "{e}");
         let seq = parse_text(path, dup.as_bytes(), &limits, &registry, 0).unwrap_err();
         assert_eq!(e, seq.to_string());
