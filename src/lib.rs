@@ -17,4 +17,5 @@ pub mod shard;
 pub mod solver;
 pub mod solvers;
 pub mod stats;
+pub mod suggest;
 pub mod units;

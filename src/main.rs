@@ -826,9 +826,7 @@ fn solvers_command(name: Option<&str>, format: Format, solver_paths: &[PathBuf])
             },
             None => {
                 let known = catalogue.names();
-                let hint = casebook::formula::did_you_mean(n, known.iter().map(String::as_str))
-                    .map(|m| format!("did you mean `{m}`? "))
-                    .unwrap_or_default();
+                let hint = casebook::suggest::did_you_mean(n, known.iter().map(String::as_str));
                 eprintln!(
                     "error: unknown solver `{}`; {hint}known solvers: {}",
                     from_input(n),

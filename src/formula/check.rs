@@ -23,10 +23,11 @@
 //! `degR`.
 
 use super::builtins::{self, Func, Rule};
-use super::error::{FormulaError, did_you_mean, quantity};
+use super::error::{FormulaError, quantity};
 use super::eval::binop;
 use super::parser::{BinOp, CmpOp, Expr, Kind};
 use super::{Scope, Slot};
+use crate::suggest::closest;
 use crate::units;
 
 /// A resolved, dimension-checked operation tree.
@@ -127,7 +128,7 @@ impl Checker<'_> {
             return Err(err.help(format!("`{name}` is a function: call it as `{name}(…)`")));
         }
         let known = self.value_names();
-        Err(match did_you_mean(name, known.iter().copied()) {
+        Err(match closest(name, known.iter().copied()) {
             Some(s) => err.help(format!("did you mean `{s}`?")),
             None => err.help(format!("known names: {}", list(&known))),
         })
@@ -213,7 +214,7 @@ impl Checker<'_> {
                 )));
             }
             let names: Vec<&str> = builtins::function_names().collect();
-            return Err(match did_you_mean(name, names.iter().copied()) {
+            return Err(match closest(name, names.iter().copied()) {
                 Some(s) => err.help(format!("did you mean `{s}`?")),
                 None => err.help(format!("functions: {}", names.join(", "))),
             });
@@ -467,8 +468,10 @@ fn literal(
     let (exps, conv) = units::parse(unit).map_err(|e| {
         let err = FormulaError::new(span, e.to_string());
         match e {
-            units::UnitError::Unknown { .. } => err
-                .help("a unit is an expression of known atoms, e.g. `[lbf/ft]`, `[m/s^2]`, `[-]`"),
+            units::UnitError::Unknown { .. } => err.help(format!(
+                "{}a unit is an expression of known atoms, e.g. `[lbf/ft]`, `[m/s^2]`, `[-]`",
+                e.did_you_mean()
+            )),
             _ => err,
         }
     })?;

@@ -70,7 +70,7 @@ mod eval;
 mod lexer;
 mod parser;
 
-pub use error::{FormulaError, did_you_mean};
+pub use error::FormulaError;
 pub use parser::CmpOp;
 
 use crate::units::{self, Conversion};
@@ -385,7 +385,11 @@ pub fn check_declared(compiled: &Compiled, unit_text: &str) -> Result<Conversion
         )));
     }
     let (exps, conv) = units::parse(unit).map_err(|e| {
-        FormulaError::new(compiled.span, format!("the column's unit `[{unit}]`: {e}"))
+        let err = FormulaError::new(compiled.span, format!("the column's unit `[{unit}]`: {e}"));
+        match e.did_you_mean() {
+            hint if hint.is_empty() => err,
+            hint => err.help(hint.trim_end()),
+        }
     })?;
     if exps != dimension {
         let accepted = match units::dims::by_exps(dimension) {

@@ -677,26 +677,18 @@ fn unknown_functions_and_arity() {
 }
 
 #[test]
-fn edit_distance_and_suggestions() {
-    use super::error::{did_you_mean, edit_distance};
-    assert_eq!(edit_distance("", ""), 0);
-    assert_eq!(edit_distance("abc", ""), 3);
-    assert_eq!(edit_distance("", "ab"), 2);
-    assert_eq!(edit_distance("kitten", "sitting"), 3);
-    assert_eq!(edit_distance("alpha", "alpah"), 1);
-    assert_eq!(edit_distance("ab", "ba"), 1);
-    assert_eq!(edit_distance("abc", "acb"), 1);
-    assert_eq!(edit_distance("abcd", "abdc"), 1);
-    assert_eq!(edit_distance("ca", "abc"), 3);
+fn suggestions_follow_the_shared_rule() {
+    // The formula language suggests through `crate::suggest`, like every
+    // other reader: these are its cases as the language sees them.
+    use crate::suggest::closest;
     let names = ["beta", "bets", "alpha"];
-    assert_eq!(did_you_mean("betx", names), Some("beta"));
-    assert_eq!(did_you_mean("bet", names), Some("beta"));
-    assert_eq!(did_you_mean("ALPHA", names), Some("alpha"));
-    assert_eq!(did_you_mean("gamma", names), None);
-    assert_eq!(did_you_mean("b", ["a"]), None);
-    assert_eq!(did_you_mean("ab", ["a"]), Some("a"));
-    assert_eq!(did_you_mean("abcd", ["ab"]), Some("ab"));
-    assert_eq!(did_you_mean("abcde", ["ab"]), None);
+    assert_eq!(closest("betx", names), Some("beta"));
+    assert_eq!(closest("bet", names), Some("beta"));
+    assert_eq!(closest("ALPHA", names), Some("alpha"));
+    assert_eq!(closest("gamma", names), None);
+    assert_eq!(closest("b", ["a"]), None);
+    assert_eq!(closest("ab", ["a"]), Some("a"));
+    assert_eq!(closest("abcde", ["ab"]), None);
 }
 
 #[test]

@@ -188,7 +188,14 @@ impl<'a> Parser<'a> {
             (ParamKind::Choice(names), Raw::Text(t)) => {
                 match names.iter().position(|n| n.eq_ignore_ascii_case(t)) {
                     Some(i) => Ok((Some(Value::Choice(i)), None)),
-                    None => Err(bad_text(t, format!("one of: {}", names.join(", ")))),
+                    None => Err(bad_text(
+                        t,
+                        format!(
+                            "{}one of: {}",
+                            crate::suggest::did_you_mean(t, names.iter()),
+                            names.join(", ")
+                        ),
+                    )),
                 }
             }
             (ParamKind::Bool | ParamKind::Choice(_), Raw::Number(_)) => Err(self

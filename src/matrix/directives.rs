@@ -254,7 +254,8 @@ pub fn parse_line_at(
         "include" => {
             if !include_names().any(|n| n == value) {
                 return Err(format!(
-                    "unknown include `{value}`; available: {}",
+                    "unknown include `{value}`; {}available: {}",
+                    crate::suggest::did_you_mean(value, include_names()),
                     include_names().collect::<Vec<_>>().join(", ")
                 ));
             }
@@ -313,7 +314,12 @@ pub fn parse_line_at(
             d.sampling = match value.to_ascii_lowercase().as_str() {
                 "random" => Sampling::Random,
                 "lhs" => Sampling::Lhs,
-                _ => return Err(format!("sampling `{value}`: expected random or lhs")),
+                _ => {
+                    return Err(format!(
+                        "sampling `{value}`: {}expected random or lhs",
+                        crate::suggest::did_you_mean(value, ["random", "lhs"])
+                    ));
+                }
             }
         }
         "design" => d.design.push(parse_design(value, line)?),
@@ -348,7 +354,8 @@ pub fn parse_line_at(
                 "rank" => SensitivityKind::Rank,
                 _ => {
                     return Err(format!(
-                        "sensitivity `{value}`: expected sobol (Sobol' indices, N·(d + 2) solves) or rank (Spearman and PRCC, the default)"
+                        "sensitivity `{value}`: {}expected sobol (Sobol' indices, N·(d + 2) solves) or rank (Spearman and PRCC, the default)",
+                        crate::suggest::did_you_mean(value, ["sobol", "rank"])
                     ));
                 }
             };
@@ -390,7 +397,7 @@ pub fn parse_line_at(
                     .iter()
                     .copied()
                     .find(|k| *k == lower)
-                    .or_else(|| crate::formula::did_you_mean(&lower, KEYS.iter().copied()));
+                    .or_else(|| crate::suggest::closest(&lower, KEYS.iter().copied()));
                 let at_word = at.name(word, NameKind::Column);
                 d.unknown.push(UnknownDirective {
                     word: word.to_string(),
@@ -675,7 +682,8 @@ fn parse_chart(value: &str, at: Pos<'_>) -> Result<ChartSpec, String> {
                     }
                     other => {
                         return Err(format!(
-                            "unknown chart option `{other}`; accepted: {}",
+                            "unknown chart option `{other}`; {}accepted: {}",
+                            crate::suggest::did_you_mean(other, CHART_OPTIONS.iter().copied()),
                             CHART_OPTIONS.join(", ")
                         ));
                     }

@@ -107,6 +107,7 @@ impl<'a> Parser<'a> {
         };
         let Some(solver) = found else {
             let known = self.registry.names();
+            let hint = crate::suggest::did_you_mean(name, known.iter().map(String::as_str));
             return Err(self
                 .cell_error(
                     line,
@@ -114,7 +115,7 @@ impl<'a> Parser<'a> {
                     format!("unknown solver {}", error::quote(name)),
                 )
                 .help(format!(
-                    "known solvers: {} (`casebook solvers` lists them)",
+                    "{hint}known solvers: {} (`casebook solvers` lists them)",
                     known.join(", ")
                 )));
         };
@@ -134,7 +135,8 @@ impl<'a> Parser<'a> {
                     .map_err(|e| {
                     self.cell_error(header_line, h.field, format!("column `{}`: {e}", h.name))
                         .help(format!(
-                            "`{}` of {} is a {}; write e.g. `{} [{}]`",
+                            "{}`{}` of {} is a {}; write e.g. `{} [{}]`",
+                            e.did_you_mean(),
                             h.name,
                             solver.name(),
                             dim.name,
@@ -264,10 +266,11 @@ impl<'a> Parser<'a> {
                         }
                     }
                 }
+                let hint = crate::suggest::did_you_mean(&h.name, accepted.iter().copied());
                 return Err(self
                     .cell_error(header_line, h.field, format!("unknown column `{}`", h.name))
                     .help(format!(
-                        "columns accepted here: case, solver, {}",
+                        "{hint}columns accepted here: case, solver, {}",
                         accepted.join(", ")
                     )));
             }

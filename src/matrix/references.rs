@@ -70,7 +70,8 @@ pub fn check(m: &Matrix) -> Result<(), Problem> {
                             r.name
                         ),
                         help: format!(
-                            "columns of this matrix (inputs and outputs of {}): {}",
+                            "{}columns of this matrix (inputs and outputs of {}): {}",
+                            crate::suggest::did_you_mean(&r.name, names.iter().copied()),
                             solver_names(&m.solvers),
                             names.join(", ")
                         ),
@@ -89,7 +90,11 @@ pub fn check(m: &Matrix) -> Result<(), Problem> {
                         help: if series.is_empty() {
                             "this matrix's solvers return no series; chart columns with x=COL | y=COL".into()
                         } else {
-                            format!("series: {}", series.join(", "))
+                            format!(
+                                "{}series: {}",
+                                crate::suggest::did_you_mean(&r.name, series.iter().copied()),
+                                series.join(", ")
+                            )
                         },
                     });
                 }
@@ -114,10 +119,18 @@ pub fn check(m: &Matrix) -> Result<(), Problem> {
                         });
                     }
                     Err(e) => {
+                        // A near miss among the column's own units first.
+                        let own = units::dims::by_exps(expected).and_then(|d| {
+                            crate::suggest::closest(&r.name, d.common_units.iter().copied())
+                        });
+                        let hint = match own {
+                            Some(u) => format!("did you mean `{u}`? "),
+                            None => e.did_you_mean(),
+                        };
                         return Err(Problem {
                             at: r.clone(),
                             message: format!("{e}"),
-                            help: format!("accepted units for {dim}: {accepted}"),
+                            help: format!("{hint}accepted units for {dim}: {accepted}"),
                         });
                     }
                 }

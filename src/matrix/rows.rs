@@ -279,7 +279,11 @@ impl<'a> Parser<'a> {
                                 ),
                             )
                             .help(format!(
-                                "parameters of {}: {}; leave this cell empty",
+                                "{}parameters of {}: {}; leave this cell empty",
+                                crate::suggest::did_you_mean(
+                                    &self.header[col].name,
+                                    specs.iter().map(|p| &*p.name)
+                                ),
                                 solver.name(),
                                 param_names(specs)
                             )));
@@ -680,9 +684,7 @@ impl<'a> Parser<'a> {
             for (name, column) in [(&c.a, c.columns.0), (&c.b, c.columns.1)] {
                 if !self.header.iter().any(|h| h.name == *name) {
                     let names = self.header.iter().map(|h| h.name.as_str());
-                    let hint = crate::formula::did_you_mean(name, names)
-                        .map(|m| format!("did you mean `{m}`? "))
-                        .unwrap_or_default();
+                    let hint = crate::suggest::did_you_mean(name, names);
                     return Err(self
                         .name_error(c.line, column, name, format!("bad directive: `# correlation:` names `{name}`, which is not a column of this matrix")) 
                         .help(format!("{hint}a correlation joins two columns whose cells hold distributions")));

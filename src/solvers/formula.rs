@@ -65,7 +65,10 @@ fn dimension_of(unit: &str) -> Result<&'static Dimension, String> {
     if unit.is_empty() || unit == "-" {
         return Ok(&dims::DIMENSIONLESS);
     }
-    let (exps, _) = units::parse(unit).map_err(|e| e.to_string())?;
+    let (exps, _) = units::parse(unit).map_err(|e| match e.did_you_mean() {
+        hint if hint.is_empty() => e.to_string(),
+        hint => format!("{e} ({})", hint.trim_end()),
+    })?;
     dims::of_exps(exps).map_err(|e| e.to_string())
 }
 

@@ -18,7 +18,15 @@ pub fn conversion(unit: &str, dim: &Dimension) -> Result<Conversion, UnitError> 
     };
     let accepted = || dim.common_units.to_vec();
     let (exps, conv) = parse(text).map_err(|e| match e {
-        UnitError::Unknown { unit, .. } => UnitError::Unknown {
+        UnitError::Unknown {
+            unit, suggestion, ..
+        } => UnitError::Unknown {
+            // A whole unit mistyped is nearest one of the column's own;
+            // an atom of a compound unit, nearest an atom.
+            suggestion: (unit == text)
+                .then(|| crate::suggest::closest(&unit, dim.common_units.iter().copied()))
+                .flatten()
+                .or(suggestion),
             unit,
             dimension: dim.name,
             accepted: accepted(),
@@ -83,11 +91,15 @@ pub fn parse(unit: &str) -> Result<([i8; 5], Conversion), UnitError> {
     };
     let term = parser.quotient().map_err(|e| match e {
         ParseError::Syntax(reason) => syntax(reason),
-        ParseError::Unknown(atom) => UnitError::Unknown {
-            unit: atom,
-            dimension: "any quantity",
-            accepted: atom_symbols(),
-        },
+        ParseError::Unknown(atom) => {
+            let accepted = atom_symbols();
+            UnitError::Unknown {
+                suggestion: crate::suggest::closest(&atom, accepted.iter().copied()),
+                unit: atom,
+                dimension: "any quantity",
+                accepted,
+            }
+        }
     })?;
     if let Some(tok) = parser.peek() {
         let reason = match tok {

@@ -139,6 +139,8 @@ pub enum UnitError {
         unit: String,
         dimension: &'static str,
         accepted: Vec<&'static str>,
+        /// The known unit nearest to `unit` ([`crate::suggest`]), for the help line.
+        suggestion: Option<&'static str>,
     },
     #[error("unit `{unit}` measures {found}, but this column needs {expected}; accepted: {}", accepted.join(", "))]
     WrongDimension {
@@ -149,6 +151,20 @@ pub enum UnitError {
     },
     #[error("cannot read unit `{unit}`: {reason}")]
     Syntax { unit: String, reason: String },
+}
+
+impl UnitError {
+    /// `"did you mean `ft`? "` when an unknown unit is near a known one,
+    /// else nothing: the start of a help line.
+    pub fn did_you_mean(&self) -> String {
+        match self {
+            UnitError::Unknown {
+                suggestion: Some(s),
+                ..
+            } => format!("did you mean `{s}`? "),
+            _ => String::new(),
+        }
+    }
 }
 
 mod atoms;

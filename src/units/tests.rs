@@ -276,10 +276,12 @@ fn unknown_unit_lists_the_dimensions_units() {
             unit,
             dimension,
             accepted,
+            suggestion,
         }) => {
             assert_eq!(unit, "furlong");
             assert_eq!(dimension, "length");
             assert_eq!(accepted, LENGTH.common_units);
+            assert_eq!(suggestion, None, "no unit is near `furlong`");
         }
         other => panic!("{other:?}"),
     }
@@ -290,6 +292,17 @@ fn unknown_unit_lists_the_dimensions_units() {
         msg.contains("ftt") && msg.contains("Btu/(hr ft^2)"),
         "{msg}"
     );
+    // Near misses name the unit meant: the column's own for a whole unit,
+    // an atom for a part of a compound one.
+    let hint = |u: &str, d| conversion(u, d).unwrap_err().did_you_mean();
+    assert_eq!(hint("lbff", &FORCE), "did you mean `lbf`? ");
+    assert_eq!(hint("Btu/(hr ftt^2)", &HEAT_FLUX), "did you mean `ft`? ");
+    assert_eq!(
+        hint("Kg", &MASS),
+        "did you mean `kg`? ",
+        "letter case first"
+    );
+    assert_eq!(hint("qqq", &MASS), "");
     // Without a dimension, parse lists every atom.
     match parse("furlong") {
         Err(UnitError::Unknown { accepted, .. }) => {

@@ -4,10 +4,10 @@
 //! values keep their spans, and validated into a [`Declaration`] (SI
 //! ranges and defaults, dimensions from the units).
 
-use crate::formula::did_you_mean;
 use crate::matrix::{FileError, Location};
 use crate::solver::{Bound, Choices, OutputSpec, ParamKind, ParamSpec, Presence, Range, Text};
 use crate::solver::{Value, same_text};
+use crate::suggest::closest;
 use crate::units::{self, Conversion, dims};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -240,8 +240,10 @@ pub fn parse(
         let name = unique(&o.name, "output")?;
         let unit = o.unit.get_ref().trim();
         units::parse(unit).map_err(|e| {
-            at(o.unit.span(), format!("output `{name}`: {e}"))
-                .help("write the unit as in a matrix header, e.g. `lbf`, `N`, `m/s`, `-` for a plain number")
+            at(o.unit.span(), format!("output `{name}`: {e}")).help(format!(
+                "{}write the unit as in a matrix header, e.g. `lbf`, `N`, `m/s`, `-` for a plain number",
+                e.did_you_mean()
+            ))
         })?;
         outputs.push(OutputSpec {
             name: Text::Owned(name),
@@ -319,8 +321,10 @@ fn param(
                 ([0; 5], Conversion::IDENTITY)
             } else {
                 units::parse(text).map_err(|e| {
-                    at(unit.span(), format!("parameter `{name}`: {e}"))
-                        .help("write the unit as in a matrix header, e.g. `lbf`, `ft^2`, `slug/ft^3`, `-`")
+                    at(unit.span(), format!("parameter `{name}`: {e}")).help(format!(
+                        "{}write the unit as in a matrix header, e.g. `lbf`, `ft^2`, `slug/ft^3`, `-`",
+                        e.did_you_mean()
+                    ))
                 })?
             };
             let dim = dims::of_exps(exps)
@@ -373,7 +377,7 @@ fn param(
                 kind_span,
                 format!("parameter `{name}` has unknown kind `{other}`"),
             );
-            e = e.help(match did_you_mean(other, known) {
+            e = e.help(match closest(other, known) {
                 Some(m) => format!("did you mean `{m}`? kinds: number, integer, bool, choice"),
                 None => "kinds: number (the default), integer, bool, choice".into(),
             });
@@ -483,7 +487,7 @@ fn check_keys(text: &str) -> Result<(), (std::ops::Range<usize>, String, Option<
         for (key, _) in table.iter() {
             let k: &str = key.get_ref();
             if !known.contains(&k) {
-                let help = match did_you_mean(k, known.iter().copied()) {
+                let help = match closest(k, known.iter().copied()) {
                     Some(m) => format!("did you mean `{m}`? keys {within}: {}", known.join(", ")),
                     None => format!("keys {within}: {}", known.join(", ")),
                 };
