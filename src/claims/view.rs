@@ -168,7 +168,7 @@ mod tests {
     use super::cases_of;
     use crate::claims::testing::results;
 
-    const CSV: &str = "case,solver,p,T\na,gas.equilibrium_air,1e5,300\nb,shock.oblique,,\n";
+    const CSV: &str = "case,solver,p,T,theta,M1,altitude\na,gas.equilibrium_air,1e5,300,,,\nb,shock.oblique,,,10,5,0\n";
 
     #[test]
     fn reads_declared_names_of_one_solver() {

@@ -98,6 +98,7 @@ impl<'a> Parser<'a> {
             ids: HashMap::new(),
             id_collisions: Vec::new(),
             given: Vec::new(),
+            gives: Vec::new(),
             values: Vec::new(),
             header_line_no: self.header_line_no,
             correlation: self.correlation.clone(),
@@ -205,6 +206,7 @@ impl<'a> Parser<'a> {
             self.cases = Cases::default();
             self.solvers.clear();
             self.bindings.clear();
+            self.gives.clear();
             self.sample_groups.clear();
         }
         ok
@@ -227,6 +229,17 @@ impl<'a> Parser<'a> {
                 }
             })
             .collect();
+        for (k, g) in piece.gives.iter().enumerate() {
+            let ours = to_ours[k];
+            if self.gives.len() <= ours {
+                self.gives.resize_with(ours + 1, || Gives::new(0));
+            }
+            if self.gives[ours].rows == 0 {
+                self.gives[ours] = g.clone();
+            } else {
+                self.gives[ours].join(g);
+            }
+        }
         let base = self.cases.len();
         self.cases.append(piece.cases, &to_ours);
         self.sample_groups
@@ -387,6 +400,29 @@ mod tests {
                 }
                 (text, piece, max_cases)
             })
+    }
+
+    /// Which rows give a parameter is joined across pieces: a required
+    /// value given only by the last row passes, one given by no row is the
+    /// same file error, naming every row of the solver.
+    #[test]
+    fn what_rows_give_is_joined_across_pieces() {
+        let rows = |last_n: &str| {
+            let mut text = String::from("case,solver,n,tf_T\n");
+            for i in 0..200 {
+                text.push_str(&format!("c{i},parachute.linear,,1\n"));
+            }
+            text.push_str(&format!("last,parachute.linear,{last_n},1\n"));
+            text
+        };
+        let (one, many, _, pieces) = parse_both(&rows("2"), 256, 1000);
+        assert!(pieces > 2, "read in pieces");
+        assert!(!one.starts_with("error"), "{one}");
+        assert_eq!(one, many);
+        let (one, many, _, _) = parse_both(&rows(""), 256, 1000);
+        assert!(one.contains("no parachute.linear row gives `n`"), "{one}");
+        assert!(one.contains("its 201 rows (lines 2 to 202)"), "{one}");
+        assert_eq!(one, many);
     }
 
     proptest! {

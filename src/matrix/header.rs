@@ -275,7 +275,134 @@ impl<'a> Parser<'a> {
                     )));
             }
         }
+        self.check_given()?;
         Ok(cols)
+    }
+
+    /// What `run` would refuse for every row of a solver is a file error:
+    /// a required parameter that no row of the solver gives, a group
+    /// needing one of its members of which no row gives any, and a member
+    /// of an all-or-none group that no row gives while a row gives another
+    /// member. A value missing from some rows only stays their case error.
+    fn check_given(&self) -> Result<(), FileError> {
+        for (solver, gives) in self.solvers.iter().zip(&self.gives) {
+            let params = solver.params();
+            let index = |n: &str| params.iter().position(|p| p.name == n);
+            let given = |n: &str| index(n).and_then(|i| gives.first.get(i).copied().flatten());
+            for (i, p) in params.iter().enumerate() {
+                if matches!(p.presence, Presence::Required) && gives.first.get(i) == Some(&None) {
+                    return Err(self.not_given(
+                        solver.name(),
+                        gives,
+                        &[&p.name],
+                        format!(", a required parameter of {}", solver.name()),
+                        None,
+                    ));
+                }
+            }
+            for g in solver.groups() {
+                let names = g.names();
+                match g {
+                    Group::ExactlyOne(_) | Group::AtLeastOne(_) => {
+                        if names.iter().all(|n| given(n).is_none()) {
+                            return Err(self.not_given(
+                                solver.name(),
+                                gives,
+                                names,
+                                format!("; {} needs {}", solver.name(), g.describe()),
+                                None,
+                            ));
+                        }
+                    }
+                    Group::AllOrNone(_) => {
+                        let some = names.iter().find_map(|n| given(n).map(|l| (*n, l)));
+                        let missing = names.iter().find(|n| given(n).is_none());
+                        if let (Some((n, line)), Some(m)) = (some, missing) {
+                            return Err(self.not_given(
+                                solver.name(),
+                                gives,
+                                &[m],
+                                format!(
+                                    "; the row on line {line} gives `{n}`, and {} needs {}",
+                                    solver.name(),
+                                    g.describe()
+                                ),
+                                Some(format!(
+                                    "the rows that give `{n}` (the first on line {line}), or leave `{n}` empty"
+                                )),
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The file error for parameters `names` of solver `solver` that no row
+    /// of it gives (`why`, from its leading `,` or `;`, says why one is
+    /// needed): at the header cell of
+    /// the first of them the header has, else at the header row, with
+    /// where to add or fill it: in `rows`, or else every row of the solver.
+    fn not_given(
+        &self,
+        solver: &str,
+        gives: &Gives,
+        names: &[&str],
+        why: String,
+        rows: Option<String>,
+    ) -> FileError {
+        let rows = if let Some(rows) = rows {
+            rows
+        } else if gives.rows == 1 {
+            format!("its row on line {}", gives.first_row)
+        } else {
+            format!(
+                "its {} rows (lines {} to {})",
+                gives.rows, gives.first_row, gives.last_row
+            )
+        };
+        let list = names
+            .iter()
+            .map(|n| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let (one_of, these) = if names.len() == 1 {
+            ("", "it")
+        } else {
+            ("any of ", "one of them")
+        };
+        let in_header = names
+            .iter()
+            .find_map(|n| self.header.iter().find(|h| h.name == *n));
+        let message = format!("no {solver} row gives {one_of}{list}{why}");
+        match in_header {
+            Some(h) => self
+                .cell_error(self.header_line(), h.field, message)
+                .help(format!(
+                    "fill the `{}` cells of {rows}; an empty cell gives no value",
+                    h.name
+                )),
+            None => {
+                let spec = self
+                    .solvers
+                    .iter()
+                    .find(|s| s.name() == solver)
+                    .and_then(|s| s.params().iter().find(|p| p.name == names[0]));
+                let column = match spec.map(|p| &p.kind) {
+                    Some(ParamKind::Number(d)) => format!("{} [{}]", names[0], d.default_unit),
+                    _ => names[0].to_string(),
+                };
+                self.line_error(self.header_line(), message).help(format!(
+                    "add {} to the header (e.g. `{column}`) and give {these} a value in {rows}; `casebook solvers {solver}` lists its parameters",
+                    if names.len() == 1 {
+                        format!("a column `{}`", names[0])
+                    } else {
+                        format!("a column for {one_of}{list}")
+                    }
+                ))
+            }
+        }
     }
 }
 

@@ -52,7 +52,7 @@ pub mod sweep;
 pub mod workbook;
 
 use crate::format::number::{fmt_num, parse_number};
-use crate::solver::{Bound, ParamKind, ParamSpec, Presence, Range, SolverRef, Text, Value};
+use crate::solver::{Bound, Group, ParamKind, ParamSpec, Presence, Range, SolverRef, Text, Value};
 use crate::solvers::Catalogue;
 use crate::units::{self, Conversion};
 pub use cases::{Case, Cases};
@@ -544,6 +544,8 @@ struct Parser<'a> {
     id_collisions: Vec<u32>,
     /// Per-row scratch: which parameters the row gave (reused, no allocation).
     given: Vec<bool>,
+    /// Per solver (aligned with `solvers`): which parameters its rows give.
+    gives: Vec<Gives>,
     /// Per-row scratch: the row's parameter values (reused).
     values: Vec<Option<Value>>,
     /// 1-based line of the header row.
@@ -559,6 +561,42 @@ struct Parser<'a> {
     /// every piece's sweeps have expanded to so far (the `--max-cases`
     /// budget they share). Such a parser does not check ids for duplicates.
     in_piece: Option<std::sync::Arc<std::sync::atomic::AtomicUsize>>,
+}
+
+/// Which parameters the rows of one solver give (a cell that is not empty),
+/// for the checks once every row is read ([`Parser::check_given`]).
+#[derive(Debug, Clone)]
+struct Gives {
+    /// Lines of the solver's first and last row, and how many rows it has.
+    first_row: u64,
+    last_row: u64,
+    rows: u64,
+    /// Per parameter: the first line whose row gives it.
+    first: Vec<Option<u64>>,
+}
+
+impl Gives {
+    fn new(params: usize) -> Gives {
+        Gives {
+            first_row: u64::MAX,
+            last_row: 0,
+            rows: 0,
+            first: vec![None; params],
+        }
+    }
+
+    /// Add the rows of `other` (of the same solver).
+    fn join(&mut self, other: &Gives) {
+        self.first_row = self.first_row.min(other.first_row);
+        self.last_row = self.last_row.max(other.last_row);
+        self.rows += other.rows;
+        for (a, b) in self.first.iter_mut().zip(&other.first) {
+            *a = match (*a, *b) {
+                (Some(x), Some(y)) => Some(x.min(y)),
+                (x, y) => x.or(y),
+            };
+        }
+    }
 }
 
 /// Column positions of `case` and `solver`.
@@ -592,6 +630,7 @@ impl<'a> Parser<'a> {
             ids: HashMap::new(),
             id_collisions: Vec::new(),
             given: Vec::new(),
+            gives: Vec::new(),
             values: Vec::new(),
             header_line_no: 1,
             correlation: None,

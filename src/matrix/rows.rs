@@ -353,6 +353,7 @@ impl<'a> Parser<'a> {
                 _ => {}
             }
         }
+        self.note_given(s, line, &given);
         self.given = given;
         let dispersed = self.draw(dispersed, id, specs, line)?;
         let sobol = !dispersed.is_empty() && self.directives.sensitivity == SensitivityKind::Sobol;
@@ -465,6 +466,26 @@ impl<'a> Parser<'a> {
             }
         }
         Ok(())
+    }
+
+    /// Record that the row on `line` of solver `s` gives the parameters
+    /// marked in `given`.
+    fn note_given(&mut self, s: usize, line: u64, given: &[bool]) {
+        if self.gives.len() <= s {
+            self.gives.resize_with(s + 1, || Gives::new(0));
+        }
+        let g = &mut self.gives[s];
+        if g.rows == 0 {
+            *g = Gives::new(given.len());
+        }
+        g.first_row = g.first_row.min(line);
+        g.last_row = g.last_row.max(line);
+        g.rows += 1;
+        for (first, &given) in g.first.iter_mut().zip(given) {
+            if given && first.is_none() {
+                *first = Some(line);
+            }
+        }
     }
 
     /// Read a distribution cell and draw its sample (in the column's unit;

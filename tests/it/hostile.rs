@@ -256,17 +256,18 @@ fn xlsx(sheet: Content, sst: Option<Content>, extra: Vec<(&'static str, Content)
 }
 
 /// A sheet: the header row `case, solver, n` (shared strings 0–2) and the
-/// given rows' XML.
+/// given rows' XML. The rows are `formula` rows, whose only input is `n`, so
+/// the sheet is a whole matrix that `check` passes.
 fn sheet(rows: &str) -> Content {
     Content::Bytes(
         format!(
-            r#"{SHEET_HEAD}<row r="1"><c r="A1" t="s"><v>0</v></c><c r="B1" t="s"><v>1</v></c><c r="C1" t="s"><v>2</v></c></row><row r="2"><c r="A2" t="inlineStr"><is><t>a</t></is></c><c r="B2" t="inlineStr"><is><t>parachute.linear</t></is></c><c r="C2"><v>2</v></c></row>{rows}</sheetData></worksheet>"#
+            r#"{SHEET_HEAD}<row r="1"><c r="A1" t="s"><v>0</v></c><c r="B1" t="s"><v>1</v></c><c r="C1" t="s"><v>2</v></c></row><row r="2"><c r="A2" t="inlineStr"><is><t>a</t></is></c><c r="B2" t="inlineStr"><is><t>formula</t></is></c><c r="C2"><v>2</v></c></row>{rows}</sheetData></worksheet>"#
         )
         .into_bytes(),
     )
 }
 
-const CASE3: &str = r#"<c r="A3" t="inlineStr"><is><t>b</t></is></c><c r="B3" t="inlineStr"><is><t>parachute.linear</t></is></c>"#;
+const CASE3: &str = r#"<c r="A3" t="inlineStr"><is><t>b</t></is></c><c r="B3" t="inlineStr"><is><t>formula</t></is></c>"#;
 
 /// Run `check` and `run` on a file: both refuse it (exit 2) with `message`
 /// at `position`, write no report, and stay under the peak bound.
@@ -542,7 +543,7 @@ fn ods(content: Content) -> Vec<u8> {
     package(&refs, false)
 }
 
-const ODS_HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?><office:document-content xmlns:office="urn:oasis:names:tc:opendocument:xmlns:office:1.0" xmlns:table="urn:oasis:names:tc:opendocument:xmlns:table:1.0" xmlns:text="urn:oasis:names:tc:opendocument:xmlns:text:1.0" office:version="1.3"><office:body><office:spreadsheet><table:table table:name="Loads"><table:table-row><table:table-cell office:value-type="string"><text:p>case</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>solver</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>n</text:p></table:table-cell></table:table-row><table:table-row><table:table-cell office:value-type="string"><text:p>a</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>parachute.linear</text:p></table:table-cell><table:table-cell office:value-type="float" office:value="2"><text:p>2</text:p></table:table-cell></table:table-row>"#;
+const ODS_HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?><office:document-content xmlns:office="urn:oasis:names:tc:opendocument:xmlns:office:1.0" xmlns:table="urn:oasis:names:tc:opendocument:xmlns:table:1.0" xmlns:text="urn:oasis:names:tc:opendocument:xmlns:text:1.0" office:version="1.3"><office:body><office:spreadsheet><table:table table:name="Loads"><table:table-row><table:table-cell office:value-type="string"><text:p>case</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>solver</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>n</text:p></table:table-cell></table:table-row><table:table-row><table:table-cell office:value-type="string"><text:p>a</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>formula</text:p></table:table-cell><table:table-cell office:value-type="float" office:value="2"><text:p>2</text:p></table:table-cell></table:table-row>"#;
 const ODS_TAIL: &str =
     "</table:table></office:spreadsheet></office:body></office:document-content>";
 
@@ -550,7 +551,7 @@ const ODS_TAIL: &str =
 fn ods_bombs_are_refused_and_far_cells_cost_what_they_hold() {
     alone!();
     let bomb = Content::Bomb {
-        prefix: format!(r#"{ODS_HEAD}<table:table-row><table:table-cell office:value-type="string"><text:p>b</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>parachute.linear</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>"#).into_bytes(),
+        prefix: format!(r#"{ODS_HEAD}<table:table-row><table:table-cell office:value-type="string"><text:p>b</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>formula</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>"#).into_bytes(),
         byte: b'7',
         count: 200 << 20,
         suffix: format!("</text:p></table:table-cell></table:table-row>{ODS_TAIL}").into_bytes(),
@@ -582,7 +583,7 @@ fn ods_bombs_are_refused_and_far_cells_cost_what_they_hold() {
     eprintln!("far.ods check: peak {} MiB", r.peak >> 20);
     // A far case row is a case like any other, named at its own row.
     let far_case = bytes(&format!(
-        r#"{ODS_HEAD}<table:table-row table:number-rows-repeated="999997"><table:table-cell/></table:table-row><table:table-row><table:table-cell office:value-type="string"><text:p>far</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>parachute.linear</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>many</text:p></table:table-cell></table:table-row>{ODS_TAIL}"#
+        r#"{ODS_HEAD}<table:table-row table:number-rows-repeated="999997"><table:table-cell/></table:table-row><table:table-row><table:table-cell office:value-type="string"><text:p>far</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>formula</text:p></table:table-cell><table:table-cell office:value-type="string"><text:p>many</text:p></table:table-cell></table:table-row>{ODS_TAIL}"#
     ));
     refused(
         "book.ods",
@@ -736,7 +737,7 @@ fn xls_far_cells_cost_what_they_hold_and_unresolved_references_are_refused() {
         label(0, 1, "solver"),
         label(0, 2, "n"),
         label(1, 0, "a"),
-        label(1, 1, "parachute.linear"),
+        label(1, 1, "formula"),
         number(1, 2, 15, 2.0),
         label(65534, 255, "note"),
         label(65535, 0, "# far"),

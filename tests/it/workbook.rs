@@ -244,14 +244,24 @@ fn every_cell_type(wb: &mut Workbook) {
     ws.write_number(9, 3, 1.0).unwrap();
     ws.write_blank(9, 4, &rust_xlsxwriter::Format::new())
         .unwrap();
-    // A boolean for a yes/no parameter, on another sheet.
+    // A boolean for a yes/no parameter, on another sheet (with the inputs
+    // parachute.two_body requires, so the sheet is a whole matrix).
     let ws = wb.add_worksheet().set_name("Bool").unwrap();
-    for (c, h) in ["case", "solver", "slack"].iter().enumerate() {
+    let header = [
+        "case", "solver", "slack", "m1", "m2", "CdS", "t_f", "n", "rho", "q", "tf_T",
+    ];
+    for (c, h) in header.iter().enumerate() {
         ws.write_string(0, c as u16, *h).unwrap();
     }
     ws.write_string(1, 0, "b").unwrap();
     ws.write_string(1, 1, "parachute.two_body").unwrap();
     ws.write_boolean(1, 2, true).unwrap();
+    for (c, v) in [2.0, 500.0, 1.0, 0.5, 2.0, 1.225, 2000.0, 0.5]
+        .iter()
+        .enumerate()
+    {
+        ws.write_number(1, 3 + c as u16, *v).unwrap();
+    }
 }
 
 fn number(m: &Matrix, case: usize, param: &str) -> Option<f64> {
