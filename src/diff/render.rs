@@ -16,7 +16,7 @@ use super::read::Value;
 use super::summary::{Grouped, Ids, OutputColumn, RowCases, Summary};
 use super::{Align, Diff, MatrixDiff};
 use crate::report::charts::{self, ChartData};
-use crate::report::escape::{markdown_cell, terminal};
+use crate::report::escape::{self, terminal};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
@@ -621,7 +621,7 @@ pub fn text(
 }
 
 fn md_table<const N: usize>(head: [&str; N], rows: &[[String; N]], right: &[usize]) -> Vec<String> {
-    let head: Vec<String> = head.iter().map(|h| markdown_cell(h)).collect();
+    let head: Vec<String> = head.iter().map(|h| escape::markdown(h)).collect();
     let mut v = vec![format!("| {} |", head.join(" | "))];
     v.push(format!(
         "|{}",
@@ -633,7 +633,7 @@ fn md_table<const N: usize>(head: [&str; N], rows: &[[String; N]], right: &[usiz
         format!(
             "| {} |",
             r.iter()
-                .map(|c| markdown_cell(c))
+                .map(|c| escape::markdown(c))
                 .collect::<Vec<_>>()
                 .join(" | ")
         )
@@ -665,16 +665,16 @@ pub fn markdown_limited(
     out.push("");
     for c in &d.models_changed {
         out.push(&format!(
-            "- model `{}` changed: {}",
-            markdown_cell(&c.name),
-            markdown_cell(&c.what.join("; "))
+            "- model {} changed: {}",
+            escape::markdown_code(&c.name),
+            escape::markdown(&c.what.join("; "))
         ));
     }
     for m in &d.matrices_removed {
-        out.push(&format!("- matrix `{}` removed", markdown_cell(m)));
+        out.push(&format!("- matrix {} removed", escape::markdown_code(m)));
     }
     for m in &d.matrices_added {
-        out.push(&format!("- matrix `{}` added", markdown_cell(m)));
+        out.push(&format!("- matrix {} added", escape::markdown_code(m)));
     }
     let rows = overview(d);
     if !rows.is_empty() {
@@ -696,23 +696,23 @@ pub fn markdown_limited(
     let mut lines = open_list(all)?;
     for m in d.matrices.iter().filter(|m| !m.is_empty()) {
         let sec = Section::of(m, limit);
-        out.push(&format!("### {}", markdown_cell(&sec.title)));
+        out.push(&format!("### {}", escape::markdown(&sec.title)));
         out.push("");
-        out.push(&markdown_cell(&sec.counts));
+        out.push(&escape::markdown(&sec.counts));
         if let Some(n) = &sec.note {
             out.push("");
-            out.push(&format!("> **Note:** {}", markdown_cell(n)));
+            out.push(&format!("> **Note:** {}", escape::markdown(n)));
         }
         out.push("");
         for c in &sec.changes {
-            out.push(&format!("- {}", markdown_cell(c)));
+            out.push(&format!("- {}", escape::markdown(c)));
         }
         if !sec.inputs.is_empty() {
             out.push("");
             out.push("Inputs changed:");
             out.push("");
             for l in &sec.inputs {
-                out.push(&format!("- {}", markdown_cell(l)));
+                out.push(&format!("- {}", escape::markdown(l)));
             }
         }
         if !sec.outputs.is_empty() {
@@ -754,7 +754,7 @@ pub fn markdown_limited(
                         out.push(&format!(
                             "| {} |",
                             r.iter()
-                                .map(|c| markdown_cell(c))
+                                .map(|c| escape::markdown(c))
                                 .collect::<Vec<_>>()
                                 .join(" | ")
                         ));

@@ -1,6 +1,6 @@
 //! CI artifacts: `manifest.json`, `junit.xml`, `summary.md`.
 
-use super::escape::{markdown_cell, xml};
+use super::escape::{markdown, xml};
 use crate::claims::Status;
 use crate::format::folder_name;
 use crate::run::{Run, display_path};
@@ -347,7 +347,7 @@ pub fn summary(run: &Run) -> String {
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} |",
-            markdown_cell(&m.matrix.name),
+            markdown(&m.matrix.name),
             m.matrix.cases.len(),
             m.ok_count(),
             m.error_count()
@@ -364,8 +364,8 @@ pub fn summary(run: &Run) -> String {
             let _ = writeln!(
                 s,
                 "- **{}**: {}",
-                markdown_cell(&run.matrices[*k].matrix.name),
-                markdown_cell(msg)
+                markdown(&run.matrices[*k].matrix.name),
+                markdown(msg)
             );
         }
     }
@@ -388,10 +388,10 @@ pub fn summary(run: &Run) -> String {
                 s,
                 "| {} | {} | {} | {} | {} |",
                 c.status.as_str(),
-                markdown_cell(matrix),
-                markdown_cell(&format!("{}: {}", c.id, c.check)),
-                markdown_cell(c.statement),
-                markdown_cell(&c.detail)
+                markdown(matrix),
+                markdown(&format!("{}: {}", c.id, c.check)),
+                markdown(c.statement),
+                markdown(&c.detail)
             );
         }
     }
@@ -401,8 +401,8 @@ pub fn summary(run: &Run) -> String {
             s,
             "| {} | {} | {} |",
             c.status.as_str(),
-            markdown_cell(c.statement),
-            markdown_cell(&match c.reason {
+            markdown(c.statement),
+            markdown(&match c.reason {
                 Some(r) => format!("{} — why: {r}", c.detail),
                 None => c.detail.clone(),
             })
@@ -421,13 +421,7 @@ pub fn summary(run: &Run) -> String {
     if !failed.is_empty() {
         s.push_str("\n## Failed cases\n\n| matrix | case | message |\n|---|---|---|\n");
         for (m, c, e) in failed.iter().take(MAX_SUMMARY_ERRORS) {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} |",
-                markdown_cell(m),
-                markdown_cell(c),
-                markdown_cell(e)
-            );
+            let _ = writeln!(s, "| {} | {} | {} |", markdown(m), markdown(c), markdown(e));
         }
         if run.error_count() > MAX_SUMMARY_ERRORS {
             let _ = writeln!(

@@ -235,7 +235,10 @@ fn html_escapes_case_ids_on_every_page() {
     let junit = std::fs::read_to_string(t.path().join("out/junit.xml")).unwrap();
     assert!(!junit.contains("<img src=x"));
     let md = std::fs::read_to_string(t.path().join("out/summary.md")).unwrap();
-    assert!(!md.contains("<img src=x"));
+    assert!(
+        !md.replace("\\<", "").contains("<img src=x"),
+        "`<` is escaped"
+    );
 }
 
 #[test]

@@ -224,10 +224,7 @@ fn checks_gate_the_run_with_their_worst_case_and_margin() {
         summary.contains(&format!("margin of safety {shown}")),
         "{shown} in {summary}"
     );
-    assert!(
-        summary.contains("&gt;") || summary.contains(" > "),
-        "{summary}"
-    );
+    assert!(summary.contains(" \\> "), "{summary}");
     let page = std::fs::read_to_string(t.path().join("fail/m/index.html")).unwrap();
     assert!(
         page.contains("claim-check.riser") && page.contains("badge fail"),

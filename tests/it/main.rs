@@ -18,6 +18,7 @@ mod formulas;
 mod hostile;
 mod interrupt;
 mod junit;
+mod markdown;
 mod pages;
 mod parquet;
 mod properties;
