@@ -101,6 +101,44 @@ fn readme_error_example_is_what_the_binary_prints() {
     assert_eq!(printed.trim_end(), shown.trim_end());
 }
 
+/// The README's example of a column every case needs is what `check`
+/// prints for the corpus file it comes from.
+#[test]
+fn readme_missing_column_example_is_what_check_prints() {
+    let readme = std::fs::read_to_string(readme_path()).unwrap();
+    let start = readme
+        .find("  ```text\n  error: no parachute.two_body row gives `m2`")
+        .expect("README has the missing-column example");
+    let block = &readme[start + "  ```text\n".len()..];
+    let block = &block[..block.find("  ```").unwrap()];
+    let shown: String = block
+        .lines()
+        .map(|l| l.strip_prefix("  ").unwrap_or(l))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let t = tempfile::tempdir().unwrap();
+    std::fs::create_dir(t.path().join("inputs")).unwrap();
+    std::fs::copy(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/corpus/reject_required_m2_absent_two_body.csv"
+        ),
+        t.path().join("inputs/bad.csv"),
+    )
+    .unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_casebook"))
+        .args(["check", "inputs/bad.csv"])
+        .current_dir(t.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let printed = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        printed.starts_with(shown.trim_end()),
+        "README:\n{shown}\nprinted:\n{printed}"
+    );
+}
+
 /// No links to files outside the repository or to package-registry pages.
 #[test]
 fn readme_links_stay_inside_the_repository() {
