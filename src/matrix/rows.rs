@@ -279,7 +279,11 @@ impl<'a> Parser<'a> {
                                 ),
                             )
                             .help(format!(
-                                "parameters of {}: {}; leave this cell empty",
+                                "{}parameters of {}: {}; leave this cell empty",
+                                crate::suggest::did_you_mean(
+                                    &self.header[col].name,
+                                    specs.iter().map(|p| &*p.name)
+                                ),
                                 solver.name(),
                                 param_names(specs)
                             )));
@@ -349,6 +353,7 @@ impl<'a> Parser<'a> {
                 _ => {}
             }
         }
+        self.note_given(s, line, &given);
         self.given = given;
         let dispersed = self.draw(dispersed, id, specs, line)?;
         let sobol = !dispersed.is_empty() && self.directives.sensitivity == SensitivityKind::Sobol;
@@ -461,6 +466,26 @@ impl<'a> Parser<'a> {
             }
         }
         Ok(())
+    }
+
+    /// Record that the row on `line` of solver `s` gives the parameters
+    /// marked in `given`.
+    fn note_given(&mut self, s: usize, line: u64, given: &[bool]) {
+        if self.gives.len() <= s {
+            self.gives.resize_with(s + 1, || Gives::new(0));
+        }
+        let g = &mut self.gives[s];
+        if g.rows == 0 {
+            *g = Gives::new(given.len());
+        }
+        g.first_row = g.first_row.min(line);
+        g.last_row = g.last_row.max(line);
+        g.rows += 1;
+        for (first, &given) in g.first.iter_mut().zip(given) {
+            if given && first.is_none() {
+                *first = Some(line);
+            }
+        }
     }
 
     /// Read a distribution cell and draw its sample (in the column's unit;
@@ -680,9 +705,7 @@ impl<'a> Parser<'a> {
             for (name, column) in [(&c.a, c.columns.0), (&c.b, c.columns.1)] {
                 if !self.header.iter().any(|h| h.name == *name) {
                     let names = self.header.iter().map(|h| h.name.as_str());
-                    let hint = crate::formula::did_you_mean(name, names)
-                        .map(|m| format!("did you mean `{m}`? "))
-                        .unwrap_or_default();
+                    let hint = crate::suggest::did_you_mean(name, names);
                     return Err(self
                         .name_error(c.line, column, name, format!("bad directive: `# correlation:` names `{name}`, which is not a column of this matrix")) 
                         .help(format!("{hint}a correlation joins two columns whose cells hold distributions")));
