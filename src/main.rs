@@ -541,15 +541,21 @@ fn run_command(args: RunArgs, g: GlobalArgs) -> u8 {
             String::new()
         };
         let differ = result.notes_with(Status::Differs);
+        // The Notes' claims only when a matrix opted in to some.
+        let claims = if result.claims.iter().any(|c| c.user.is_none()) {
+            format!(
+                "; claims: {pass} pass, {} fail, {differ} differ",
+                result.notes_with(Status::Fail)
+            )
+        } else {
+            String::new()
+        };
         eprintln!(
-            "wrote {}: {} cases, {} ok, {} failed; claims: {} pass, {} fail, {} differ{checks} ({:.2} s)",
+            "wrote {}: {} cases, {} ok, {} failed{claims}{checks} ({:.2} s)",
             from_input(&args.report.output.join("index.html").display().to_string()),
             result.case_count(),
             result.case_count() - result.error_count(),
             result.error_count(),
-            pass,
-            result.notes_with(Status::Fail),
-            differ,
             start.elapsed().as_secs_f64()
         );
         for c in result

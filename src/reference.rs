@@ -79,7 +79,7 @@ pub fn markdown_all() -> String {
 /// evaluating them over no results, where each is "not evaluated").
 pub fn claims_markdown() -> String {
     let mut out = String::from("| claim | statement | check |\n|---|---|---|\n");
-    for c in crate::claims::evaluate(&[]) {
+    for c in crate::claims::evaluate_all(&[]) {
         let _ = writeln!(
             out,
             "| `{}` | {} | {} |",

@@ -28,7 +28,7 @@ struct Example<'a> {
     t_r: f64,
 }
 
-fn examples(results: &[MatrixResults]) -> Vec<Example<'_>> {
+fn examples<'a>(results: &'a [&'a MatrixResults]) -> Vec<Example<'a>> {
     let flux = conversion("Btu/(hr ft^2)", &dims::HEAT_FLUX).expect("known unit");
     let htc =
         conversion("Btu/(hr ft^2 degR)", &dims::HEAT_TRANSFER_COEFFICIENT).expect("known unit");
@@ -111,7 +111,7 @@ fn claim(
     }
 }
 
-pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
+pub fn evaluate(results: &[&MatrixResults]) -> Vec<Claim> {
     let ex = examples(results);
     let mut claims = vec![
         claim(
@@ -191,7 +191,7 @@ mod tests {
             "T_av" => Some(337.5),
             _ => None,
         });
-        evaluate(&[r])
+        evaluate(&[&r])
     }
 
     const SIGMAS: [&str; 2] = ["codata", "handbook_1960s"];
@@ -237,7 +237,7 @@ mod tests {
             "T_av" => Some(337.5),
             _ => None,
         });
-        let claims = evaluate(&[r]);
+        let claims = evaluate(&[&r]);
         for id in ["boom.erratum_sigma_Tav4", "boom.erratum_sigma_Tav3"] {
             assert_eq!(find(&claims, id).status, Status::NotEvaluated, "{id}");
         }

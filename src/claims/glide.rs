@@ -34,7 +34,7 @@ struct Pt<'a> {
     dt_ref: Option<f64>,
 }
 
-fn points(results: &[MatrixResults]) -> Vec<Pt<'_>> {
+fn points<'a>(results: &'a [&'a MatrixResults]) -> Vec<Pt<'a>> {
     let mut out = Vec::new();
     for c in cases_of(results, SOLVER) {
         let Some(method) = c.choice("method") else {
@@ -172,7 +172,7 @@ fn altitude_claim(pts: &[Pt], (id, st, check): Text, z: impl Fn(&Pt) -> Option<f
     }
 }
 
-pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
+pub fn evaluate(results: &[&MatrixResults]) -> Vec<Claim> {
     let pts = points(results);
     let groups = by_alpha(&pts);
     let mut claims = Vec::new();
@@ -404,7 +404,7 @@ mod tests {
                 _ => None,
             }
         });
-        evaluate(&[r])
+        evaluate(&[&r])
     }
 
     /// Three methods at each of `alphas`, with T_peak (°F) from `t`.

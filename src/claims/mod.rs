@@ -1,7 +1,9 @@
 //! The Notes' textual claims, checked against the results of a run.
 //!
-//! A claim applies to every matrix whose cases its solver ran; where no case
-//! is in its scope it is reported as not evaluated (never as a pass).
+//! A claim judges the matrices that opt in to it with `# claims:` (the
+//! Notes' own matrices do); where none of their cases is in its scope it is
+//! reported as not evaluated (never as a pass). A matrix that opts in to
+//! nothing gets none of the Notes' claims.
 
 pub mod boom;
 pub mod glide;
@@ -96,14 +98,70 @@ impl Claim {
     }
 }
 
-/// Every claim of [`table::TABLE`], evaluated over the run's results, in
-/// table order (each family's evaluator runs once, for all its rows).
+/// The Notes' claims over the matrices that opt in to them (`# claims:`), in
+/// table order. A claim no matrix opts in to is not listed at all: a user's
+/// own matrix is judged by its own `# check:` requirements, not by the
+/// Notes' statements. A family's evaluator runs once per distinct set of
+/// matrices its rows were opted in by (once, when every row has the same).
 pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
-    let mut claims: Vec<Claim> = Vec::new();
+    evaluate_rows(results, true, |row, r| {
+        r.matrix.directives.claims.iter().any(|n| selects(n, row))
+    })
+}
+
+/// Every claim of [`table::TABLE`] over all of `results`, whether or not a
+/// matrix opted in (with no results: every claim, not evaluated): the
+/// reference pages and the claims' own tests.
+pub fn evaluate_all(results: &[MatrixResults]) -> Vec<Claim> {
+    evaluate_rows(results, false, |_, _| true)
+}
+
+/// Whether the `# claims:` name `name` selects `row`: the row's id, or the
+/// solver whose Note claims it is (`parachute.linear` selects all five of
+/// Fig. 2's).
+pub fn selects(name: &str, row: &table::Row) -> bool {
+    name == row.id || name == row.solver
+}
+
+/// The names `# claims:` accepts: each claim family's solver, then every
+/// claim id, in table order.
+pub fn names() -> Vec<&'static str> {
+    let mut out: Vec<&'static str> = Vec::new();
     for row in table::TABLE {
-        // A family's evaluator produces all its rows at once.
-        if !claims.iter().any(|c| c.id == row.id) {
-            claims.extend((row.evaluator)(results));
+        if !out.contains(&row.solver) {
+            out.push(row.solver);
+        }
+    }
+    out.extend(table::TABLE.iter().map(|r| r.id));
+    out
+}
+
+fn evaluate_rows(
+    results: &[MatrixResults],
+    skip_unopted: bool,
+    opts_in: impl Fn(&table::Row, &MatrixResults) -> bool,
+) -> Vec<Claim> {
+    let mut claims: Vec<Claim> = Vec::new();
+    // Evaluations made: the family, the matrices (indices), its claims.
+    let mut done: Vec<(table::Evaluator, Vec<usize>, Vec<Claim>)> = Vec::new();
+    for row in table::TABLE {
+        let picked: Vec<usize> = (0..results.len())
+            .filter(|&k| opts_in(row, &results[k]))
+            .collect();
+        if picked.is_empty() && skip_unopted {
+            continue;
+        }
+        let found = done
+            .iter()
+            .position(|(e, k, _)| std::ptr::fn_addr_eq(*e, row.evaluator) && *k == picked);
+        let k = found.unwrap_or_else(|| {
+            let matrices: Vec<&MatrixResults> = picked.iter().map(|&k| &results[k]).collect();
+            let claims = (row.evaluator)(&matrices);
+            done.push((row.evaluator, picked, claims));
+            done.len() - 1
+        });
+        if let Some(c) = done[k].2.iter().find(|c| c.id == row.id) {
+            claims.push(c.clone());
         }
     }
     claims
@@ -137,7 +195,7 @@ mod subject_tests {
     /// without one would be shown on no matrix page.
     #[test]
     fn every_claim_has_a_declared_subject() {
-        let claims = super::evaluate(&[]);
+        let claims = super::evaluate_all(&[]);
         assert!(!claims.is_empty());
         for c in &claims {
             let s = subject(c.id).unwrap_or_else(|| panic!("claim {} has no subject", c.id));
@@ -163,10 +221,10 @@ mod subject_tests {
     /// produces) fails here.
     #[test]
     fn every_row_is_evaluated_in_table_order() {
-        let ids: Vec<&str> = super::evaluate(&[]).iter().map(|c| c.id).collect();
+        let ids: Vec<&str> = super::evaluate_all(&[]).iter().map(|c| c.id).collect();
         let rows: Vec<&str> = super::table::TABLE.iter().map(|r| r.id).collect();
         assert_eq!(ids, rows);
-        for c in super::evaluate(&[]) {
+        for c in super::evaluate_all(&[]) {
             let r = super::table::row(c.id);
             assert_eq!(
                 (c.source, c.statement, c.check),
@@ -248,5 +306,83 @@ mod status_tests {
         }
         assert_eq!(Status::passed_if(true), Status::Pass);
         assert_eq!(Status::passed_if(false), Status::Fail);
+    }
+}
+
+#[cfg(test)]
+mod opt_in_tests {
+    use super::testing::results;
+    use super::{Status, evaluate};
+
+    /// A parachute.linear matrix with M from the closed form's range; `head`
+    /// holds its directives.
+    fn linear(name: &str, head: &str, m: f64) -> crate::batch::MatrixResults {
+        let csv =
+            format!("{head}case,solver,n,tf_T\na,parachute.linear,2,1\nb,parachute.linear,2,3\n");
+        let tf_t = [1.0, 3.0];
+        results(name, &csv, move |i, o| match o {
+            "M" => Some(m),
+            "dt_T" => Some(0.25),
+            "M_approx_raw" => Some(1.0 + 2.0 / (std::f64::consts::TAU * tf_t[i])),
+            "approx_err_raw" => Some(0.0),
+            _ => None,
+        })
+    }
+
+    #[test]
+    fn a_matrix_gets_only_the_claims_it_opts_in_to() {
+        // No `# claims:`: none of the Notes' claims, not even as "not evaluated".
+        assert!(evaluate(&[linear("own", "", 1.5)]).is_empty());
+        // The family by its solver: Fig. 2's five claims, nothing else.
+        let fam = evaluate(&[linear("fig2", "# claims: parachute.linear\n", 1.5)]);
+        let ids: Vec<&str> = fam.iter().map(|c| c.id).collect();
+        let want: Vec<&str> = super::table::TABLE
+            .iter()
+            .filter(|r| r.solver == "parachute.linear")
+            .map(|r| r.id)
+            .collect();
+        assert_eq!(ids, want);
+        assert_eq!(fam[0].status, Status::Pass, "{fam:?}");
+        // One claim by id.
+        let one = evaluate(&[linear(
+            "one",
+            "# claims: parachute.M_between_1_and_2\n",
+            1.5,
+        )]);
+        assert_eq!(one.len(), 1);
+        assert_eq!(
+            (one[0].id, one[0].status),
+            ("parachute.M_between_1_and_2", Status::Pass)
+        );
+    }
+
+    #[test]
+    fn a_claim_judges_only_the_matrices_that_opt_in_to_it() {
+        // M = 2.5 breaks "M between 1 and 2": it fails only where opted in.
+        let bad_own = linear("own", "", 2.5);
+        let good = linear("fig2", "# claims: parachute.M_between_1_and_2\n", 1.5);
+        let c = evaluate(&[bad_own, good]);
+        assert_eq!(c[0].status, Status::Pass, "{c:?}");
+        let bad = linear("fig2", "# claims: parachute.M_between_1_and_2\n", 2.5);
+        assert_eq!(evaluate(&[bad])[0].status, Status::Fail);
+        // Two rows of one family opted in by different matrices: each row
+        // sees its own matrix (here the bad one only judges the other row).
+        let a = linear("a", "# claims: parachute.M_between_1_and_2\n", 1.5);
+        let b = linear("b", "# claims: parachute.M_decreases_with_tf_T\n", 2.5);
+        let c = evaluate(&[a, b]);
+        assert_eq!(c.len(), 2);
+        assert_eq!(
+            (c[0].id, c[0].status),
+            ("parachute.M_between_1_and_2", Status::Pass)
+        );
+        assert_eq!(c[1].id, "parachute.M_decreases_with_tf_T");
+    }
+
+    #[test]
+    fn a_matrix_without_cases_in_scope_leaves_the_claim_not_evaluated() {
+        // Opted in to the two-body claims, but its cases are parachute.linear.
+        let c = evaluate(&[linear("x", "# claims: parachute.two_body\n", 1.5)]);
+        assert_eq!(c.len(), 4);
+        assert!(c.iter().all(|c| c.status == Status::NotEvaluated), "{c:?}");
     }
 }

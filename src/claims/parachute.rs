@@ -21,7 +21,7 @@ struct Point<'a> {
 
 /// Read afresh by each claim rather than collected: at 10⁷ cases a table of
 /// points would be most of a run's memory.
-fn points(results: &[MatrixResults]) -> impl Iterator<Item = Point<'_>> + '_ {
+fn points<'a>(results: &'a [&'a MatrixResults]) -> impl Iterator<Item = Point<'a>> + 'a {
     let outputs = ["M", "dt_T", "M_approx_raw", "approx_err_raw"];
     cases_with(results, "parachute.linear", ["n"], outputs).filter_map(|row| {
         let [n] = row.inputs;
@@ -76,7 +76,7 @@ fn kendall_tau(xy: &[(f64, f64)]) -> f64 {
     s as f64 / (n * (n - 1) / 2) as f64
 }
 
-pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
+pub fn evaluate(results: &[&MatrixResults]) -> Vec<Claim> {
     // 1. "M varies between 1 and 2".
     let one = || {
         let mut claims = Vec::new();
@@ -307,7 +307,7 @@ mod tests {
                 _ => None,
             }
         });
-        evaluate(&[r])
+        evaluate(&[&r])
     }
 
     fn status(claims: &[Claim], id: &str) -> Status {

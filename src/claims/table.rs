@@ -28,7 +28,7 @@ pub struct Row {
 }
 
 /// A family's evaluator: its claims over a run's results.
-pub type Evaluator = fn(&[MatrixResults]) -> Vec<Claim>;
+pub type Evaluator = fn(&[&MatrixResults]) -> Vec<Claim>;
 
 /// A claim's id, statement and check, as an evaluator uses them.
 pub type Text = (&'static str, &'static str, &'static str);

@@ -49,7 +49,7 @@ struct Group<'a> {
     points: Vec<Point<'a>>,
 }
 
-fn groups(results: &[MatrixResults]) -> Vec<Group<'_>> {
+fn groups<'a>(results: &'a [&'a MatrixResults]) -> Vec<Group<'a>> {
     // Key: the matrix, every input except altitude/rho, and q_s (rounded to
     // 1e-9). Groups keep the order in which their first case appears.
     let mut gs: Vec<(&str, Vec<Point>)> = Vec::new();
@@ -136,7 +136,7 @@ fn claim((id, statement, check): Text) -> Claim {
     )
 }
 
-pub fn evaluate(results: &[MatrixResults]) -> Vec<Claim> {
+pub fn evaluate(results: &[&MatrixResults]) -> Vec<Claim> {
     let gs = groups(results);
     let mut claims = Vec::new();
 
@@ -319,7 +319,7 @@ mod tests {
                 _ => None,
             }
         });
-        evaluate(&[r])
+        evaluate(&[&r])
     }
 
     const ALT: [f64; 3] = [0.0, 50_000.0, 100_000.0];

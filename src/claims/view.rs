@@ -25,10 +25,10 @@ pub struct CaseView<'a> {
 
 /// The ok cases of the solver named `solver`, in run order (matrices, then rows).
 pub fn cases_of<'a>(
-    results: &'a [MatrixResults],
+    results: &'a [&'a MatrixResults],
     solver: &'a str,
 ) -> impl Iterator<Item = CaseView<'a>> + 'a {
-    results.iter().flat_map(move |r| {
+    results.iter().flat_map(move |&r| {
         let cases = &r.matrix.cases;
         (0..cases.len()).filter_map(move |i| {
             let s: &'a dyn Solver = &*r.matrix.solvers[cases.solver(i)];
@@ -57,12 +57,12 @@ pub struct Row<'a, const P: usize, const O: usize> {
 /// positions once per matrix, not per case; a name the solver does not
 /// declare panics, as [`CaseView::number`] and [`CaseView::output`] do.
 pub fn cases_with<'a, const P: usize, const O: usize>(
-    results: &'a [MatrixResults],
+    results: &'a [&'a MatrixResults],
     solver: &'a str,
     inputs: [&'a str; P],
     outputs: [&'a str; O],
 ) -> impl Iterator<Item = Row<'a, P, O>> + 'a {
-    results.iter().flat_map(move |r| {
+    results.iter().flat_map(move |&r| {
         let cases = &r.matrix.cases;
         let found = r.matrix.solvers.iter().position(|s| s.name() == solver);
         let resolved = found.map(|s| {
@@ -172,9 +172,10 @@ mod tests {
 
     #[test]
     fn reads_declared_names_of_one_solver() {
-        let r = [results("view", CSV, |i, name| {
+        let m = results("view", CSV, |i, name| {
             (i == 0 && name == "rho").then_some(1.25)
-        })];
+        });
+        let r = [&m];
         let cases: Vec<_> = cases_of(&r, "gas.equilibrium_air").collect();
         assert_eq!(cases.len(), 1);
         assert_eq!((cases[0].matrix, cases[0].id), ("view", "a"));
@@ -187,7 +188,8 @@ mod tests {
     #[test]
     #[should_panic(expected = "declares no output `rho_typo`")]
     fn an_undeclared_output_is_a_bug() {
-        let r = [results("view", CSV, |_, _| None)];
+        let m = results("view", CSV, |_, _| None);
+        let r = [&m];
         let case = cases_of(&r, "gas.equilibrium_air").next().unwrap();
         case.output("rho_typo");
     }

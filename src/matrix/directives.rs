@@ -190,6 +190,7 @@ pub const KEYS: &[&str] = &[
     "sensitivity",
     "let",
     "check",
+    "claims",
     "delimiter",
     "decimal",
 ];
@@ -225,6 +226,9 @@ pub struct Directives {
     pub lets: Vec<LetSpec>,
     /// `# check:` requirements, in file order.
     pub checks: Vec<CheckSpec>,
+    /// The Notes' claims this matrix reproduces (`# claims:
+    /// parachute.linear`): claim families by solver, or claim ids.
+    pub claims: Vec<String>,
     /// `# word:` lines whose word is no directive.
     pub unknown: Vec<UnknownDirective>,
 }
@@ -276,6 +280,28 @@ pub fn parse_line_at(
                     column: col.to_string(),
                     unit: unit.to_string(),
                 });
+            }
+        }
+        "claims" => {
+            let known = crate::claims::names();
+            for name in split_list(value) {
+                if !known.contains(&name) {
+                    let families: Vec<&str> = known
+                        .iter()
+                        .copied()
+                        .filter(|n| crate::claims::table::TABLE.iter().any(|r| r.solver == *n))
+                        .collect();
+                    return Err(format!(
+                        "unknown claims `{name}`; the Notes' claims are named by solver ({}) or by claim id (the README's table of claims lists them)",
+                        families.join(", ")
+                    ));
+                }
+                if !d.claims.iter().any(|c| c == name) {
+                    d.claims.push(name.to_string());
+                }
+            }
+            if d.claims.is_empty() {
+                return Err("`# claims:` needs a name, e.g. `# claims: parachute.linear`".into());
             }
         }
         "group" => {
@@ -699,6 +725,27 @@ pub const CHART_OPTIONS: &[&str] = &[
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn claims_directive_names_families_or_ids() {
+        let mut d = Directives::default();
+        parse_line(&mut d, " claims: parachute.linear, boom.erratum_T_av", 1).unwrap();
+        parse_line(&mut d, " claims: parachute.linear", 2).unwrap();
+        assert_eq!(d.claims, vec!["parachute.linear", "boom.erratum_T_av"]);
+        for bad in [
+            " claims: parachute",
+            " claims: parachute.linaer",
+            " claims: atmosphere.us1976",
+        ] {
+            let e = parse_line(&mut Directives::default(), bad, 1).unwrap_err();
+            assert!(
+                e.contains("unknown claims") && e.contains("heating.glide"),
+                "{e}"
+            );
+        }
+        let e = parse_line(&mut Directives::default(), " claims: ,", 1).unwrap_err();
+        assert!(e.contains("needs a name"), "{e}");
+    }
 
     #[test]
     fn chart_directive() {

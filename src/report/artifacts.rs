@@ -322,16 +322,26 @@ const MAX_SUMMARY_ERRORS: usize = 50;
 /// `summary.md`: fit for a CI job summary or a pull-request comment.
 pub fn summary(run: &Run) -> String {
     let mut s = String::from("# casebook report\n\n");
+    // The Notes' claims the run evaluated (those of the matrices that opt in).
+    let notes: Vec<&crate::claims::Claim> =
+        run.claims.iter().filter(|c| c.user.is_none()).collect();
     let _ = writeln!(
         s,
-        "{} cases in {} matrices: {} ok, {} failed. Claims: {} pass, {} fail, {} differ from the Note.{}\n",
+        "{} cases in {} matrices: {} ok, {} failed.{}{}\n",
         run.case_count(),
         run.matrices.len(),
         run.case_count() - run.error_count(),
         run.error_count(),
-        run.notes_with(Status::Pass),
-        run.notes_with(Status::Fail),
-        run.notes_with(Status::Differs),
+        if notes.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " The Notes' claims: {} pass, {} fail, {} differ from the Note.",
+                run.notes_with(Status::Pass),
+                run.notes_with(Status::Fail),
+                run.notes_with(Status::Differs)
+            )
+        },
         if run.claims.iter().any(|c| c.user.is_some()) {
             format!(
                 " Checks: {} pass, {} fail.",
@@ -395,8 +405,10 @@ pub fn summary(run: &Run) -> String {
             );
         }
     }
-    s.push_str("\n## Claims\n\n| status | claim | measured |\n|---|---|---|\n");
-    for c in run.claims.iter().filter(|c| c.user.is_none()) {
+    if !notes.is_empty() {
+        s.push_str("\n## Claims\n\n| status | claim | measured |\n|---|---|---|\n");
+    }
+    for c in notes.iter().filter(|c| c.status != Status::NotEvaluated) {
         let _ = writeln!(
             s,
             "| {} | {} | {} |",
@@ -406,6 +418,18 @@ pub fn summary(run: &Run) -> String {
                 Some(r) => format!("{} — why: {r}", c.detail),
                 None => c.detail.clone(),
             })
+        );
+    }
+    let unevaluated: Vec<String> = notes
+        .iter()
+        .filter(|c| c.status == Status::NotEvaluated)
+        .map(|c| format!("`{}`", c.id))
+        .collect();
+    if !unevaluated.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nNot evaluated (no case of the matrices that opt in is in scope): {}.",
+            unevaluated.join(", ")
         );
     }
     let failed: Vec<(&str, &str, &str)> = run

@@ -158,13 +158,17 @@ pub fn claim_homes(run: &Run) -> Vec<Vec<ClaimHome>> {
         let Some(subject) = claims::subject(c.id) else {
             continue;
         };
+        // The pages of the matrices that opted in to it and ran its solver.
+        let row = claims::table::row(c.id);
         let of_solver: Vec<usize> = (0..run.matrices.len())
             .filter(|&m| {
-                run.matrices[m]
-                    .matrix
-                    .solvers
-                    .iter()
-                    .any(|s| s.name() == subject.solver)
+                let matrix = &run.matrices[m].matrix;
+                matrix.solvers.iter().any(|s| s.name() == subject.solver)
+                    && matrix
+                        .directives
+                        .claims
+                        .iter()
+                        .any(|n| claims::selects(n, row))
             })
             .collect();
         let charted: Vec<(usize, usize)> = of_solver
@@ -262,7 +266,7 @@ pub fn index(
             claims_pass => count(Status::Pass),
             claims_fail => count(Status::Fail),
             claims_differ => count(Status::Differs),
-            claims_other => count(Status::Info) + count(Status::NotEvaluated),
+            claims_other => count(Status::Info),
             checks_pass => of(true, Status::Pass),
             checks_fail => of(true, Status::Fail),
         };
@@ -290,11 +294,20 @@ pub fn index(
             });
         }
     }
+    // Claims evaluated are listed; those a matrix opted in to but that found
+    // no case in scope are named on one line after them.
     let claims: Vec<Value> = run
         .claims
         .iter()
         .zip(home_page)
+        .filter(|(c, _)| c.status != Status::NotEvaluated)
         .map(|(c, href)| claim_value(c, href))
+        .collect();
+    let not_evaluated: Vec<&str> = run
+        .claims
+        .iter()
+        .filter(|c| c.status == Status::NotEvaluated)
+        .map(|c| c.id)
         .collect();
     let failed_files: Vec<Value> = run
         .failed_files
@@ -330,10 +343,12 @@ pub fn index(
                 skipped_sheets => skipped_sheets,
                 hidden_sheets => hidden_sheets,
                 claims => claims,
+                not_evaluated => not_evaluated,
+                notes_claims => run.claims.iter().any(|c| c.user.is_none()),
                 claims_pass => count(Status::Pass),
                 claims_fail => count(Status::Fail),
                 claims_differ => count(Status::Differs),
-                claims_other => count(Status::Info) + count(Status::NotEvaluated),
+                claims_info => count(Status::Info),
                 checks_pass => run.checks_with(Status::Pass),
                 checks_fail => run.failed_checks(),
                 total_cases => run.case_count(),

@@ -80,13 +80,45 @@ fn strict_fails_on_a_failed_claim() {
     write(
         t.path(),
         "m.csv",
-        "case,solver,n,tf_T\nloose,parachute.linear,1.5,2.1\n",
+        "# claims: parachute.linear\ncase,solver,n,tf_T\nloose,parachute.linear,1.5,2.1\n",
     );
     let o = casebook(t.path(), &["m.csv", "-o", "a"]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let o = casebook(t.path(), &["m.csv", "-o", "b", "--strict"]);
     assert_eq!(code(&o), 1, "{}", stderr(&o));
     assert!(stderr(&o).contains("claim failed"), "{}", stderr(&o));
+    // The same case in a matrix that does not opt in to the Note's claims:
+    // nothing of the Note judges it, and the run says no word of claims.
+    write(
+        t.path(),
+        "own.csv",
+        "case,solver,n,tf_T\nloose,parachute.linear,1.5,2.1\n",
+    );
+    let o = casebook(t.path(), &["own.csv", "-o", "c", "--strict"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(!stderr(&o).contains("claim"), "{}", stderr(&o));
+    let index = std::fs::read_to_string(t.path().join("c/index.html")).unwrap();
+    assert!(!index.contains("id=\"claims\""), "no claims section");
+    assert!(
+        !index.contains("not evaluated"),
+        "no claim listed as not evaluated"
+    );
+    let md = std::fs::read_to_string(t.path().join("c/summary.md")).unwrap();
+    assert!(!md.contains("## Claims") && !md.contains("Claims:"), "{md}");
+    // An unknown claim name is a file error that `check` reports.
+    write(
+        t.path(),
+        "typo.csv",
+        "# claims: parachute.lineer\ncase,solver,n,tf_T\na,parachute.linear,1.5,2.1\n",
+    );
+    let o = casebook(t.path(), &["check", "typo.csv"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("typo.csv:1")
+            && stderr(&o).contains("unknown claims `parachute.lineer`"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// `diff --format md` of the same two reports prints the same bytes in two

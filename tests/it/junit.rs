@@ -327,7 +327,7 @@ fn junit_lists_case_errors_and_failed_claims_and_escapes() {
     write(
         t.path(),
         "m.csv",
-        "case,solver,n,tf_T\n\"<a&b>\",parachute.linear,2,1\nbad,parachute.linear,-1,1\nloose,parachute.linear,1.5,2.1\n",
+        "# claims: parachute.linear\ncase,solver,n,tf_T\n\"<a&b>\",parachute.linear,2,1\nbad,parachute.linear,-1,1\nloose,parachute.linear,1.5,2.1\n",
     );
     let o = casebook(t.path(), &["m.csv", "-o", "out"]);
     assert_eq!(code(&o), 1);
@@ -338,7 +338,7 @@ fn junit_lists_case_errors_and_failed_claims_and_escapes() {
     assert!(text.contains("name=\"&lt;a&amp;b&gt;\""));
     // The default (Jenkins) style names the row in the error's text only.
     assert!(
-        !text.contains("line=\"3\"") && text.contains("m.csv:3: "),
+        !text.contains("line=\"4\"") && text.contains("m.csv:4: "),
         "{text}"
     );
 }

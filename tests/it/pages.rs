@@ -27,7 +27,7 @@ fn index_groups_and_labels_and_summary() {
     write(
         d,
         "fig2.csv",
-        "# title: Fig. 2\n# group: Parachute Note\n\
+        "# title: Fig. 2\n# group: Parachute Note\n# claims: parachute.linear\n\
          case,solver,n [-],tf_T [-]\n\
          fig2,parachute.linear,1;2;3,log:0.02:5:60\n",
     );
@@ -81,6 +81,11 @@ fn index_groups_and_labels_and_summary() {
     // Small matrix: every row, no summary.
     let loose = page(d, "loose/index.html");
     assert!(!loose.contains("Results (summary)"));
+    // The same solver without `# claims:`: no claim on its page.
+    assert!(
+        !loose.contains("id=\"claim-"),
+        "a matrix that does not opt in shows no claim"
+    );
 }
 
 #[test]

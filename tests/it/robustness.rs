@@ -31,7 +31,7 @@ fn matrix_names_cannot_escape_or_clobber() {
     assert!(
         std::fs::read_to_string(out.join("index.html"))
             .unwrap()
-            .contains("Claims")
+            .contains("<h1>casebook report</h1>")
     );
     // Nothing was written beside the output folder.
     let mut top: Vec<String> = std::fs::read_dir(t.path())
