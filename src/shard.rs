@@ -19,7 +19,6 @@ use crate::matrix::{FileError, Limits, Matrix};
 use crate::report::{self, ReportError, io_err, write_file};
 use crate::run::{Run, RunOptions, display_path};
 use crate::solver::{Outcome, Series};
-use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// Shard `k` of `n` (1-based).
@@ -268,8 +267,9 @@ const OUTCOMES_PIECE: usize = 4_096;
 
 /// Write one matrix's `outcomes.json`: the JSON of a [`MatrixOutcomes`](crate::format::shard::MatrixOutcomes),
 /// byte for byte as `serde_json::to_writer` writes one, streamed — pieces of
-/// cases serialized on every core and written in order, a window at a time —
-/// so the shard never holds its table as JSON values or text.
+/// cases serialized on every core and written in order
+/// ([`report::write_pieces_in_order`]) — so the shard never holds its table
+/// as JSON values or text.
 fn write_outcomes(p: &PartialMatrix, w: &mut impl std::io::Write) -> std::io::Result<()> {
     // Strings, integers and these derived structs always serialize.
     fn json<T: serde::Serialize + ?Sized>(v: &T) -> Vec<u8> {
@@ -280,29 +280,16 @@ fn write_outcomes(p: &PartialMatrix, w: &mut impl std::io::Write) -> std::io::Re
     w.write_all(b",\"matrix\":")?;
     w.write_all(&json(&p.matrix.name))?;
     write!(w, ",\"cases\":{},\"outcomes\":[", p.matrix.cases.len())?;
-    let n = p.len();
-    let window = OUTCOMES_PIECE * 4 * rayon::current_num_threads().max(1);
-    for start in (0..n).step_by(window) {
-        let end = (start + window).min(n);
-        let pieces: Vec<Vec<u8>> = (start..end)
-            .step_by(OUTCOMES_PIECE)
-            .collect::<Vec<_>>()
-            .into_par_iter()
-            .map(|from| {
-                let mut out = Vec::new();
-                for k in from..(from + OUTCOMES_PIECE).min(end) {
-                    if k > 0 {
-                        out.push(b',');
-                    }
-                    out.extend(json(&p.case_outcome(k)));
-                }
-                out
-            })
-            .collect();
-        for piece in &pieces {
-            w.write_all(piece)?;
+    report::write_pieces_in_order(w, p.len(), OUTCOMES_PIECE, |cases| {
+        let mut out = Vec::new();
+        for k in cases {
+            if k > 0 {
+                out.push(b',');
+            }
+            out.extend(json(&p.case_outcome(k)));
         }
-    }
+        out
+    })?;
     w.write_all(b"]}")
 }
 

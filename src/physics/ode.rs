@@ -40,6 +40,153 @@
 use crate::physics::roots::{self, RootError};
 use nalgebra::SVector;
 
+/// What every dense-output stepper here has alike, written once: the run
+/// loop, the accessors, a restart (the right-hand side re-evaluated at the
+/// new point), event location on the dense output (the free
+/// [`locate_sampled`] through [`LastStep`]). A stepper provides `step`,
+/// `dense` and the fields `f, t, y, dy, t_old, h_old, t_end, rcont,
+/// rejected_last, stats`, with `rcont[0]` the state at the step's start.
+macro_rules! stepper_common {
+    ($stepper:ident) => {
+        impl<F, const N: usize> $stepper<F, N>
+        where
+            F: FnMut(f64, &$crate::physics::ode::Vector<N>) -> $crate::physics::ode::Vector<N>,
+        {
+            /// Integrate to `t_end`, calling `observe(self)` after every
+            /// accepted step.
+            pub fn run(
+                &mut self,
+                mut observe: impl FnMut(&Self),
+            ) -> Result<(), $crate::physics::ode::OdeError> {
+                while !self.is_done() {
+                    self.step()?;
+                    observe(self);
+                }
+                Ok(())
+            }
+
+            pub fn is_done(&self) -> bool {
+                self.t >= self.t_end
+            }
+            /// Current time (end of the last accepted step).
+            pub fn t(&self) -> f64 {
+                self.t
+            }
+            /// Current state.
+            pub fn y(&self) -> &$crate::physics::ode::Vector<N> {
+                &self.y
+            }
+            /// `f(t, y)` at the current point.
+            pub fn dy(&self) -> &$crate::physics::ode::Vector<N> {
+                &self.dy
+            }
+            /// Start of the last accepted step (equals `t()` before the first).
+            pub fn t_prev(&self) -> f64 {
+                self.t_old
+            }
+            pub fn t_end(&self) -> f64 {
+                self.t_end
+            }
+            pub fn stats(&self) -> $crate::physics::ode::Stats {
+                self.stats
+            }
+
+            /// Restart from `(t, y)` (e.g. at an event, or after changing the
+            /// right-hand side's branch): re-evaluates `f(t, y)`, keeps the
+            /// step size proposal. `t` may not pass `t_end`.
+            pub fn restart(
+                &mut self,
+                t: f64,
+                y: $crate::physics::ode::Vector<N>,
+            ) -> Result<(), $crate::physics::ode::OdeError> {
+                if !(t.is_finite() && t <= self.t_end && y.iter().all(|v| v.is_finite())) {
+                    return Err($crate::physics::ode::OdeError::NonFinite { t });
+                }
+                self.t = t;
+                self.y = y;
+                self.dy = (self.f)(t, &y);
+                self.stats.evaluations += 1;
+                if !self.dy.iter().all(|v| v.is_finite()) {
+                    return Err($crate::physics::ode::OdeError::NonFinite { t });
+                }
+                self.t_old = t;
+                self.h_old = 0.0;
+                self.rcont[0] = y;
+                self.rejected_last = false;
+                Ok(())
+            }
+
+            /// The first root in `(t_prev, t]` of the event function
+            /// `g(t, y)` on the dense output of the last step, located to
+            /// `t_tol` by Brent's method, or `None` if `g` keeps its sign at
+            /// the sampled points (the ends and 4 interior points). A root
+            /// exactly at `t_prev` is not reported (it belongs to the
+            /// previous step).
+            pub fn locate(
+                &self,
+                g: impl FnMut(f64, &$crate::physics::ode::Vector<N>) -> f64,
+                t_tol: f64,
+            ) -> Result<Option<$crate::physics::ode::Event<N>>, $crate::physics::ode::OdeError>
+            {
+                self.locate_in(g, self.t_old, self.t, t_tol)
+            }
+
+            /// As `locate`, restricted to `(t_a, t_b]` within the last step
+            /// (e.g. to find the next root after one already found).
+            pub fn locate_in(
+                &self,
+                g: impl FnMut(f64, &$crate::physics::ode::Vector<N>) -> f64,
+                t_a: f64,
+                t_b: f64,
+                t_tol: f64,
+            ) -> Result<Option<$crate::physics::ode::Event<N>>, $crate::physics::ode::OdeError>
+            {
+                self.locate_sampled(g, t_a, t_b, t_tol, $crate::physics::ode::EVENT_SAMPLES)
+            }
+
+            /// As `locate_in` with `interior` sign-check samples per
+            /// step-length instead of the default 4 — fewer when the caller
+            /// knows roots are further apart than a step (e.g. by bounding
+            /// `h_max`).
+            pub fn locate_sampled(
+                &self,
+                g: impl FnMut(f64, &$crate::physics::ode::Vector<N>) -> f64,
+                t_a: f64,
+                t_b: f64,
+                t_tol: f64,
+                interior: usize,
+            ) -> Result<Option<$crate::physics::ode::Event<N>>, $crate::physics::ode::OdeError>
+            {
+                $crate::physics::ode::locate_sampled(self, g, t_a, t_b, t_tol, interior)
+            }
+        }
+
+        impl<F, const N: usize> $crate::physics::ode::LastStep<N> for $stepper<F, N>
+        where
+            F: FnMut(f64, &$crate::physics::ode::Vector<N>) -> $crate::physics::ode::Vector<N>,
+        {
+            fn t_old(&self) -> f64 {
+                self.t_old
+            }
+            fn h_old(&self) -> f64 {
+                self.h_old
+            }
+            fn t_new(&self) -> f64 {
+                self.t
+            }
+            fn y_new(&self) -> &$crate::physics::ode::Vector<N> {
+                &self.y
+            }
+            fn y_old(&self) -> &$crate::physics::ode::Vector<N> {
+                &self.rcont[0]
+            }
+            fn interpolate(&self, t: f64) -> $crate::physics::ode::Vector<N> {
+                self.dense(t)
+            }
+        }
+    };
+}
+
 mod dop853;
 pub use dop853::Dop853;
 
@@ -507,41 +654,6 @@ where
         }
     }
 
-    /// Integrate to `t_end`, calling `observe(self)` after every accepted step.
-    pub fn run(&mut self, mut observe: impl FnMut(&Self)) -> Result<(), OdeError> {
-        while !self.is_done() {
-            self.step()?;
-            observe(self);
-        }
-        Ok(())
-    }
-
-    pub fn is_done(&self) -> bool {
-        self.t >= self.t_end
-    }
-    /// Current time (end of the last accepted step).
-    pub fn t(&self) -> f64 {
-        self.t
-    }
-    /// Current state.
-    pub fn y(&self) -> &Vector<N> {
-        &self.y
-    }
-    /// `f(t, y)` at the current point (the FSAL stage).
-    pub fn dy(&self) -> &Vector<N> {
-        &self.dy
-    }
-    /// Start of the last accepted step (equals `t()` before the first).
-    pub fn t_prev(&self) -> f64 {
-        self.t_old
-    }
-    pub fn t_end(&self) -> f64 {
-        self.t_end
-    }
-    pub fn stats(&self) -> Stats {
-        self.stats
-    }
-
     /// The dense-output solution at `t` within the last accepted step
     /// `[t_prev, t]` (4th-order continuous extension; values outside the step
     /// are extrapolated and not accurate).
@@ -554,90 +666,9 @@ where
         let [r1, r2, r3, r4, r5] = &self.rcont;
         r1 + (r2 + (r3 + (r4 + r5 * theta1) * theta) * theta1) * theta
     }
-
-    /// Restart from `(t, y)` (e.g. at an event, or after changing the
-    /// right-hand side's branch): re-evaluates the FSAL stage, keeps the step
-    /// size proposal. `t` may not pass `t_end`.
-    pub fn restart(&mut self, t: f64, y: Vector<N>) -> Result<(), OdeError> {
-        if !(t.is_finite() && t <= self.t_end && y.iter().all(|v| v.is_finite())) {
-            return Err(OdeError::NonFinite { t });
-        }
-        self.t = t;
-        self.y = y;
-        self.dy = (self.f)(t, &y);
-        self.stats.evaluations += 1;
-        if !self.dy.iter().all(|v| v.is_finite()) {
-            return Err(OdeError::NonFinite { t });
-        }
-        self.t_old = t;
-        self.h_old = 0.0;
-        self.rcont[0] = y;
-        self.rejected_last = false;
-        Ok(())
-    }
-
-    /// The first root in `(t_prev, t]` of the event function `g(t, y)` on the
-    /// dense output of the last step, located to `t_tol` by Brent's method, or
-    /// `None` if `g` keeps its sign at the sampled points. A root exactly at
-    /// `t_prev` is not reported (it belongs to the previous step).
-    pub fn locate(
-        &self,
-        g: impl FnMut(f64, &Vector<N>) -> f64,
-        t_tol: f64,
-    ) -> Result<Option<Event<N>>, OdeError> {
-        self.locate_in(g, self.t_old, self.t, t_tol)
-    }
-
-    /// As [`Dopri5::locate`], restricted to `(t_a, t_b]` within the last step
-    /// (e.g. to find the next root after one already found).
-    pub fn locate_in(
-        &self,
-        g: impl FnMut(f64, &Vector<N>) -> f64,
-        t_a: f64,
-        t_b: f64,
-        t_tol: f64,
-    ) -> Result<Option<Event<N>>, OdeError> {
-        self.locate_sampled(g, t_a, t_b, t_tol, EVENT_SAMPLES)
-    }
-
-    /// As [`Dopri5::locate_in`] with `interior` sign-check samples per
-    /// step-length instead of the default 4 — fewer when the caller knows
-    /// roots are further apart than a step (e.g. by bounding `h_max`).
-    pub fn locate_sampled(
-        &self,
-        g: impl FnMut(f64, &Vector<N>) -> f64,
-        t_a: f64,
-        t_b: f64,
-        t_tol: f64,
-        interior: usize,
-    ) -> Result<Option<Event<N>>, OdeError> {
-        locate_sampled(self, g, t_a, t_b, t_tol, interior)
-    }
 }
 
-impl<F, const N: usize> LastStep<N> for Dopri5<F, N>
-where
-    F: FnMut(f64, &Vector<N>) -> Vector<N>,
-{
-    fn t_old(&self) -> f64 {
-        self.t_old
-    }
-    fn h_old(&self) -> f64 {
-        self.h_old
-    }
-    fn t_new(&self) -> f64 {
-        self.t
-    }
-    fn y_new(&self) -> &Vector<N> {
-        &self.y
-    }
-    fn y_old(&self) -> &Vector<N> {
-        &self.rcont[0]
-    }
-    fn interpolate(&self, t: f64) -> Vector<N> {
-        self.dense(t)
-    }
-}
+stepper_common!(Dopri5);
 
 /// Integrate `y' = f(t, y)` from `(t0, y0)` to `t_end`; the final state and
 /// the counters.

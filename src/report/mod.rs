@@ -99,6 +99,35 @@ pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
     fs::write(path, bytes).map_err(io_err(path))
 }
 
+/// Write items `0..n` in order, formatted in parallel pieces of `piece`
+/// items by `format(range)`: a window of pieces per thread is formatted at a
+/// time and written before the next, so memory stays a few pieces per core
+/// and the bytes are those of one sequential writer (each piece's text
+/// depends on its items alone).
+pub(crate) fn write_pieces_in_order(
+    w: &mut impl Write,
+    n: usize,
+    piece: usize,
+    format: impl Fn(std::ops::Range<usize>) -> Vec<u8> + Sync,
+) -> io::Result<()> {
+    use rayon::prelude::*;
+    let piece = piece.max(1);
+    let window = piece * 4 * rayon::current_num_threads().max(1);
+    for start in (0..n).step_by(window) {
+        let end = (start + window).min(n);
+        let pieces: Vec<Vec<u8>> = (start..end)
+            .step_by(piece)
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|from| format(from..(from + piece).min(end)))
+            .collect();
+        for bytes in &pieces {
+            w.write_all(bytes)?;
+        }
+    }
+    Ok(())
+}
+
 pub(crate) fn write_with(
     path: &Path,
     f: impl FnOnce(&mut BufWriter<fs::File>) -> io::Result<()>,

@@ -83,26 +83,14 @@ fn push_field(out: &mut Vec<u8>, text: &[u8]) {
 /// chunks at a time; the bytes are those of one sequential writer (each
 /// record's quoting depends on that record alone).
 pub fn write_csv(r: &MatrixResults, mut w: impl Write) -> io::Result<()> {
-    use rayon::prelude::*;
     let cols = table::columns(r);
     let mut header = csv_writer(Vec::new());
     header.write_record(cols.iter().map(|c| c.header()))?;
     w.write_all(&header.into_inner().map_err(|e| e.into_error())?)?;
     let maker = RowMaker::new(r);
-    let n = r.matrix.cases.len();
-    let window = CSV_CHUNK_ROWS * 4 * rayon::current_num_threads().max(1);
-    for start in (0..n).step_by(window) {
-        let end = (start + window).min(n);
-        let chunks: Vec<Vec<u8>> = (start..end)
-            .step_by(CSV_CHUNK_ROWS)
-            .collect::<Vec<_>>()
-            .into_par_iter()
-            .map(|s| csv_rows(&maker, s..(s + CSV_CHUNK_ROWS).min(end)))
-            .collect();
-        for c in &chunks {
-            w.write_all(c)?;
-        }
-    }
+    super::write_pieces_in_order(&mut w, r.matrix.cases.len(), CSV_CHUNK_ROWS, |rows| {
+        csv_rows(&maker, rows)
+    })?;
     w.flush()
 }
 

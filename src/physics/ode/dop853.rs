@@ -37,10 +37,7 @@
 // The coefficients keep the digits of dop853.f, rounded by the compiler.
 #![allow(clippy::excessive_precision)]
 
-use super::{
-    Event, LastStep, OdeError, Options, Stats, Vector, check_options, initial_step, locate_sampled,
-    scale,
-};
+use super::{OdeError, Options, Stats, Vector, check_options, initial_step, scale};
 
 // Nodes.
 const C2: f64 = 0.526001519587677318785587544488e-01;
@@ -590,41 +587,6 @@ where
         }
     }
 
-    /// Integrate to `t_end`, calling `observe(self)` after every accepted step.
-    pub fn run(&mut self, mut observe: impl FnMut(&Self)) -> Result<(), OdeError> {
-        while !self.is_done() {
-            self.step()?;
-            observe(self);
-        }
-        Ok(())
-    }
-
-    pub fn is_done(&self) -> bool {
-        self.t >= self.t_end
-    }
-    /// Current time (end of the last accepted step).
-    pub fn t(&self) -> f64 {
-        self.t
-    }
-    /// Current state.
-    pub fn y(&self) -> &Vector<N> {
-        &self.y
-    }
-    /// `f(t, y)` at the current point.
-    pub fn dy(&self) -> &Vector<N> {
-        &self.dy
-    }
-    /// Start of the last accepted step (equals `t()` before the first).
-    pub fn t_prev(&self) -> f64 {
-        self.t_old
-    }
-    pub fn t_end(&self) -> f64 {
-        self.t_end
-    }
-    pub fn stats(&self) -> Stats {
-        self.stats
-    }
-
     /// The dense-output solution at `t` within the last accepted step
     /// `[t_prev, t]` (7th-order continuous extension, `CONTD8` of
     /// `dop853.f`; values outside the step are extrapolated and not
@@ -639,90 +601,9 @@ where
         let conpar = r4 + (r5 + (r6 + r7 * s) * s1) * s;
         r0 + (r1 + (r2 + (r3 + conpar * s1) * s) * s1) * s
     }
-
-    /// Restart from `(t, y)` (e.g. at an event, or after changing the
-    /// right-hand side's branch): re-evaluates `f(t, y)`, keeps the step
-    /// size proposal. `t` may not pass `t_end`.
-    pub fn restart(&mut self, t: f64, y: Vector<N>) -> Result<(), OdeError> {
-        if !(t.is_finite() && t <= self.t_end && y.iter().all(|v| v.is_finite())) {
-            return Err(OdeError::NonFinite { t });
-        }
-        self.t = t;
-        self.y = y;
-        self.dy = (self.f)(t, &y);
-        self.stats.evaluations += 1;
-        if !self.dy.iter().all(|v| v.is_finite()) {
-            return Err(OdeError::NonFinite { t });
-        }
-        self.t_old = t;
-        self.h_old = 0.0;
-        self.rcont[0] = y;
-        self.rejected_last = false;
-        Ok(())
-    }
-
-    /// The first root in `(t_prev, t]` of the event function `g(t, y)` on the
-    /// dense output of the last step, located to `t_tol` by Brent's method, or
-    /// `None` if `g` keeps its sign at the sampled points (the ends and 4
-    /// interior points). A root exactly at `t_prev` is not reported.
-    pub fn locate(
-        &self,
-        g: impl FnMut(f64, &Vector<N>) -> f64,
-        t_tol: f64,
-    ) -> Result<Option<Event<N>>, OdeError> {
-        locate_sampled(self, g, self.t_old, self.t, t_tol, super::EVENT_SAMPLES)
-    }
-
-    /// As [`Dop853::locate`], restricted to `(t_a, t_b]` within the last step
-    /// (e.g. to find the next root after one already found).
-    pub fn locate_in(
-        &self,
-        g: impl FnMut(f64, &Vector<N>) -> f64,
-        t_a: f64,
-        t_b: f64,
-        t_tol: f64,
-    ) -> Result<Option<Event<N>>, OdeError> {
-        locate_sampled(self, g, t_a, t_b, t_tol, super::EVENT_SAMPLES)
-    }
-
-    /// As [`Dop853::locate_in`] with `interior` sign-check samples per
-    /// step-length instead of the default 4 — fewer when the caller knows
-    /// roots are further apart than a step (e.g. by bounding `h_max`).
-    pub fn locate_sampled(
-        &self,
-        g: impl FnMut(f64, &Vector<N>) -> f64,
-        t_a: f64,
-        t_b: f64,
-        t_tol: f64,
-        interior: usize,
-    ) -> Result<Option<Event<N>>, OdeError> {
-        locate_sampled(self, g, t_a, t_b, t_tol, interior)
-    }
 }
 
-impl<F, const N: usize> LastStep<N> for Dop853<F, N>
-where
-    F: FnMut(f64, &Vector<N>) -> Vector<N>,
-{
-    fn t_old(&self) -> f64 {
-        self.t_old
-    }
-    fn h_old(&self) -> f64 {
-        self.h_old
-    }
-    fn t_new(&self) -> f64 {
-        self.t
-    }
-    fn y_new(&self) -> &Vector<N> {
-        &self.y
-    }
-    fn y_old(&self) -> &Vector<N> {
-        &self.rcont[0]
-    }
-    fn interpolate(&self, t: f64) -> Vector<N> {
-        self.dense(t)
-    }
-}
+stepper_common!(Dop853);
 
 #[cfg(test)]
 mod tests {
