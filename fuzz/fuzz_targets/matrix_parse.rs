@@ -23,7 +23,8 @@ fuzz_target!(|data: &[u8]| {
             let width = m.output_width();
             let r = casebook::batch::solve(m, &|_| {});
             for i in 0..r.outcomes.len() {
-                assert!(r.outcomes.outputs(i).len() <= width);
+                // Nothing beyond the matrix's widest solver and its lets.
+                assert!(r.outcomes.outputs(i).get(width).is_none());
             }
             let _ = casebook::claims::user::evaluate(std::slice::from_ref(&r));
         }
