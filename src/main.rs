@@ -265,14 +265,17 @@ struct RunArgs {
     #[arg(long, value_name = "N", requires = "shard")]
     shards: Option<u64>,
     /// Units the pages and charts show where no `# units:` directive chooses:
-    /// `si`, or `us` (US customary: ft, ft/s, lbf, slug, lbf/ft², °F, Btu/(hr ft²) …).
+    /// `auto` (inputs in their header's unit; outputs in US customary when
+    /// every unit the header writes is, else SI), `si`, or `us` (US
+    /// customary: ft, ft/s, lbf, slug, lbf/ft², °F, Btu/(hr ft²) …).
     /// results.csv and results.json stay in SI.
-    #[arg(long, value_enum, default_value_t = UnitsArg::Si)]
+    #[arg(long, value_enum, default_value_t = UnitsArg::Auto)]
     units: UnitsArg,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
 enum UnitsArg {
+    Auto,
     Si,
     Us,
 }
@@ -280,6 +283,7 @@ enum UnitsArg {
 impl From<UnitsArg> for casebook::units::UnitSystem {
     fn from(u: UnitsArg) -> Self {
         match u {
+            UnitsArg::Auto => Self::Auto,
             UnitsArg::Si => Self::Si,
             UnitsArg::Us => Self::Us,
         }

@@ -39,7 +39,8 @@ pub struct ManifestSolver {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ManifestOptions {
     pub keep_going: bool,
-    /// The `--units` preset the pages and charts use (results files stay SI).
+    /// The `--units` preset the pages and charts use (results files stay SI);
+    /// with `auto`, each matrix's choice is [`ManifestMatrix::units`].
     #[serde(default)]
     pub units: crate::units::UnitSystem,
 }
@@ -64,6 +65,11 @@ pub struct ManifestMatrix {
     pub cases: u64,
     pub ok: u64,
     pub error: u64,
+    /// The unit system its pages use where no `# units:` chooses: the run's
+    /// `--units`, or what `auto` chose from the header (`si` or `us`, never
+    /// `auto`). Absent in reports written before `--units auto`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub units: Option<crate::units::UnitSystem>,
     /// The matrix's own `# check:` requirements (absent when it has none;
     /// the Notes' claims are counted in [`Manifest::claims`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]

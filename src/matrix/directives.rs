@@ -108,6 +108,32 @@ pub struct ChartSpec {
     pub refs: Vec<NameAt>,
 }
 
+impl ChartSpec {
+    /// The `by=` columns: one, or several joined by commas (`by=method,gas`:
+    /// one curve per combination); empty without `by=`.
+    pub fn by_columns(&self) -> Vec<&str> {
+        self.by
+            .as_deref()
+            .map(|b| split_list(b).collect())
+            .unwrap_or_default()
+    }
+
+    /// The `# chart:` line of a spec's title, x, y and `by` (the options the
+    /// automatic figure sets), to show a user what to write.
+    pub fn directive(&self) -> String {
+        let mut line = format!(
+            "# chart: {} | x={} | y={}",
+            self.title,
+            self.x,
+            self.y.join(",")
+        );
+        if let Some(by) = &self.by {
+            line.push_str(&format!(" | by={by}"));
+        }
+        line
+    }
+}
+
 /// What a name in a directive refers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NameKind {

@@ -243,11 +243,21 @@ impl<'a> Parser<'a> {
                     ParamKind::Integer => (Text::Borrowed("-"), Conversion::IDENTITY),
                     _ => (Text::Borrowed(""), Conversion::IDENTITY),
                 };
+                let header_unit = match &p.kind {
+                    ParamKind::Number(_) => self
+                        .header
+                        .iter()
+                        .find(|h| h.name == p.name)
+                        .and_then(|h| h.unit.as_deref())
+                        .map(|u| Text::from(u.to_string())),
+                    _ => None,
+                };
                 cols.push(InputColumn {
                     name: p.name.clone(),
                     kind: p.kind.clone(),
                     unit,
                     conversion,
+                    header_unit,
                 });
             }
         }

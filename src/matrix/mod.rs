@@ -112,6 +112,9 @@ pub struct InputColumn {
     /// Unit values are reported in (the dimension's default unit).
     pub unit: Text,
     pub conversion: Conversion,
+    /// The unit the header wrote for this column (`altitude [ft]`), if it
+    /// wrote one: pages show the column in it under `--units auto`.
+    pub header_unit: Option<Text>,
 }
 
 /// One output column of the results table: an output name of the matrix's
@@ -279,6 +282,21 @@ pub struct Matrix {
 }
 
 impl Matrix {
+    /// The unit system `--units auto` shows this matrix's outputs in: from
+    /// the units its header wrote ([`crate::units::UnitSystem::auto`]).
+    pub fn header_unit_system(&self) -> crate::units::UnitSystem {
+        crate::units::UnitSystem::auto(self.columns.iter().filter_map(|c| c.header_unit.as_deref()))
+    }
+
+    /// The unit system this matrix's pages use under the run's `preset`:
+    /// the preset, or for `auto` what the header chose.
+    pub fn unit_system(&self, preset: crate::units::UnitSystem) -> crate::units::UnitSystem {
+        match preset {
+            crate::units::UnitSystem::Auto => self.header_unit_system(),
+            explicit => explicit,
+        }
+    }
+
     /// The file, with the sheet for a workbook: `book.xlsx[Fig 3]`.
     pub fn source_name(&self) -> String {
         let file = self.path.to_string_lossy().replace('\\', "/");

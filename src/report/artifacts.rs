@@ -54,6 +54,7 @@ pub fn manifest(run: &Run, generated: Option<&str>) -> String {
                 cases: m.matrix.cases.len() as u64,
                 ok: m.ok_count() as u64,
                 error: m.error_count() as u64,
+                units: Some(m.matrix.unit_system(run.options.units)),
                 checks: checks(k),
             })
             .collect(),

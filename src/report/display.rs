@@ -11,9 +11,15 @@
 //!
 //! 1. a chart's `unit=COL:UNIT` option (charts only: [`DisplayUnits::with_chart_units`]);
 //! 2. the matrix's `# units: COL:UNIT[, …]` directive;
-//! 3. the run's preset, `run --units us` ([`UnitSystem::Us`]): the US customary
-//!    unit of the column's dimension from [`us_customary`], when it has one;
-//! 4. the column's reporting unit (SI for every dimension, degrees for angles,
+//! 3. under `run --units auto` (the default), an input column's unit as its
+//!    header wrote it (`altitude [ft]` is shown in ft);
+//! 4. the run's preset, `run --units us` ([`UnitSystem::Us`]): the US customary
+//!    unit of the column's dimension from [`us_customary`], when it has one.
+//!    `auto` is [`UnitSystem::Us`] for a matrix whose header writes only US
+//!    customary units (and neutral ones: `s`, `deg`, `-`), else
+//!    [`UnitSystem::Si`] ([`UnitSystem::auto`]); an explicit `--units si` or
+//!    `--units us` applies to inputs too, overriding their header's unit;
+//! 5. the column's reporting unit (SI for every dimension, degrees for angles,
 //!    or the unit a solver declares for an output given in a Note's own unit).
 //!
 //! Every unit text is parsed by [`crate::units`], the one module that knows
@@ -132,17 +138,24 @@ struct ColumnInfo<'r> {
     exps: [i8; 5],
     /// A temperature difference (interval): never shown with an offset.
     interval: bool,
+    /// The unit the header wrote, under `--units auto` (inputs only).
+    header_unit: Option<&'r str>,
 }
 
 /// The display unit of every column of one matrix (see the module doc).
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct DisplayUnits {
+    /// Never [`UnitSystem::Auto`]: resolved for the matrix.
+    system: UnitSystem,
     columns: Vec<(String, Display)>,
 }
 
 impl DisplayUnits {
-    /// Resolve the display units of a solved matrix under a preset.
+    /// Resolve the display units of a solved matrix under a preset;
+    /// [`UnitSystem::Auto`] is resolved for this matrix (see the module doc).
     pub fn resolve(r: &MatrixResults, system: UnitSystem) -> DisplayUnits {
+        let header_units = system == UnitSystem::Auto;
+        let system = r.matrix.unit_system(system);
         let mut infos: Vec<ColumnInfo> = Vec::new();
         for c in &r.matrix.columns {
             let (exps, interval) = match &c.kind {
@@ -156,6 +169,7 @@ impl DisplayUnits {
                 reported: c.conversion,
                 exps,
                 interval,
+                header_unit: c.header_unit.as_deref().filter(|_| header_units),
             });
         }
         for o in &r.outputs {
@@ -169,6 +183,7 @@ impl DisplayUnits {
                 reported: o.conversion,
                 exps,
                 interval,
+                header_unit: None,
             });
         }
         let chosen = &r.matrix.directives.units;
@@ -180,7 +195,7 @@ impl DisplayUnits {
                     .find(|u| u.column == c.name)
                     .map(|u| u.unit.as_str());
                 let preset = match system {
-                    UnitSystem::Si => None,
+                    UnitSystem::Si | UnitSystem::Auto => None,
                     UnitSystem::Us => us_customary(c.exps).map(|u| {
                         if c.interval && c.exps == dims::TEMPERATURE.exps {
                             "°R"
@@ -189,10 +204,17 @@ impl DisplayUnits {
                         }
                     }),
                 };
-                (c.name.to_string(), display_for(c, directive.or(preset)))
+                let unit = directive.or(c.header_unit).or(preset);
+                (c.name.to_string(), display_for(c, unit))
             })
             .collect();
-        DisplayUnits { columns }
+        DisplayUnits { system, columns }
+    }
+
+    /// The unit system the outputs follow: the run's `--units`, or what
+    /// `auto` chose for this matrix (the manifest records it).
+    pub fn system(&self) -> UnitSystem {
+        self.system
     }
 
     /// The same, with a chart's `unit=COL:UNIT` options taking precedence.
@@ -367,8 +389,67 @@ mod tests {
         assert_eq!(pretty_unit("kg/m^3"), "kg/m³");
     }
 
+    /// The issue's drogue: a header in ft, lbf/ft², lb, lbf/ft, ft² and s.
+    const DROGUE: &str = "case,solver,altitude [ft],q [lbf/ft^2],m1 [lb],m2 [lb],k [lbf/ft],CdS [ft^2],t_f [s],n [-]\n\
+        a,parachute.two_body,20000,60,5,800,4000,10,0.6,2\n";
+
+    #[test]
+    fn auto_shows_inputs_in_the_header_unit_and_outputs_in_its_system() {
+        let r = solved(DROGUE);
+        let auto = DisplayUnits::resolve(&r, UnitSystem::Auto);
+        assert_eq!(auto.system(), UnitSystem::Us);
+        // Inputs: the header's own unit, not the US preset's (slug for mass).
+        assert_eq!(auto.of("m2").unit(), "lb");
+        assert!((auto.of("m2").reported_to_display(0.453_592_37 * 800.0) - 800.0).abs() < 1e-9);
+        assert_eq!(auto.of("q").unit_label(), "lbf/ft²");
+        assert_eq!(auto.of("altitude").unit(), "ft");
+        assert_eq!(auto.of("t_f").unit(), "s");
+        // Outputs: the US preset.
+        assert_eq!(auto.of("F_max").unit(), "lbf");
+        // An explicit preset wins over the header, for inputs too.
+        let si = DisplayUnits::resolve(&r, UnitSystem::Si);
+        assert_eq!(si.system(), UnitSystem::Si);
+        assert_eq!(si.of("m2").unit(), "kg");
+        assert_eq!(si.of("F_max").unit(), "N");
+        let us = DisplayUnits::resolve(&r, UnitSystem::Us);
+        assert_eq!(us.of("m2").unit(), "slug");
+        // `# units:` wins over the header.
+        let directed = solved(&format!("# units: m2:kg, F_max:kN\n{DROGUE}"));
+        let d = DisplayUnits::resolve(&directed, UnitSystem::Auto);
+        assert_eq!(d.of("m2").unit(), "kg");
+        assert_eq!(d.of("F_max").unit(), "kN");
+    }
+
+    #[test]
+    fn auto_is_si_for_a_metric_or_mixed_or_unitless_header() {
+        let metric = solved(ATMOSPHERE);
+        let auto = DisplayUnits::resolve(&metric, UnitSystem::Auto);
+        assert_eq!(auto.system(), UnitSystem::Si);
+        assert_eq!(auto.of("altitude").unit(), "km", "the header's unit");
+        assert_eq!(auto.of("T").unit(), "K");
+        // One metric unit among US ones: SI outputs, inputs as written.
+        let mixed = solved(
+            &DROGUE
+                .replace("k [lbf/ft]", "k [N/m]")
+                .replace(",4000,", ",58000,"),
+        );
+        let auto = DisplayUnits::resolve(&mixed, UnitSystem::Auto);
+        assert_eq!(auto.system(), UnitSystem::Si);
+        assert_eq!(auto.of("m2").unit(), "lb");
+        assert_eq!(auto.of("k").unit(), "N/m");
+        assert_eq!(auto.of("F_max").unit(), "N");
+        // No unit written at all (default units): SI.
+        let bare = solved("case,solver,altitude\na,atmosphere.us1976,11000\n");
+        assert_eq!(
+            DisplayUnits::resolve(&bare, UnitSystem::Auto).system(),
+            UnitSystem::Si
+        );
+    }
+
     #[test]
     fn unit_system_parses() {
+        assert_eq!("auto".parse(), Ok(UnitSystem::Auto));
+        assert_eq!("si".parse(), Ok(UnitSystem::Si));
         assert_eq!("us".parse(), Ok(UnitSystem::Us));
         assert!("imperial".parse::<UnitSystem>().is_err());
     }

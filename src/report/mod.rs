@@ -137,33 +137,70 @@ pub(crate) fn write_with(
     f(&mut w).and_then(|()| w.flush()).map_err(io_err(path))
 }
 
-/// The charts of one matrix, written into `sub`.
+/// The charts of one matrix, written into `sub`: its `# chart:` lines, or
+/// without any its automatic figures ([`charts::automatic`]).
 fn write_charts(
     r: &crate::batch::MatrixResults,
     sub: &Path,
     units: &display::DisplayUnits,
 ) -> Result<pages::Figures, ReportError> {
     let mut figures = pages::Figures::default();
-    for (k, spec) in r.matrix.directives.charts.iter().enumerate() {
-        let data = match charts::prepare(r, spec, units) {
-            Ok(d) => d,
-            Err(e) => {
-                figures.errors.push(e);
-                continue;
+    let declared = &r.matrix.directives.charts;
+    for (k, spec) in declared.iter().enumerate() {
+        match charts::prepare(r, spec, units) {
+            Ok(data) => write_chart(&mut figures, sub, &data, spec, k, None)?,
+            Err(e) => figures.errors.push(e),
+        }
+    }
+    match charts::automatic::automatic(r) {
+        charts::automatic::Automatic::None => {}
+        charts::automatic::Automatic::Charts { specs, .. } => {
+            for (j, spec) in specs.iter().enumerate() {
+                match charts::prepare(r, spec, units) {
+                    Ok(data) => {
+                        let line = Some(spec.directive());
+                        write_chart(&mut figures, sub, &data, spec, declared.len() + j, line)?;
+                    }
+                    Err(e) => {
+                        figures.automatic = Some(pages::AutomaticNote::NotDrawn(format!(
+                            "The automatic figure {} was not drawn: {}",
+                            spec.title,
+                            e.split_once(": ").map_or(e.as_str(), |(_, why)| why)
+                        )));
+                    }
+                }
             }
-        };
-        let svg = charts::render(&data).map_err(ReportError::Template)?;
-        let file = format!("chart-{}.svg", k + 1);
-        write_file(&sub.join(&file), svg.as_bytes())?;
-        let json = serde_json::to_string(&data).unwrap_or_default();
-        write_file(&sub.join(format!("chart-{}.json", k + 1)), json.as_bytes())?;
-        figures.charts.push(pages::ChartRef {
-            file,
-            title: spec.title.clone(),
-            spec: k,
-        });
+        }
+        charts::automatic::Automatic::Suggest { swept, line } => {
+            figures.automatic = Some(pages::AutomaticNote::Suggest { swept, line });
+        }
     }
     Ok(figures)
+}
+
+/// Render one prepared chart as `chart-N.svg` (and its data as
+/// `chart-N.json`), N counting the figures of the page.
+fn write_chart(
+    figures: &mut pages::Figures,
+    sub: &Path,
+    data: &charts::ChartData,
+    spec: &crate::matrix::directives::ChartSpec,
+    k: usize,
+    automatic: Option<String>,
+) -> Result<(), ReportError> {
+    let svg = charts::render(data).map_err(ReportError::Template)?;
+    let n = k + 1;
+    let file = format!("chart-{n}.svg");
+    write_file(&sub.join(&file), svg.as_bytes())?;
+    let json = serde_json::to_string(data).unwrap_or_default();
+    write_file(&sub.join(format!("chart-{n}.json")), json.as_bytes())?;
+    figures.charts.push(pages::ChartRef {
+        file,
+        title: spec.title.clone(),
+        spec: k,
+        automatic,
+    });
+    Ok(())
 }
 
 /// The charts and the HTML page of matrix `mi`.

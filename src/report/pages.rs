@@ -11,6 +11,7 @@ use crate::format::results::{META, Role};
 use crate::format::templates;
 use crate::matrix::directives::ChartSpec;
 use crate::run::{Run, display_path};
+use crate::units::UnitSystem;
 use minijinja::{Environment, Value, context};
 use std::path::Path;
 
@@ -94,8 +95,23 @@ fn status_class(s: Status) -> &'static str {
 pub struct ChartRef {
     pub file: String,
     pub title: String,
-    /// Position of its `# chart:` directive in the matrix.
+    /// Position of its `# chart:` directive in the matrix (past the last
+    /// one for an automatic figure, so no claim is placed beside it).
     pub spec: usize,
+    /// For an automatic figure (no `# chart:`): the `# chart:` line that
+    /// draws it, shown under it to copy.
+    pub automatic: Option<String>,
+}
+
+/// What the page says about the automatic figure rule
+/// ([`super::charts::automatic`]) when it drew nothing.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AutomaticNote {
+    /// Two or more numeric inputs sweep: which, and the line that would
+    /// draw them.
+    Suggest { swept: Vec<String>, line: String },
+    /// The automatic figure could not be drawn (no ok case has its values).
+    NotDrawn(String),
 }
 
 /// The figures of one matrix as written: the charts drawn and the error of
@@ -104,6 +120,7 @@ pub struct ChartRef {
 #[derive(Default)]
 pub struct Figures {
     pub charts: Vec<ChartRef>,
+    pub automatic: Option<AutomaticNote>,
     pub errors: Vec<String>,
     pub dispersion: Vec<String>,
 }
@@ -150,7 +167,7 @@ pub fn claim_homes(run: &Run) -> Vec<Vec<ClaimHome>> {
             let chart = charts.iter().position(|spec| {
                 spec.y.iter().any(|y| reads(y))
                     || reads(&spec.x)
-                    || spec.by.as_deref().is_some_and(reads)
+                    || spec.by_columns().into_iter().any(reads)
             });
             homes[u.matrix].push(ClaimHome { claim: ci, chart });
             continue;
@@ -1016,6 +1033,7 @@ pub fn matrix_page(
             context! {
                 number => i + 1, file => c.file.clone(), title => c.title.clone(),
                 claims => claims_beside(Some(c.spec)),
+                automatic => c.automatic.clone(),
             }
         })
         .collect();
@@ -1040,6 +1058,10 @@ pub fn matrix_page(
                 includes => d.includes.clone(),
                 file => r.matrix.source_name(),
                 read_as => r.matrix.origin.read_as.clone(),
+                units => context! {
+                    auto => run.options.units == UnitSystem::Auto,
+                    us => units.system() == UnitSystem::Us,
+                },
                 warnings => r.matrix.warnings.clone(),
                 lets => d.lets.iter().map(|l| context! {
                     name => l.name.clone(),
@@ -1052,6 +1074,13 @@ pub fn matrix_page(
                 solvers => solvers,
                 charts => charts,
                 chart_errors => figures.errors.clone(),
+                automatic_note => match &figures.automatic {
+                    Some(AutomaticNote::Suggest { swept, line }) => Some(context! {
+                        swept => swept.clone(), line => line.clone(),
+                    }),
+                    Some(AutomaticNote::NotDrawn(why)) => Some(context! { not_drawn => why.clone() }),
+                    None => None,
+                },
                 claims => other_claims,
                 dispersion => dispersion,
                 inputs_summary => inputs_summary,

@@ -148,6 +148,43 @@ pub(super) const ATOMS: &[Atom] = &[
     atom("ppm", DIMENSIONLESS, 1e-6),
 ];
 
+/// The unit system a symbol belongs to, for `run --units auto` (see
+/// [`super::family`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Family {
+    /// SI and the metric units used beside it (`cm`, `bar`, `degC`, `kcal`).
+    Metric,
+    /// US customary (`ft`, `lb`, `lbf`, `psf`, `degF`, `Btu`, `mph`, ...).
+    UsCustomary,
+    /// Used in both systems alike: time (`s`, `hr`), angle (`deg`, `rad`),
+    /// frequency, dimensionless (`%`, `ppm`), and the nautical units of
+    /// aviation (`nmi`, `kt`).
+    Neutral,
+}
+
+/// US customary symbols (NIST Handbook 44 Appendix C, NIST SP 811 B.8).
+const US_CUSTOMARY_SYMBOLS: &[&str] = &[
+    "in", "ft", "mi", "lb", "lbm", "slug", "lbf", "psi", "psf", "degF", "°F", "degR", "°R", "fps",
+    "mph", "Btu", "BTU",
+];
+
+/// Symbols of either system (see [`Family::Neutral`]).
+const NEUTRAL_SYMBOLS: &[&str] = &[
+    "s", "ms", "min", "hr", "h", "Hz", "rad", "deg", "°", "%", "ppm", "nmi", "kn", "kt", "knot",
+];
+
+/// The family of one atom symbol; every known symbol that is neither US
+/// customary nor neutral is metric.
+pub(super) fn family_of_symbol(symbol: &str) -> Family {
+    if US_CUSTOMARY_SYMBOLS.contains(&symbol) {
+        Family::UsCustomary
+    } else if NEUTRAL_SYMBOLS.contains(&symbol) {
+        Family::Neutral
+    } else {
+        Family::Metric
+    }
+}
+
 pub(super) fn lookup_atom(symbol: &str) -> Option<&'static Atom> {
     ATOMS.iter().find(|a| a.symbol == symbol)
 }

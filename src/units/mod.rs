@@ -172,17 +172,51 @@ mod conversion;
 mod dimensions;
 mod grammar;
 
+pub use atoms::Family;
 pub use atoms::{BTU, FOOT, HOUR, INCH, MINUTE, POUND, RANKINE, atom_symbols};
 pub use conversion::{conversion, parse};
 pub use dimensions::{describe, dims, format_exps, si_symbol};
+
+/// The unit system a unit text is written in: US customary when its atoms
+/// are US customary or neutral (`lbf/ft^2`, `ft/s`, `Btu/(hr ft² °R)`),
+/// metric when they are metric or neutral (`kg/m^3`, `W/(m K)`), neutral when
+/// every atom is (`s`, `deg`, `-`), and metric for a mix (`lbf/m`): a mixed
+/// unit is not US customary. `None` for text that is not a unit.
+pub fn family(unit: &str) -> Option<Family> {
+    let unit = unit.trim();
+    if unit == "-" || unit.is_empty() {
+        return Some(Family::Neutral);
+    }
+    parse(unit).ok()?;
+    let tokens = grammar::lex(unit).ok()?;
+    let (mut us, mut metric) = (false, false);
+    for t in &tokens {
+        if let grammar::Tok::Atom(symbol) = t {
+            match atoms::family_of_symbol(symbol) {
+                Family::UsCustomary => us = true,
+                Family::Metric => metric = true,
+                Family::Neutral => {}
+            }
+        }
+    }
+    Some(match (us, metric) {
+        (true, false) => Family::UsCustomary,
+        (false, false) => Family::Neutral,
+        _ => Family::Metric,
+    })
+}
 
 /// A preset for `run --units`: which unit system the pages use where no
 /// directive chooses.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum UnitSystem {
-    /// Each column's reporting unit (SI; degrees for angles).
+    /// Per matrix, from the units its header wrote ([`UnitSystem::auto`]):
+    /// input columns in their header's unit, outputs in [`UnitSystem::Us`]
+    /// when every unit written is US customary, else [`UnitSystem::Si`].
     #[default]
+    Auto,
+    /// Each column's reporting unit (SI; degrees for angles).
     Si,
     /// US customary units for every dimension that has one (see `report::display`).
     Us,
@@ -191,8 +225,30 @@ pub enum UnitSystem {
 impl UnitSystem {
     pub fn as_str(self) -> &'static str {
         match self {
+            UnitSystem::Auto => "auto",
             UnitSystem::Si => "si",
             UnitSystem::Us => "us",
+        }
+    }
+
+    /// The system `auto` chooses for a header whose written units are
+    /// `written`: [`UnitSystem::Us`] when at least one is US customary and
+    /// none is metric (neutral units such as `s`, `deg` and `-` do not vote),
+    /// else [`UnitSystem::Si`] — also for a header that writes no unit, or
+    /// only neutral ones, since SI is what the pages showed before `auto`.
+    pub fn auto<'u>(written: impl IntoIterator<Item = &'u str>) -> UnitSystem {
+        let (mut us, mut metric) = (false, false);
+        for unit in written {
+            match family(unit) {
+                Some(Family::UsCustomary) => us = true,
+                Some(Family::Metric) | None => metric = true,
+                Some(Family::Neutral) => {}
+            }
+        }
+        if us && !metric {
+            UnitSystem::Us
+        } else {
+            UnitSystem::Si
         }
     }
 }
@@ -201,9 +257,12 @@ impl std::str::FromStr for UnitSystem {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
+            "auto" => Ok(UnitSystem::Auto),
             "si" => Ok(UnitSystem::Si),
             "us" => Ok(UnitSystem::Us),
-            other => Err(format!("unknown unit system `{other}`; accepted: si, us")),
+            other => Err(format!(
+                "unknown unit system `{other}`; accepted: auto, si, us"
+            )),
         }
     }
 }

@@ -503,3 +503,37 @@ proptest! {
         let _ = conversion(&s, &TEMPERATURE);
     }
 }
+
+/// `--units auto`'s vote: which system a written unit belongs to.
+#[test]
+fn unit_families() {
+    use super::{Family, UnitSystem, family};
+    for (unit, f) in [
+        ("ft", Family::UsCustomary),
+        ("lbf/ft^2", Family::UsCustomary),
+        ("psf", Family::UsCustomary),
+        ("Btu/(hr ft² °R)", Family::UsCustomary),
+        ("ft/s", Family::UsCustomary),
+        ("degF", Family::UsCustomary),
+        ("slug/ft^3", Family::UsCustomary),
+        ("m", Family::Metric),
+        ("W/(m K)", Family::Metric),
+        ("1/K", Family::Metric),
+        ("kg/m^3", Family::Metric),
+        ("degC", Family::Metric),
+        ("lbf/m", Family::Metric),
+        ("s", Family::Neutral),
+        ("deg", Family::Neutral),
+        ("-", Family::Neutral),
+        ("%", Family::Neutral),
+        ("kt", Family::Neutral),
+    ] {
+        assert_eq!(family(unit), Some(f), "{unit}");
+    }
+    assert_eq!(family("furlong"), None);
+    assert_eq!(UnitSystem::auto(["ft", "lb", "s", "-"]), UnitSystem::Us);
+    assert_eq!(UnitSystem::auto(["ft", "m"]), UnitSystem::Si);
+    assert_eq!(UnitSystem::auto(["s", "-"]), UnitSystem::Si);
+    assert_eq!(UnitSystem::auto([]), UnitSystem::Si);
+    assert_eq!(UnitSystem::auto(["ft", "furlong"]), UnitSystem::Si);
+}

@@ -14,6 +14,7 @@ mod declared_names;
 mod diff;
 mod dispersion;
 mod figures;
+mod first_matrix;
 mod formulas;
 mod hostile;
 mod interrupt;

@@ -21,6 +21,7 @@
 //!   (a branch switch of an argmax, say). A smooth steep stretch keeps its
 //!   many comparable slopes and is not broken. See [`jump_breaks`].
 
+pub mod automatic;
 pub mod bars;
 pub mod format;
 pub mod legend;
@@ -190,15 +191,30 @@ fn declared_title(label: &str, d: &Display) -> String {
     }
 }
 
-/// A `by` value as the legend prints it, and its declared name if any.
-fn legend_name(spec: &ChartSpec, key: &str) -> String {
-    let number = key.split(' ').next().unwrap_or(key);
-    match spec.labels.iter().find(|(k, _)| k == key || k == number) {
+/// A `by` value as the legend prints it, and its declared name if any: a
+/// `label=` keyed by the value (or, for several `by` columns, by the values
+/// joined with ", "), else `by = value` (`method = eckert, gas = air`).
+fn legend_name(spec: &ChartSpec, parts: &[String]) -> String {
+    let key = parts.join(", ");
+    let number = key.split(' ').next().unwrap_or(&key);
+    match spec
+        .labels
+        .iter()
+        .find(|(k, _)| *k == key || (parts.len() == 1 && k == number))
+    {
         Some((_, name)) => name.clone(),
-        None => match &spec.by {
-            Some(by) => format!("{by} = {}", text::literal(key)),
-            None => text::literal(key),
-        },
+        None => {
+            let by = spec.by_columns();
+            if by.is_empty() {
+                text::literal(&key)
+            } else {
+                by.iter()
+                    .zip(parts)
+                    .map(|(b, v)| format!("{b} = {}", text::literal(v)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        }
     }
 }
 
@@ -218,13 +234,16 @@ fn prepare_series(
         if x_label.is_empty() {
             (x_label, y_label) = (s.x_label.to_string(), s.y_label.to_string());
         }
-        let key = match &spec.by {
-            Some(by) => group_key(r, units, i, by),
-            None => r.matrix.cases.id(i).to_string(),
+        let by = spec.by_columns();
+        let parts: Vec<String> = if by.is_empty() {
+            vec![r.matrix.cases.id(i).to_string()]
+        } else {
+            by.iter().map(|b| group_key(r, units, i, b)).collect()
         };
         let label = match spec.labels.iter().find(|(k, _)| *k == r.matrix.cases.id(i)) {
             Some((_, n)) => n.clone(),
-            None => legend_name(spec, &key),
+            None if by.is_empty() => text::literal(&parts[0]),
+            None => legend_name(spec, &parts),
         };
         // In x order: a solver may return points in evaluation order (a scan
         // and then its refinement).
@@ -296,36 +315,42 @@ pub fn prepare(
     Ok(data)
 }
 
+/// One curve group of a `by=` chart: the `by` values' bits (the key), their
+/// legend texts, and the cases in it.
+type Group = (Vec<Option<u64>>, Vec<String>, Vec<usize>);
+
 fn prepare_columns(r: &MatrixResults, spec: &ChartSpec, units: &DisplayUnits) -> ChartData {
     let n = r.matrix.cases.len();
     let x_col = r.column(&spec.x);
     let y_cols: Vec<Option<crate::batch::ColumnRef>> = spec.y.iter().map(|y| r.column(y)).collect();
-    let by_col = spec.by.as_deref().and_then(|b| r.column(b));
+    let by = spec.by_columns();
+    let by_cols: Vec<Option<crate::batch::ColumnRef>> = by
+        .iter()
+        .map(|b| if *b == BY_SOLVER { None } else { r.column(b) })
+        .collect();
     let x_disp = units.of(&spec.x);
     let y_disp: Vec<Display> = spec.y.iter().map(|y| units.of(y)).collect();
     // Groups in order of first appearance, keyed by the `by` value's bits;
     // the label text is made once per group.
-    let mut groups: Vec<(Option<u64>, String, Vec<usize>)> = Vec::new();
+    let mut groups: Vec<Group> = Vec::new();
+    let mut key = Vec::with_capacity(by.len());
     for i in 0..n {
         if !r.is_ok(i) {
             continue;
         }
-        let key = if spec.by.as_deref() == Some(BY_SOLVER) {
-            Some(r.matrix.cases.solver(i) as u64)
-        } else {
-            by_col
-                .as_ref()
-                .and_then(|c| r.value_at(i, c))
-                .map(f64::to_bits)
-        };
+        key.clear();
+        key.extend(by.iter().zip(&by_cols).map(|(b, c)| {
+            if *b == BY_SOLVER {
+                Some(r.matrix.cases.solver(i) as u64)
+            } else {
+                c.as_ref().and_then(|c| r.value_at(i, c)).map(f64::to_bits)
+            }
+        }));
         match groups.iter_mut().find(|(k, _, _)| *k == key) {
             Some((_, _, v)) => v.push(i),
             None => {
-                let label = match &spec.by {
-                    Some(by) => group_key(r, units, i, by),
-                    None => String::new(),
-                };
-                groups.push((key, label, vec![i]));
+                let parts = by.iter().map(|b| group_key(r, units, i, b)).collect();
+                groups.push((key.clone(), parts, vec![i]));
             }
         }
     }
@@ -748,6 +773,43 @@ mod tests {
         };
         let e = prepare(&r, &none, &units).unwrap_err();
         assert!(e.contains("line 4") && e.contains("nothing to draw"), "{e}");
+    }
+
+    /// `by=A,B`: one curve per combination, named by both values.
+    #[test]
+    fn several_by_columns_give_one_curve_per_combination() {
+        let body = "case,solver,n,tf_T,at_t_tf\nc,parachute.linear,1;2,lin:0.5:5:4,1;2\n";
+        let r = crate::batch::testing::solve_csv("g.csv", body);
+        let units = DisplayUnits::resolve(&r, Default::default());
+        let spec = ChartSpec {
+            x: "tf_T".into(),
+            y: vec!["M".into()],
+            by: Some("n,at_t_tf".into()),
+            labels: vec![("2, 2".into(), "both two".into())],
+            ..ChartSpec::default()
+        };
+        let d = prepare(&r, &spec, &units).unwrap();
+        let names: Vec<&str> = d.curves.iter().map(|c| c.label.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "n = 1, at_t_tf = 1",
+                "n = 1, at_t_tf = 2",
+                "n = 2, at_t_tf = 1",
+                "both two"
+            ]
+        );
+        assert!(
+            d.curves.iter().all(|c| c.points.len() == 4),
+            "{:?}",
+            d.curves
+        );
+        // One column alone still groups by that column only.
+        let one = ChartSpec {
+            by: Some("n".into()),
+            ..spec.clone()
+        };
+        assert_eq!(prepare(&r, &one, &units).unwrap().curves.len(), 2);
     }
 
     #[test]
