@@ -70,6 +70,24 @@ impl std::str::FromStr for ShardSpec {
     }
 }
 
+/// The environment variables `--shard auto` reads, per scheduler, in the
+/// order the schedulers are tried (see [`ShardSpec::resolve`]). The README's
+/// scheduler table and job files are checked against this list, and a test
+/// checks that `resolve` asks for exactly these names.
+pub const AUTO_VARIABLES: &[(&str, &[&str])] = &[
+    ("GitLab", &["CI_NODE_INDEX", "CI_NODE_TOTAL"]),
+    (
+        "Slurm",
+        &[
+            "SLURM_ARRAY_TASK_ID",
+            "SLURM_ARRAY_TASK_MIN",
+            "SLURM_ARRAY_TASK_COUNT",
+            "SLURM_ARRAY_TASK_STEP",
+        ],
+    ),
+    ("Kubernetes", &["JOB_COMPLETION_INDEX"]),
+];
+
 impl ShardSpec {
     /// The shard to run. `auto` reads, in this order: GitLab `parallel:`
     /// (`CI_NODE_INDEX`, 1-based, of `CI_NODE_TOTAL`); a Slurm job array
@@ -763,6 +781,36 @@ mod tests {
                 .find(|(n, _)| *n == k)
                 .map(|(_, v)| v.to_string())
         }
+    }
+
+    /// `AUTO_VARIABLES` is what `resolve` reads: every name it asks for,
+    /// with each scheduler's variables set in turn and with none, is listed,
+    /// and every listed name is asked for.
+    #[test]
+    fn auto_variables_are_the_ones_read() {
+        use std::cell::RefCell;
+        let asked = RefCell::new(std::collections::BTreeSet::new());
+        let mut scenarios: Vec<Vec<(&str, &str)>> = vec![vec![]];
+        for (_, vars) in AUTO_VARIABLES {
+            // "1" is a valid value of every variable: shard 1 of 1, or the
+            // Kubernetes index 1 with --shards 2.
+            scenarios.push(vars.iter().map(|v| (*v, "1")).collect());
+        }
+        for vars in &scenarios {
+            let kubernetes = vars.iter().any(|(n, _)| *n == "JOB_COMPLETION_INDEX");
+            let got = ShardSpec::Auto.resolve(kubernetes.then_some(2), |name| {
+                asked.borrow_mut().insert(name.to_string());
+                vars.iter()
+                    .find(|(n, _)| *n == name)
+                    .map(|(_, v)| v.to_string())
+            });
+            assert_eq!(got.is_ok(), !vars.is_empty(), "{vars:?}: {got:?}");
+        }
+        let listed: std::collections::BTreeSet<String> = AUTO_VARIABLES
+            .iter()
+            .flat_map(|(_, vars)| vars.iter().map(|v| v.to_string()))
+            .collect();
+        assert_eq!(asked.into_inner(), listed);
     }
 
     #[test]

@@ -24,6 +24,7 @@ mod parquet;
 mod properties;
 mod published;
 mod readme;
+mod readme_examples;
 mod robustness;
 mod shard;
 mod solver_groups;
