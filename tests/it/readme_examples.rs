@@ -62,8 +62,8 @@ struct Block {
     line: usize,
     /// The text after `example:` of an HTML comment right before the block.
     example: Option<String>,
-    /// Byte range of the block's content in the README.
-    content: std::ops::Range<usize>,
+    /// Byte range of the block's content in the README (none: empty).
+    content: Option<std::ops::Range<usize>>,
 }
 
 impl Block {
@@ -107,14 +107,14 @@ fn blocks(md: &str) -> Vec<Block> {
                     text: String::new(),
                     line,
                     example: pending.take(),
-                    content: usize::MAX..0,
+                    content: None,
                 });
             }
             Event::Text(t) => {
                 if let Some(b) = current.as_mut() {
                     b.text.push_str(&t);
-                    b.content.start = b.content.start.min(range.start);
-                    b.content.end = b.content.end.max(range.end);
+                    let start = b.content.as_ref().map_or(range.start, |c| c.start);
+                    b.content = Some(start..range.end);
                 }
             }
             Event::End(TagEnd::CodeBlock) => out.extend(current.take()),
@@ -301,7 +301,7 @@ fn kubernetes_job(doc: &Value) -> Result<(), String> {
         .filter(|&n| n >= 1)
         .ok_or("an Indexed Job needs spec.completions ≥ 1")?;
     if let Some(p) = spec.get("parallelism")
-        && !p.as_u64().is_some_and(|p| p >= 1)
+        && p.as_u64().is_none_or(|p| p < 1)
     {
         return Err("spec.parallelism is not a whole number ≥ 1".into());
     }
@@ -1000,7 +1000,8 @@ fn console_blocks_print_what_they_show() {
             continue;
         }
         if update {
-            updated.replace_range(b.content.clone(), &updated_output(&b.text, &actual));
+            let range = b.content.clone().expect("a console block shows a command");
+            updated.replace_range(range, &updated_output(&b.text, &actual));
         } else {
             stale.push(format!(
                 "{}:\nREADME:\n{}\nprinted:\n{actual}",
