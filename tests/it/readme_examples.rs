@@ -12,12 +12,16 @@
 //! * `bash`/`sh`: `bash -n`, and every `$VAR` is one `--shard auto` reads
 //!   ([`casebook::shard::AUTO_VARIABLES`]), one of [`SCHEDULER_VARIABLES`],
 //!   or set in the block; `<!-- example: slurm-script -->` marks the sbatch
-//!   file, whose `--output` folder the README must create;
+//!   file, whose `--output` folder the README must create; a `kubectl
+//!   --overrides` pod spec parses and has named containers with images and
+//!   mounts of its volumes;
 //! * `csv`: `casebook check` passes (or, after `<!-- example: csv-fails -->`,
 //!   fails); a `;`-separated block carries its `# delimiter:` and
 //!   `# decimal:` directives;
 //! * `toml`: a user-solver declaration that `casebook solvers` reads;
 //! * `python`: compiles (`python3`, skipped with a note when absent);
+//!   `user_solver.rs` runs the User solvers section's declaration and worker
+//!   together;
 //! * `console`: each `$ casebook …` line is run in a temporary folder and
 //!   prints what the block shows (trycmd-style: a line `…` stands for any
 //!   number of lines, `[..]` within a line for any text). The comment before
@@ -539,6 +543,50 @@ fn slurm_script(script: &str, others: &[&str]) -> Result<(), String> {
     Ok(())
 }
 
+/// The pod spec of each `kubectl … --overrides='JSON'` of a shell block: it
+/// parses, each container has a name and an image, and its mounts name
+/// volumes of the pod.
+fn kubectl_overrides(text: &str) -> Result<usize, String> {
+    let mut seen = 0;
+    for part in text.split("--overrides='").skip(1) {
+        let json = part.split('\'').next().unwrap_or("");
+        let doc: Value =
+            serde_json::from_str(json).map_err(|e| format!("--overrides is not JSON: {e}"))?;
+        let pod = &doc["spec"];
+        let volumes: BTreeSet<&str> = pod["volumes"]
+            .as_array()
+            .map(Vec::as_slice)
+            .unwrap_or(&[])
+            .iter()
+            .filter_map(|v| v["name"].as_str())
+            .collect();
+        let containers = pod["containers"]
+            .as_array()
+            .filter(|c| !c.is_empty())
+            .ok_or("--overrides has no spec.containers")?;
+        for c in containers {
+            let name = c["name"].as_str().filter(|n| is_dns_label(n));
+            if name.is_none() || c["image"].as_str().is_none_or(str::is_empty) {
+                return Err(format!(
+                    "--overrides: a container without a name or an image: {c}"
+                ));
+            }
+            for m in c["volumeMounts"]
+                .as_array()
+                .map(Vec::as_slice)
+                .unwrap_or(&[])
+            {
+                let v = m["name"].as_str().unwrap_or("");
+                if !volumes.contains(v) || m["mountPath"].as_str().is_none() {
+                    return Err(format!("--overrides: mount {m} names no volume of the pod"));
+                }
+            }
+        }
+        seen += 1;
+    }
+    Ok(seen)
+}
+
 #[test]
 fn shell_blocks_are_valid_and_use_known_variables() {
     let all = blocks(&readme());
@@ -548,13 +596,19 @@ fn shell_blocks_are_valid_and_use_known_variables() {
         .collect();
     assert!(shell.len() >= 4, "{shell:?}");
     let mut bash_missing = false;
+    let mut overrides = 0;
     for b in &shell {
+        overrides += kubectl_overrides(&b.text).unwrap_or_else(|e| panic!("{}: {e}", b.at()));
         match bash_syntax(&b.text) {
             Some(r) => r.unwrap_or_else(|e| panic!("{}: bash -n: {e}", b.at())),
             None => bash_missing = true,
         }
         shell_variables_known(&b.text).unwrap_or_else(|e| panic!("{}: {e}", b.at()));
     }
+    assert_eq!(
+        overrides, 1,
+        "the Kubernetes merge's kubectl run --overrides"
+    );
     if bash_missing {
         eprintln!("SKIPPED: `bash -n` on the README's shell blocks: bash is not installed");
     }
@@ -1431,6 +1485,17 @@ mod negative {
             shell_variables("a $A ${B} $(c) $1 $? \\$"),
             ["A".to_string(), "B".to_string()].into()
         );
+
+        let pod = r#"kubectl run m --overrides='{"spec":{"containers":[{"name":"m","image":"i","volumeMounts":[{"name":"data","mountPath":"/data"}]}],"volumes":[{"name":"data"}]}}'"#;
+        assert_eq!(kubectl_overrides(pod), Ok(1));
+        assert!(
+            kubectl_overrides(&pod.replace("}}'", "}'"))
+                .unwrap_err()
+                .contains("JSON")
+        );
+        assert!(kubectl_overrides(&pod.replace(r#""image":"i","#, "")).is_err());
+        let e = kubectl_overrides(&pod.replace(r#"{"name":"data"}"#, r#"{"name":"dat"}"#));
+        assert!(e.unwrap_err().contains("names no volume"));
 
         let script = "#!/bin/bash\n#SBATCH --array=1-8\n#SBATCH --output=shards/%a.log\nsrun casebook run big/ --shard auto -o shards/1\n";
         let submit = "mkdir -p shards\njobid=$(sbatch --parsable shards.sbatch)\n";
