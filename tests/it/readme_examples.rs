@@ -26,8 +26,11 @@
 //!   prints what the block shows (trycmd-style: a line `…` stands for any
 //!   number of lines, `[..]` within a line for any text). The comment before
 //!   the block says how to set the folder up (see [`Setup`]);
-//! * `text` and `rust` blocks are prose (grammars, error messages, source
-//!   excerpts); the error messages are checked in `readme.rs`.
+//! * `text`: after `<!-- example: output … -->`, the start of what the
+//!   comment's command prints (an error message, a line ending in `…`
+//!   standing for any line that starts alike); others are prose (a grammar;
+//!   two error messages are checked in `readme.rs`, one needs a workbook);
+//! * `rust` blocks are source excerpts.
 //!
 //! `CASEBOOK_UPDATE_README=1 cargo test --test it readme_examples::` rewrites
 //! the console blocks' outputs with what casebook prints, keeping their `…`
@@ -46,7 +49,7 @@ use std::path::Path;
 /// Variables of a scheduler's environment that an example may use besides
 /// the ones `--shard auto` reads: `SLURM_CPUS_PER_TASK`, which Slurm sets
 /// from `--cpus-per-task`, gives `--jobs` the task's cores.
-pub const SCHEDULER_VARIABLES: &[&str] = &["SLURM_CPUS_PER_TASK"];
+const SCHEDULER_VARIABLES: &[&str] = &["SLURM_CPUS_PER_TASK"];
 
 fn readme_path() -> &'static str {
     concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")
@@ -754,10 +757,18 @@ fn python_blocks_compile() {
     }
 }
 
-/// Every block is of a language this file checks, or knows to be prose.
+/// Every block is of a language this file checks, or knows to be prose, and
+/// every `<!-- example: … -->` comment stands right before a block.
 #[test]
 fn every_block_has_a_check() {
-    for b in blocks(&readme()) {
+    let md = readme();
+    let marked = blocks(&md).iter().filter(|b| b.example.is_some()).count();
+    assert_eq!(
+        md.matches("<!-- example:").count(),
+        marked,
+        "an <!-- example: … --> comment is not right before a code block"
+    );
+    for b in blocks(&md) {
         assert!(
             [
                 "yaml", "bash", "sh", "csv", "toml", "python", "console", "text", "rust"
@@ -898,14 +909,16 @@ fn command_words(line: &str) -> Vec<String> {
     words
 }
 
-/// How a console example's folder is made, from the lines of its
-/// `<!-- example: console … -->` comment after the first: the folder starts
-/// with a copy of the bundled `inputs/`, then each line in order is
+/// How an example's folder is made, from the lines of its
+/// `<!-- example: console|output … -->` comment after the first: the folder
+/// starts with a copy of the bundled `inputs/`, then each line in order is
 /// `$ casebook ARGS` (run there; the default job, `casebook` or
 /// `casebook -o reports` on unchanged inputs, is the shared one of
 /// `common::default_job`), `edit FILE: OLD => NEW` (replace the one
-/// occurrence of OLD in FILE) or `exit: N` (the shown command's exit code;
-/// default 0).
+/// occurrence of OLD in FILE), `write FILE` (the file is the lines after it
+/// indented by two spaces, without them) or `exit: N` (the shown command's
+/// exit code; default 0). In an `output` example the last `$ casebook` is
+/// the command whose output the block shows.
 #[derive(Debug, Default)]
 struct Setup {
     steps: Vec<Step>,
@@ -920,17 +933,32 @@ enum Step {
         old: String,
         new: String,
     },
+    Write {
+        file: String,
+        content: String,
+    },
 }
 
 fn setup_of(example: &str) -> Setup {
     let mut s = Setup::default();
-    for line in example
-        .lines()
-        .skip(1)
-        .map(str::trim)
-        .filter(|l| !l.is_empty())
-    {
-        if let Some(cmd) = line.strip_prefix("$ ") {
+    for raw in example.lines().skip(1) {
+        if let (Some(Step::Write { content, .. }), Some(l)) =
+            (s.steps.last_mut(), raw.strip_prefix("  "))
+        {
+            content.push_str(l);
+            content.push('\n');
+            continue;
+        }
+        let line = raw.trim();
+        if line.is_empty() {
+            continue;
+        }
+        if let Some(file) = line.strip_prefix("write ") {
+            s.steps.push(Step::Write {
+                file: file.into(),
+                content: String::new(),
+            });
+        } else if let Some(cmd) = line.strip_prefix("$ ") {
             s.steps.push(Step::Run(command_words(cmd)));
         } else if let Some(edit) = line.strip_prefix("edit ") {
             let (file, change) = edit.split_once(": ").expect("edit FILE: OLD => NEW");
@@ -943,7 +971,9 @@ fn setup_of(example: &str) -> Setup {
         } else if let Some(n) = line.strip_prefix("exit: ") {
             s.exit = n.parse().expect("exit: N");
         } else {
-            panic!("console setup: `{line}` is not `$ casebook …`, `edit …` or `exit: N`");
+            panic!(
+                "example setup: `{line}` is not `$ casebook …`, `edit …`, `write …` or `exit: N`"
+            );
         }
     }
     s
@@ -962,17 +992,29 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
-/// Runs a console block's commands after its setup; the output of each
-/// command (stdout, then stderr) after its `$` line, as the block would show.
-fn run_console(b: &Block) -> String {
-    let setup = setup_of(b.example.as_deref().unwrap_or("console"));
+/// Makes an example's folder by its setup: the folder, and the output of
+/// the last `$ casebook` step (whose exit code is checked by the caller when
+/// `last_is_shown`; any other step's must be 0 or 1).
+fn run_setup(
+    b: &Block,
+    setup: &Setup,
+    last_is_shown: bool,
+) -> (tempfile::TempDir, Option<std::process::Output>) {
     let t = tempfile::tempdir().unwrap();
     let dir = t.path();
     copy_dir(&crate::common::bundled_inputs(), &dir.join("inputs"));
     let mut edited = false;
+    let mut last = None;
+    let runs = setup
+        .steps
+        .iter()
+        .filter(|s| matches!(s, Step::Run(_)))
+        .count();
+    let mut run = 0;
     for step in &setup.steps {
         match step {
             Step::Run(words) => {
+                run += 1;
                 assert_eq!(words[0], "casebook", "{}: setup runs casebook only", b.at());
                 let args: Vec<&str> = words[1..].iter().map(String::as_str).collect();
                 if !edited && (args.is_empty() || args == ["-o", "reports"]) {
@@ -981,12 +1023,19 @@ fn run_console(b: &Block) -> String {
                 }
                 let o = casebook(dir, &args);
                 assert!(
-                    code(&o) <= 1,
+                    (last_is_shown && run == runs) || code(&o) <= 1,
                     "{}: setup `{}`: {}",
                     b.at(),
                     words.join(" "),
                     stderr(&o)
                 );
+                last = Some(o);
+            }
+            Step::Write { file, content } => {
+                let p = dir.join(file);
+                std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+                std::fs::write(&p, content).unwrap();
+                edited = true;
             }
             Step::Edit { file, old, new } => {
                 let p = dir.join(file);
@@ -1002,6 +1051,15 @@ fn run_console(b: &Block) -> String {
             }
         }
     }
+    (t, last)
+}
+
+/// Runs a console block's commands after its setup; the output of each
+/// command (stdout, then stderr) after its `$` line, as the block would show.
+fn run_console(b: &Block) -> String {
+    let setup = setup_of(b.example.as_deref().unwrap_or("console"));
+    let (t, _) = run_setup(b, &setup, false);
+    let dir = t.path();
     let mut shown = String::new();
     for line in b.text.lines() {
         let Some(cmd) = line.strip_prefix("$ ") else {
@@ -1055,6 +1113,12 @@ fn console_blocks_print_what_they_show() {
         }
         if update {
             let range = b.content.clone().expect("a console block shows a command");
+            assert_eq!(
+                md[range.clone()],
+                b.text,
+                "{}: an indented block is updated by hand",
+                b.at()
+            );
             updated.replace_range(range, &updated_output(&b.text, &actual));
         } else {
             stale.push(format!(
@@ -1072,6 +1136,46 @@ fn console_blocks_print_what_they_show() {
         "{}\nupdate with CASEBOOK_UPDATE_README=1 cargo test --test it readme_examples::",
         stale.join("\n\n")
     );
+}
+
+/// Whether `actual` starts with the lines of `expected`: each line as in a
+/// console block (`[..]` any text), and a line ending in `…` standing for
+/// any line that starts with the text before it.
+fn output_starts_with(expected: &str, actual: &str) -> bool {
+    let exp: Vec<&str> = expected.lines().collect();
+    let act: Vec<&str> = actual.lines().collect();
+    exp.len() <= act.len()
+        && exp
+            .iter()
+            .zip(&act)
+            .all(|(e, a)| match e.trim_end().strip_suffix('…') {
+                Some(start) => a.starts_with(start),
+                None => line_matches(e, a),
+            })
+}
+
+/// A ```text block after `<!-- example: output … -->` is the start of what
+/// the comment's last command prints (see [`Setup`]).
+#[test]
+fn text_outputs_are_what_casebook_prints() {
+    let all = blocks(&readme());
+    let outputs: Vec<&Block> = blocks_of(&all, "text")
+        .filter(|b| b.kind() == Some("output"))
+        .collect();
+    assert!(outputs.len() >= 2, "{outputs:?}");
+    for b in outputs {
+        let setup = setup_of(b.example.as_deref().unwrap());
+        let (_t, o) = run_setup(b, &setup, true);
+        let o = o.unwrap_or_else(|| panic!("{}: an output example runs a command", b.at()));
+        let printed = format!("{}{}", stdout(&o), stderr(&o));
+        assert_eq!(code(&o), setup.exit, "{}: exit code:\n{printed}", b.at());
+        assert!(
+            output_starts_with(&b.text, &printed),
+            "{}:\nREADME:\n{}\nprinted:\n{printed}",
+            b.at(),
+            b.text
+        );
+    }
 }
 
 // ---------------------------------------------------------------- --help
@@ -1546,6 +1650,22 @@ mod negative {
             ["casebook", "diff", "reports", "fresh"]
         );
         assert_eq!(command_words("x 'a b' \"#c\""), ["x", "a b", "#c"]);
+        assert!(output_starts_with(
+            "e\n  = help: known: a, …\n",
+            "e\n  = help: known: a, b\nmore\n"
+        ));
+        assert!(!output_starts_with(
+            "e\n  = help: known: a, …\n",
+            "e\n  = help: known: b\n"
+        ));
+        assert!(!output_starts_with("e\nf\n", "e\n"));
+        assert!(!output_starts_with("e …x\n", "e …y\n"));
+        let s = setup_of("output\nwrite a.csv\n  x,y\n    z\n$ casebook check a.csv\nexit: 2\n");
+        assert_eq!(s.exit, 2);
+        assert!(
+            matches!(&s.steps[0], Step::Write { file, content } if file == "a.csv" && content == "x,y\n  z\n")
+        );
+        assert!(matches!(&s.steps[1], Step::Run(w) if w.len() == 3));
     }
 
     const HELP: &str = "\
