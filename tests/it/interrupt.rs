@@ -26,13 +26,23 @@ fn killed_runs_leave_the_previous_report_intact() {
     );
     assert_eq!(code(&casebook(t.path(), &["m.csv", "-o", "out"])), 0);
     let before = snapshot(&t.path().join("out"));
-    // A long run of the same matrix name: 1,000,000 cases.
+    // A long run of the same matrix name: 2,000,000 cases.
     write(
         t.path(),
         "m.csv",
-        "case,solver,n,tf_T\nbig,parachute.linear,lin:0.5:4:1000,log:0.01:10:1000\n",
+        "case,solver,n,tf_T\nbig,parachute.linear,lin:0.5:4:2000,log:0.01:10:1000\n",
     );
-    let delays = [20, 150, 400, 900, 1600, 2500];
+    // The signals go at fractions of how long a whole run takes on this
+    // machine (reading, solving, writing, the swap), timed first in a
+    // folder of its own: fixed delays stopped reaching the end of the run
+    // once runs got fast.
+    let t0 = Instant::now();
+    assert_eq!(code(&casebook(t.path(), &["m.csv", "-o", "timing"])), 0);
+    let whole = t0.elapsed().as_secs_f64() * 1000.0;
+    let delays: Vec<u64> = [0.02, 0.1, 0.25, 0.45, 0.65, 0.8]
+        .iter()
+        .map(|f| ((whole * f) as u64).max(20))
+        .collect();
     let signals = [libc::SIGINT, libc::SIGTERM, libc::SIGKILL];
     let mut finished_early = 0;
     for (k, ms) in delays.iter().enumerate() {
@@ -72,7 +82,7 @@ fn killed_runs_leave_the_previous_report_intact() {
     }
     assert_eq!(
         finished_early, 0,
-        "the run was too short to be interrupted at every point"
+        "the run was too short to be interrupted at every point ({delays:?} ms of a {whole:.0} ms run)"
     );
     // A complete run replaces the report and removes what killed runs left.
     write(
