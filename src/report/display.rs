@@ -357,6 +357,20 @@ mod tests {
         assert!((us.of("T_av").to_display(255.372_222_222) - 0.0).abs() < 1e-6);
     }
 
+    /// An input that is an absolute temperature (`T_e [K]`) takes °F with
+    /// its offset under the US preset, never the interval unit °R.
+    #[test]
+    fn an_absolute_temperature_input_is_shown_in_degrees_fahrenheit() {
+        let r = solved(
+            "case,solver,method,incomp_law,M_e [-],T_e [K],p_e [Pa],Tw_Taw [-],Re_x [-]\n\
+             a,heating.flat_plate,eckert,schultz_grunow,2,255.372222222,1000,0.5,1e6\n",
+        );
+        let us = DisplayUnits::resolve(&r, UnitSystem::Us);
+        let t = us.of("T_e");
+        assert_eq!(t.unit_label(), "°F");
+        assert!(t.to_display(255.372_222_222).abs() < 1e-6, "0 °F");
+    }
+
     #[test]
     fn us_preset_covers_the_notes_dimensions() {
         for (d, u) in [

@@ -531,6 +531,9 @@ fn unit_families() {
         assert_eq!(family(unit), Some(f), "{unit}");
     }
     assert_eq!(family("furlong"), None);
+    // An empty unit text (no unit written) is neutral, not "not a unit".
+    assert_eq!(family(""), Some(Family::Neutral));
+    assert_eq!(family("  "), Some(Family::Neutral));
     assert_eq!(UnitSystem::auto(["ft", "lb", "s", "-"]), UnitSystem::Us);
     assert_eq!(UnitSystem::auto(["ft", "m"]), UnitSystem::Si);
     assert_eq!(UnitSystem::auto(["s", "-"]), UnitSystem::Si);
